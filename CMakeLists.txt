@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(capsule VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Hypersonic aerodynamics and flight dynamics of blunt re-entry capsules")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CAPSULE_BUILD_TESTS "Build the Catch2 test binaries" ON)
+option(CAPSULE_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(CAPSULE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# CGAL's CMake module switches BUILD_TESTING off, so CTest comes first.
+include(CTest)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CapsuleWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(assimp 5.2 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 2 REQUIRED CONFIG)
+
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/capsule/version.hpp @ONLY)
+
+add_subdirectory(geometry)
+add_subdirectory(apps)
+
+if(CAPSULE_BUILD_TESTS AND BUILD_TESTING)
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CAPSULE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+# The `capsule` program: thin; parse, call the libraries, write.
+add_executable(capsule
+  main.cpp
+  cli.cpp
+  mesh_commands.cpp
+)
+target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(capsule PRIVATE capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                      assimp::assimp embree CGAL::CGAL capsule_warnings)

@@ -1,0 +1,12 @@
+#pragma once
+// Registration of the subcommands. Each `add_*` attaches its subcommand to `app` and the
+// callback that runs it; callbacks throw capsule::InputError (exit 3) or cli::UsageError
+// (exit 2) and print on stdout only on success.
+#include <CLI/CLI.hpp>
+
+namespace capsule::cli {
+
+void add_mesh_commands(CLI::App& app);
+void add_version_command(CLI::App& app);
+
+}  // namespace capsule::cli

@@ -1,0 +1,70 @@
+// capsule: one program, subcommands in the manner of git. Exit codes (DESIGN.md):
+// 0 success, 2 usage error, 3 invalid input; one line on stderr naming the problem.
+#include <assimp/version.h>
+#include <embree3/rtcore_config.h>
+
+#include <CGAL/version.h>
+#include <Eigen/Core>
+#include <exception>
+#include <iostream>
+
+#include <fmt/core.h>
+
+#include "capsule/geometry/error.hpp"
+#include "capsule/version.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace capsule::cli {
+
+void add_version_command(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  CLI::App* v = app.add_subcommand("version", "print the program's and its libraries' versions");
+  v->add_flag("--json", *json, "one JSON object on stdout");
+  v->callback([json] {
+    const std::string assimp = fmt::format("{}.{}.{}", aiGetVersionMajor(), aiGetVersionMinor(), aiGetVersionPatch());
+    const std::string eigen = fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+    if (*json) {
+      print_json({{"capsule", kVersion},
+                  {"assimp", assimp},
+                  {"embree", RTC_VERSION_STRING},
+                  {"cgal", CGAL_VERSION_STR},
+                  {"eigen", eigen}});
+      return;
+    }
+    fmt::print("capsule {}\n  assimp {}, Embree {}, CGAL {}, Eigen {}\n", kVersion, assimp, RTC_VERSION_STRING,
+               CGAL_VERSION_STR, eigen);
+  });
+}
+
+}  // namespace capsule::cli
+
+int main(int argc, char** argv) {
+  using namespace capsule::cli;
+  CLI::App app{"capsule: hypersonic aerodynamics and flight dynamics of blunt re-entry capsules"};
+  app.require_subcommand(1);
+  app.set_config("--config", "", "read flags from a TOML file (flags on the command line override it)");
+  add_mesh_commands(app);
+  add_version_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // A parse error is a usage error: one line, exit 2.
+    std::cerr << "capsule: " << e.what() << " (see --help)\n";
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    std::cerr << "capsule: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const capsule::InputError& e) {
+    std::cerr << "capsule: " << e.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "capsule: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return kExitOk;
+}

@@ -1,0 +1,8 @@
+# Throughput benchmarks (Google Benchmark). Problem sizes are in the benchmark names.
+add_executable(bench_geometry
+  bench_shapes.cpp
+  bench_mesh_io.cpp
+  bench_mesh_check.cpp
+)
+target_link_libraries(bench_geometry PRIVATE capsule::geometry benchmark::benchmark benchmark::benchmark_main
+                      capsule_warnings)
