@@ -1,0 +1,270 @@
+#include "capsule/aero/solver.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "capsule/geometry/convex_hull.hpp"
+#include "capsule/geometry/error.hpp"
+#include "capsule/geometry/ray_scene.hpp"
+#include "capsule/geometry/transform.hpp"
+
+namespace capsule::aero {
+namespace {
+
+// Barycentric (u, v) of the centroids of the k x k congruent sub-triangles of a triangle
+// (k(k+1)/2 pointing up, k(k-1)/2 pointing down), each carrying 1/k^2 of the area.
+std::vector<Eigen::Vector2d> subsample_pattern(int k) {
+  std::vector<Eigen::Vector2d> uv;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; i + j < k; ++j) {
+      uv.emplace_back((i + 1.0 / 3) / k, (j + 1.0 / 3) / k);
+      if (i + j <= k - 2) uv.emplace_back((i + 2.0 / 3) / k, (j + 2.0 / 3) / k);
+    }
+  return uv;
+}
+
+// Lanes of the float pass: each lane sums its own panels, so the loop vectorises without
+// reassociating a reduction; lane sums go to double every block.
+constexpr int kLanes = 8;
+constexpr std::size_t kBlock = 512;
+
+struct LaneSums {
+  alignas(32) float px[kLanes]{}, py[kLanes]{}, pz[kLanes]{};
+  alignas(32) float mx[kLanes]{}, my[kLanes]{}, mz[kLanes]{};
+  alignas(32) float wx[kLanes]{}, wy[kLanes]{}, wz[kLanes]{};
+  alignas(32) float qx[kLanes]{}, qy[kLanes]{}, qz[kLanes]{};
+  alignas(32) float wa[kLanes]{};
+  alignas(32) float nf[kLanes]{};
+};
+
+void flush(LaneSums& s, PartGeometry& g, double& facing) {
+  for (int j = 0; j < kLanes; ++j) {
+    g.pressure_vector += Eigen::Vector3d(s.px[j], s.py[j], s.pz[j]);
+    g.pressure_moment += Eigen::Vector3d(s.mx[j], s.my[j], s.mz[j]);
+    g.wetted_vector += Eigen::Vector3d(s.wx[j], s.wy[j], s.wz[j]);
+    g.wetted_moment += Eigen::Vector3d(s.qx[j], s.qy[j], s.qz[j]);
+    g.wetted_area_m2 += s.wa[j];
+    facing += s.nf[j];
+  }
+  s = LaneSums{};
+}
+
+// Every facing panel of [begin, end) counted as fully wetted.
+void facing_pass(const Panels& P, std::size_t begin, std::size_t end, float vx, float vy, float vz, PartGeometry& g,
+                 double& facing) {
+  LaneSums s;
+  const float *nx = P.nx.data(), *ny = P.ny.data(), *nz = P.nz.data(), *A = P.area.data();
+  const float *rx = P.rxn_x.data(), *ry = P.rxn_y.data(), *rz = P.rxn_z.data();
+  std::size_t i = begin;
+  std::size_t in_block = 0;
+  for (; i + kLanes <= end; i += kLanes) {
+    for (int j = 0; j < kLanes; ++j) {
+      const std::size_t p = i + j;
+      const float sn = nx[p] * vx + ny[p] * vy + nz[p] * vz;
+      const float f = sn > 0.0f ? 1.0f : 0.0f;
+      const float a0 = A[p] * f;
+      const float a2 = a0 * sn * sn;
+      s.px[j] += a2 * nx[p];
+      s.py[j] += a2 * ny[p];
+      s.pz[j] += a2 * nz[p];
+      s.mx[j] += a2 * rx[p];
+      s.my[j] += a2 * ry[p];
+      s.mz[j] += a2 * rz[p];
+      s.wx[j] += a0 * nx[p];
+      s.wy[j] += a0 * ny[p];
+      s.wz[j] += a0 * nz[p];
+      s.qx[j] += a0 * rx[p];
+      s.qy[j] += a0 * ry[p];
+      s.qz[j] += a0 * rz[p];
+      s.wa[j] += a0;
+      s.nf[j] += f;
+    }
+    if ((in_block += kLanes) >= kBlock) {
+      flush(s, g, facing);
+      in_block = 0;
+    }
+  }
+  flush(s, g, facing);
+  for (; i < end; ++i) {  // tail, in double
+    const Eigen::Vector3d n(nx[i], ny[i], nz[i]), rxn(rx[i], ry[i], rz[i]);
+    const double sn = n.x() * vx + n.y() * vy + n.z() * vz;
+    if (!(sn > 0.0)) continue;
+    const double a0 = A[i], a2 = a0 * sn * sn;
+    g.pressure_vector += a2 * n;
+    g.pressure_moment += a2 * rxn;
+    g.wetted_vector += a0 * n;
+    g.wetted_moment += a0 * rxn;
+    g.wetted_area_m2 += a0;
+    facing += 1.0;
+  }
+}
+
+}  // namespace
+
+void ShadowOptions::validate() const {
+  if (mode == ShadowMode::subsample && (subsamples < 1 || subsamples > 64))
+    throw InputError("--shadow subsample:K needs 1 <= K <= 64 (got " + std::to_string(subsamples) + ")");
+}
+
+ShadowOptions parse_shadow_options(std::string_view text) {
+  ShadowOptions o;
+  if (text == "centroid") return o;
+  constexpr std::string_view prefix = "subsample:";
+  if (text.starts_with(prefix)) {
+    const std::string_view k = text.substr(prefix.size());
+    int value = 0;
+    const auto [ptr, ec] = std::from_chars(k.data(), k.data() + k.size(), value);
+    if (ec == std::errc() && ptr == k.data() + k.size()) {
+      o.mode = ShadowMode::subsample;
+      o.subsamples = value;
+      o.validate();
+      return o;
+    }
+  }
+  throw InputError("--shadow must be 'centroid' or 'subsample:K' (got '" + std::string(text) + "')");
+}
+
+std::string to_string(const ShadowOptions& o) {
+  return o.mode == ShadowMode::centroid ? "centroid" : "subsample:" + std::to_string(o.subsamples);
+}
+
+std::vector<float> ShadowMask::wetted_fraction(const Panels& panels) const {
+  const Eigen::Vector3d v = geometry::velocity_direction_B(attitude.alpha_rad, attitude.beta_rad);
+  std::vector<float> w(panels.size());
+  for (std::size_t i = 0; i < panels.size(); ++i) w[i] = panels.normal_B[i].dot(v) > 0.0 ? 1.0f : 0.0f;
+  for (const auto& p : not_wetted) w[p.panel] = p.wetted;
+  return w;
+}
+
+double AttitudeGeometry::wetted_area_m2() const {
+  double a = 0.0;
+  for (const auto& p : parts) a += p.wetted_area_m2;
+  return a;
+}
+
+double AttitudeGeometry::area_m2() const {
+  double a = 0.0;
+  for (const auto& p : parts) a += p.area_m2;
+  return a;
+}
+
+NewtonianSolver::NewtonianSolver(const geometry::Mesh& mesh, const ShadowOptions& options)
+    : panels_(make_panels(mesh)), options_(options) {
+  options_.validate();
+  scene_ = std::make_unique<geometry::RayScene>(mesh);
+  if (options_.cull_supporting) {
+    const geometry::ConvexHull hull(mesh);
+    const std::vector<std::uint8_t> supporting = hull.supporting_triangles(mesh);
+    for (std::uint32_t i = 0; i < panels_.size(); ++i)
+      if (!supporting[panels_.triangle[i]]) candidates_.push_back(i);
+  } else {
+    candidates_.resize(panels_.size());
+    for (std::uint32_t i = 0; i < panels_.size(); ++i) candidates_[i] = i;
+  }
+}
+
+NewtonianSolver::~NewtonianSolver() = default;
+NewtonianSolver::NewtonianSolver(NewtonianSolver&&) noexcept = default;
+NewtonianSolver& NewtonianSolver::operator=(NewtonianSolver&&) noexcept = default;
+
+ShadowMask NewtonianSolver::shadow(const Attitude& attitude) const {
+  ShadowMask mask;
+  mask.attitude = attitude;
+  const Eigen::Vector3d v = geometry::velocity_direction_B(attitude.alpha_rad, attitude.beta_rad);
+  const Eigen::Vector3f vf = v.cast<float>();
+  const double offset = scene_->ray_offset_m();
+  const bool sub = options_.mode == ShadowMode::subsample;
+  const std::vector<Eigen::Vector2d> pattern = sub ? subsample_pattern(options_.subsamples)
+                                                   : std::vector<Eigen::Vector2d>{{1.0 / 3, 1.0 / 3}};
+  const std::size_t m = pattern.size();
+
+  std::vector<std::uint32_t> facing;
+  for (std::uint32_t i : candidates_)
+    if (panels_.normal_B[i].dot(v) > 0.0) facing.push_back(i);
+  mask.facing = facing.size();
+  if (facing.empty()) return mask;
+
+  std::vector<Eigen::Vector3f> origins(facing.size() * m);
+  for (std::size_t k = 0; k < facing.size(); ++k) {
+    const std::uint32_t i = facing[k];
+    const auto& c = panels_.corners_B[i];
+    const Eigen::Vector3d lift = offset * panels_.normal_B[i];
+    for (std::size_t s = 0; s < m; ++s) {
+      const Eigen::Vector3d p = c[0] + pattern[s].x() * (c[1] - c[0]) + pattern[s].y() * (c[2] - c[0]) + lift;
+      origins[k * m + s] = p.cast<float>();
+    }
+  }
+  std::vector<std::uint8_t> hit(origins.size());
+  scene_->occluded(origins, vf, static_cast<float>(offset), hit);
+  mask.rays_cast = origins.size();
+
+  for (std::size_t k = 0; k < facing.size(); ++k) {
+    std::size_t wet = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t s = 0; s < m; ++s) {
+      if (hit[k * m + s]) continue;
+      ++wet;
+      sum += origins[k * m + s].cast<double>();
+    }
+    if (wet == m) continue;
+    const std::uint32_t i = facing[k];
+    ShadowMask::Partial p;
+    p.panel = i;
+    p.wetted = static_cast<float>(static_cast<double>(wet) / m);
+    // Centroid of the wetted sub-samples, back on the panel's plane.
+    p.wetted_centroid_B = wet ? Eigen::Vector3d(sum / wet - offset * panels_.normal_B[i]) : panels_.centroid_B[i];
+    if (!sub) p.wetted_centroid_B = panels_.centroid_B[i];
+    mask.not_wetted.push_back(p);
+  }
+  return mask;
+}
+
+AttitudeGeometry NewtonianSolver::integrate(const ShadowMask& mask) const {
+  AttitudeGeometry g;
+  g.attitude = mask.attitude;
+  g.rays_cast = mask.rays_cast;
+  const Eigen::Vector3d v = geometry::velocity_direction_B(mask.attitude.alpha_rad, mask.attitude.beta_rad);
+  double facing = 0.0;
+  for (std::size_t k = 0; k < kNumParts; ++k) {
+    PartGeometry& pg = g.parts[k];
+    const std::size_t b = panels_.part_begin[k], e = panels_.part_begin[k + 1];
+    pg.panels = e - b;
+    pg.total_vector = panels_.total_area_vector_B[k];
+    pg.total_moment = panels_.total_area_moment_B[k];
+    for (std::size_t i = b; i < e; ++i) pg.area_m2 += panels_.area_m2[i];
+    facing_pass(panels_, b, e, float(v.x()), float(v.y()), float(v.z()), pg, facing);
+  }
+  g.facing = static_cast<std::size_t>(facing);
+  // Corrections for facing panels that are not fully wetted: remove the full share the
+  // facing pass gave them, add the wetted share at the wetted centroid.
+  for (const auto& p : mask.not_wetted) {
+    const std::size_t i = p.panel;
+    PartGeometry& pg = g.parts[part_index(panels_.part[i])];
+    const Eigen::Vector3d& n = panels_.normal_B[i];
+    const double A = panels_.area_m2[i], s = n.dot(v), w = p.wetted;
+    const Eigen::Vector3d arm_full = panels_.centroid_B[i].cross(n);
+    const Eigen::Vector3d arm_wet = p.wetted_centroid_B.cross(n);
+    pg.pressure_vector += (w - 1.0) * A * s * s * n;
+    pg.pressure_moment += A * s * s * (w * arm_wet - arm_full);
+    pg.wetted_vector += (w - 1.0) * A * n;
+    pg.wetted_moment += A * (w * arm_wet - arm_full);
+    pg.wetted_area_m2 += (w - 1.0) * A;
+  }
+  return g;
+}
+
+std::vector<AttitudeGeometry> NewtonianSolver::geometry(std::span<const Attitude> attitudes) const {
+  std::vector<AttitudeGeometry> out(attitudes.size());
+  tbb::parallel_for(std::size_t(0), attitudes.size(), [&](std::size_t i) { out[i] = geometry(attitudes[i]); });
+  return out;
+}
+
+std::ostream& operator<<(std::ostream& os, const AttitudeGeometry& g) {
+  return os << "AttitudeGeometry{" << g.attitude << ", facing " << g.facing << ", rays " << g.rays_cast
+            << ", wetted " << g.wetted_area_m2() << " of " << g.area_m2() << " m^2}";
+}
+
+}  // namespace capsule::aero

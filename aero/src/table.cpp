@@ -1,0 +1,293 @@
+#include "capsule/aero/table.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "capsule/geometry/error.hpp"
+
+namespace capsule::aero {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr int kSlots = 1 + static_cast<int>(kNumParts);
+
+void check_axis(const std::vector<double>& axis, const char* name) {
+  if (axis.empty()) throw InputError(std::string("aero table: the ") + name + " axis is empty");
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (!std::isfinite(axis[i])) throw InputError(std::string("aero table: non-finite ") + name + " value");
+    if (i > 0 && !(axis[i] > axis[i - 1]))
+      throw InputError(std::string("aero table: the ") + name + " axis must be strictly ascending");
+  }
+}
+
+// Bracketing index and weight along one axis, clamped.
+struct Bracket {
+  std::size_t i0 = 0, i1 = 0;
+  double w = 0.0;  // weight of i1
+  bool clamped = false;
+};
+Bracket bracket(const std::vector<double>& axis, double x) {
+  Bracket b;
+  if (axis.size() == 1) {
+    b.clamped = x != axis[0];
+    return b;
+  }
+  if (x <= axis.front()) {
+    b.i1 = 1;
+    b.clamped = x < axis.front();
+    return b;
+  }
+  if (x >= axis.back()) {
+    b.i0 = axis.size() - 2;
+    b.i1 = axis.size() - 1;
+    b.w = 1.0;
+    b.clamped = x > axis.back();
+    return b;
+  }
+  const auto it = std::upper_bound(axis.begin(), axis.end(), x);
+  b.i1 = static_cast<std::size_t>(it - axis.begin());
+  b.i0 = b.i1 - 1;
+  b.w = (x - axis[b.i0]) / (axis[b.i1] - axis[b.i0]);
+  return b;
+}
+
+std::string slot_name(int slot) {
+  return slot == 0 ? "total" : std::string(geometry::to_string(geometry::kAllParts[slot - 1]));
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(line);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+double parse_number(const std::string& text, const std::string& where) {
+  std::string t = text;
+  t.erase(0, t.find_first_not_of(" \t"));
+  t.erase(t.find_last_not_of(" \t\r") + 1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
+    throw InputError(where + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+std::size_t find_index(const std::vector<double>& axis, double v) {
+  const auto it = std::lower_bound(axis.begin(), axis.end(), v - 1e-9 * (1 + std::abs(v)));
+  if (it == axis.end() || std::abs(*it - v) > 1e-9 * (1 + std::abs(v))) return axis.size();
+  return static_cast<std::size_t>(it - axis.begin());
+}
+
+}  // namespace
+
+AeroTable::AeroTable(std::vector<double> mach, std::vector<double> alpha_rad, std::vector<double> beta_rad,
+                     Reference ref, std::array<bool, kNumParts> parts_present)
+    : mach_(std::move(mach)), alpha_(std::move(alpha_rad)), beta_(std::move(beta_rad)), ref_(ref), parts_(parts_present) {
+  check_axis(mach_, "Mach");
+  check_axis(alpha_, "alpha");
+  check_axis(beta_, "beta");
+  data_.assign(mach_.size() * alpha_.size() * beta_.size() * kSlots * kNumCoefs, 0.0);
+}
+
+std::size_t AeroTable::index(std::size_t im, std::size_t ia, std::size_t ib, int slot, Coef c) const {
+  return ((((im * alpha_.size()) + ia) * beta_.size() + ib) * kSlots + slot) * kNumCoefs + static_cast<std::size_t>(c);
+}
+
+double& AeroTable::at(std::size_t im, std::size_t ia, std::size_t ib, int slot, Coef c) {
+  return data_[index(im, ia, ib, slot, c)];
+}
+double AeroTable::at(std::size_t im, std::size_t ia, std::size_t ib, int slot, Coef c) const {
+  return data_[index(im, ia, ib, slot, c)];
+}
+
+void AeroTable::set(std::size_t im, std::size_t ia, std::size_t ib, const AeroResult& r) {
+  auto put = [&](int slot, const Coefficients& k) {
+    const std::array<double, kNumCoefs> v = {k.CA, k.CY, k.CN, k.Cl, k.Cm, k.Cn, k.CL, k.CD, k.CC};
+    for (std::size_t j = 0; j < kNumCoefs; ++j) at(im, ia, ib, slot, static_cast<Coef>(j)) = v[j];
+  };
+  put(0, r.total);
+  for (std::size_t k = 0; k < kNumParts; ++k)
+    if (parts_[k] && r.parts[k]) put(1 + static_cast<int>(k), *r.parts[k]);
+}
+
+TableSample AeroTable::lookup(double mach, double alpha, double beta,
+                              const std::function<void(const std::string&)>& warn) const {
+  const Bracket bm = bracket(mach_, mach), ba = bracket(alpha_, alpha), bb = bracket(beta_, beta);
+  TableSample s;
+  s.clamped = bm.clamped || ba.clamped || bb.clamped;
+  if (s.clamped && warn) {
+    std::ostringstream msg;
+    msg << "aero table: (M " << mach << ", alpha " << alpha / kDeg << " deg, beta " << beta / kDeg
+        << " deg) lies outside the table (M " << mach_.front() << ".." << mach_.back() << ", alpha "
+        << alpha_.front() / kDeg << ".." << alpha_.back() / kDeg << " deg, beta " << beta_.front() / kDeg << ".."
+        << beta_.back() / kDeg << " deg); clamped";
+    warn(msg.str());
+  }
+  for (int slot = 0; slot < kSlots; ++slot) {
+    for (std::size_t j = 0; j < kNumCoefs; ++j) {
+      const Coef c = static_cast<Coef>(j);
+      double v = 0.0;
+      for (int dm = 0; dm < 2; ++dm)
+        for (int da = 0; da < 2; ++da)
+          for (int db = 0; db < 2; ++db) {
+            const double w = (dm ? bm.w : 1 - bm.w) * (da ? ba.w : 1 - ba.w) * (db ? bb.w : 1 - bb.w);
+            if (w == 0.0) continue;
+            v += w * at(dm ? bm.i1 : bm.i0, da ? ba.i1 : ba.i0, db ? bb.i1 : bb.i0, slot, c);
+          }
+      s.values[slot][j] = v;
+    }
+  }
+  return s;
+}
+
+void AeroTable::write(const std::filesystem::path& path) const {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError("cannot write aero table '" + path.string() + "'");
+    out.precision(17);
+    out << "# capsule aero table 1\n";
+    out << "# ref_area_m2 = " << ref_.area_m2 << ", ref_length_m = " << ref_.length_m << ", moment_ref_m = "
+        << ref_.point_B.x() << " " << ref_.point_B.y() << " " << ref_.point_B.z() << "\n";
+    std::string d = description;
+    std::replace(d.begin(), d.end(), '\n', ' ');
+    out << "# description = " << d << "\n";
+    out << "mach,alpha_deg,beta_deg,part";
+    for (const char* n : kCoefNames) out << "," << n;
+    out << "\n";
+    for (std::size_t im = 0; im < mach_.size(); ++im)
+      for (std::size_t ia = 0; ia < alpha_.size(); ++ia)
+        for (std::size_t ib = 0; ib < beta_.size(); ++ib)
+          for (int slot = 0; slot < kSlots; ++slot) {
+            if (slot > 0 && !parts_[slot - 1]) continue;
+            out << mach_[im] << "," << alpha_[ia] / kDeg << "," << beta_[ib] / kDeg << "," << slot_name(slot);
+            for (std::size_t j = 0; j < kNumCoefs; ++j) out << "," << at(im, ia, ib, slot, static_cast<Coef>(j));
+            out << "\n";
+          }
+    if (!out) throw InputError("failed writing aero table '" + path.string() + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+AeroTable AeroTable::read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
+  const std::string where = "aero table '" + path.string() + "'";
+  std::string line;
+  int lineno = 0;
+  Reference ref;
+  bool magic = false, have_ref = false;
+  std::string description;
+  std::vector<std::string> header;
+  struct Row {
+    double m, a, b;
+    int slot;
+    std::array<double, kNumCoefs> v;
+  };
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string at_line = where + " line " + std::to_string(lineno);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (line.rfind("# capsule aero table 1", 0) == 0) magic = true;
+      if (line.rfind("# ref_area_m2 = ", 0) == 0) {
+        std::string s = line.substr(2);
+        std::replace(s.begin(), s.end(), ',', ' ');
+        std::istringstream is(s);
+        std::string k1, eq1, k2, eq2, k3, eq3;
+        if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >>
+              ref.point_B.y() >> ref.point_B.z()))
+          throw InputError(at_line + ": malformed reference line");
+        have_ref = true;
+      }
+      if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
+      continue;
+    }
+    if (header.empty()) {
+      header = split(line, ',');
+      std::vector<std::string> expect = {"mach", "alpha_deg", "beta_deg", "part"};
+      for (const char* n : kCoefNames) expect.emplace_back(n);
+      if (header != expect) throw InputError(at_line + ": unexpected header row");
+      continue;
+    }
+    const auto f = split(line, ',');
+    if (f.size() != header.size()) throw InputError(at_line + ": expected " + std::to_string(header.size()) + " fields");
+    Row r;
+    r.m = parse_number(f[0], at_line);
+    r.a = parse_number(f[1], at_line) * kDeg;
+    r.b = parse_number(f[2], at_line) * kDeg;
+    r.slot = -1;
+    for (int s = 0; s < kSlots; ++s)
+      if (f[3] == slot_name(s)) r.slot = s;
+    if (r.slot < 0) throw InputError(at_line + ": unknown part '" + f[3] + "'");
+    for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_number(f[4 + j], at_line);
+    rows.push_back(r);
+  }
+  if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
+  if (!have_ref) throw InputError(where + ": no reference line");
+  if (rows.empty()) throw InputError(where + ": no data rows");
+  std::vector<double> M, A, B;
+  std::array<bool, kNumParts> parts{};
+  for (const Row& r : rows) {
+    M.push_back(r.m);
+    A.push_back(r.a);
+    B.push_back(r.b);
+    if (r.slot > 0) parts[r.slot - 1] = true;
+  }
+  auto uniq = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end(), [](double x, double y) { return std::abs(x - y) <= 1e-9 * (1 + std::abs(x)); }),
+            v.end());
+  };
+  uniq(M);
+  uniq(A);
+  uniq(B);
+  AeroTable t(M, A, B, ref, parts);
+  t.description = description;
+  std::vector<char> seen(M.size() * A.size() * B.size() * kSlots, 0);
+  for (const Row& r : rows) {
+    const std::size_t im = find_index(M, r.m), ia = find_index(A, r.a), ib = find_index(B, r.b);
+    const std::size_t key = ((im * A.size() + ia) * B.size() + ib) * kSlots + r.slot;
+    if (seen[key]) throw InputError(where + ": duplicate row for a grid point");
+    seen[key] = 1;
+    for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, r.slot, static_cast<Coef>(j)) = r.v[j];
+  }
+  for (std::size_t key = 0; key < seen.size(); ++key) {
+    const int slot = static_cast<int>(key % kSlots);
+    if (!seen[key] && (slot == 0 || parts[slot - 1])) throw InputError(where + ": the grid is incomplete");
+  }
+  return t;
+}
+
+AeroTable build_table(const NewtonianSolver& solver, const std::vector<double>& mach,
+                      const std::vector<double>& alpha_rad, const std::vector<double>& beta_rad, const AeroCase& c) {
+  std::array<bool, kNumParts> present{};
+  const Panels& P = solver.panels();
+  for (std::size_t k = 0; k < kNumParts; ++k) present[k] = P.part_begin[k + 1] > P.part_begin[k];
+  AeroTable t(mach, alpha_rad, beta_rad, c.ref, present);
+  std::vector<Attitude> atts;
+  for (double a : alpha_rad)
+    for (double b : beta_rad) atts.push_back({a, b});
+  const auto geo = solver.geometry(atts);
+  for (std::size_t im = 0; im < mach.size(); ++im) {
+    FlowCondition f = c.flow;
+    f.mach = mach[im];
+    f.validate();
+    for (std::size_t ia = 0; ia < alpha_rad.size(); ++ia)
+      for (std::size_t ib = 0; ib < beta_rad.size(); ++ib)
+        t.set(im, ia, ib, evaluate(geo[ia * beta_rad.size() + ib], f, c.model, c.ref));
+  }
+  return t;
+}
+
+}  // namespace capsule::aero

@@ -1,0 +1,192 @@
+// The `capsule` program's contract (DESIGN.md): exit codes 0 / 2 / 3, one clear line on
+// stderr naming the file or flag, exactly one JSON object with --json, no half-written
+// output. Runs the real executable.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+fs::path scratch_dir() {
+  static const fs::path dir = [] {
+    std::random_device rd;
+    fs::path d = fs::temp_directory_path() / ("capsule_test_cli_" + std::to_string(rd()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Run run(const std::string& args) {
+  static int counter = 0;
+  const fs::path out = scratch_dir() / ("out" + std::to_string(counter) + ".txt");
+  const fs::path err = scratch_dir() / ("err" + std::to_string(counter++) + ".txt");
+  const std::string cmd = std::string(CAPSULE_EXE) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal (a crash)
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+fs::path write_file(const std::string& name, const std::string& bytes) {
+  const fs::path p = scratch_dir() / name;
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+std::size_t count_lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("cli: generate and check the Gemini mesh, JSON contract", "[cli]") {
+  const fs::path mesh = scratch_dir() / "gemini.glb";
+  const Run g = run("mesh generate gemini -o " + mesh.string() + " --json");
+  REQUIRE(g.code == 0);
+  const auto gj = nlohmann::json::parse(g.out);
+  CHECK(gj["triangles"].get<int>() > 35000);
+
+  const Run c = run("mesh check " + mesh.string() + " --mass 2178 --json");
+  CAPTURE(c.err);
+  REQUIRE(c.code == 0);
+  const auto j = nlohmann::json::parse(c.out);  // exactly one object: parse fails on trailing text
+  for (const char* key : {"triangles", "vertices", "closed", "manifold", "outward_oriented", "self_intersections",
+                          "degenerate_faces", "area_m2", "volume_m3", "centroid_m", "inertia_kgm2", "parts", "bounds_m"}) {
+    CAPTURE(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j["closed"] == true);
+  CHECK(j["manifold"] == true);
+  CHECK(j["outward_oriented"] == true);
+  CHECK(j["self_intersections"] == 0);
+  CHECK(j["degenerate_faces"] == 0);
+  CHECK(j["triangles"] == gj["triangles"]);
+  CHECK(j["parts_from_file"] == true);  // GLB carries the parts
+  CHECK(j["parts"]["heat_shield"].get<int>() > 0);
+  CHECK(j["bounds_m"]["max"][0].get<double>() == Approx(0.0).margin(1e-9));
+  CHECK(j["bounds_m"]["min"][0].get<double>() == Approx(-3.35).margin(1e-9));
+  CHECK(j["inertia_kgm2"].size() == 3);
+  CHECK(j["inertia_kgm2"][1].size() == 3);
+  // The same volume the generator reported (one mesh, two paths through the file).
+  CHECK(j["volume_m3"].get<double>() == Approx(gj["volume_m3"].get<double>()).epsilon(1e-6));
+}
+
+TEST_CASE("cli: bad files exit 3 with one line naming the file", "[cli]") {
+  std::string binary_stl(84, '\0');
+  binary_stl[80] = 10;  // claims 10 facets, has none: truncated
+  std::string garbage(300, '\0');
+  std::mt19937 rng(7);
+  for (auto& ch : garbage) ch = static_cast<char>(rng() & 0xff);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty.stl", ""},
+      {"truncated.stl", binary_stl},
+      {"garbage.stl", garbage},
+      {"nonnumeric.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 zero 0\nvertex 0 1 0\n"
+                         "endloop\nendfacet\nendsolid x\n"},
+      {"nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\nvertex 0 1 0\n"
+                  "endloop\nendfacet\nendsolid x\n"},
+      {"inf.obj", "v 0 0 0\nv 1 0 inf\nv 0 1 0\nf 1 2 3\n"},
+      {"mesh.xyz", "1 2 3\n"},
+  };
+  for (const auto& [name, bytes] : cases) {
+    const fs::path p = write_file(name, bytes);
+    const Run r = run("mesh check " + p.string());
+    CAPTURE(name, r.err);
+    CHECK(r.code == 3);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(name));
+    CHECK(r.out.empty());
+  }
+  const Run missing = run("mesh check " + (scratch_dir() / "does_not_exist.stl").string());
+  CHECK(missing.code == 3);
+  CHECK_THAT(missing.err, Contains("does_not_exist.stl"));
+  CHECK(count_lines(missing.err) == 1);
+}
+
+TEST_CASE("cli: usage errors exit 2, impossible values exit 3", "[cli]") {
+  const fs::path out = scratch_dir() / "never.stl";
+  SECTION("usage") {
+    for (const std::string& args : std::vector<std::string>{"", "mesh", "mesh generate", "mesh generate gemini", "mesh frobnicate",
+                                   "mesh generate gemini -o " + out.string() + " --segments 64 --max-edge 0.1",
+                                   "mesh generate sphere --shoulder-radius 0.1 -o " + out.string(),
+                                   "mesh generate gemini -o " + (scratch_dir() / "x.xyz").string(),
+                                   "mesh generate gemini --segments abc -o " + out.string(),
+                                   "mesh check " + out.string() + " --mass 1 --density 2"}) {
+      const Run r = run(args);
+      CAPTURE(args, r.err);
+      CHECK(r.code == 2);
+      CHECK(count_lines(r.err) == 1);
+    }
+  }
+  SECTION("invalid values") {
+    for (const std::string& args : std::vector<std::string>{"mesh generate gemini --shoulder-radius 2 -o " + out.string(),
+                                   "mesh generate gemini --nose-radius -1 -o " + out.string(),
+                                   "mesh generate gemin -o " + out.string(),
+                                   "mesh generate sphere --radius nan -o " + out.string()}) {
+      const Run r = run(args);
+      CAPTURE(args, r.err);
+      CHECK(r.code == 3);
+      CHECK(count_lines(r.err) == 1);
+    }
+  }
+  CHECK_FALSE(fs::exists(out));  // nothing half-written
+}
+
+TEST_CASE("cli: --units, convert and repair", "[cli]") {
+  const fs::path mm = scratch_dir() / "sphere_mm.stl";
+  // A 1000 mm sphere written in metres as 1000 m, read back as mm: radius 1 m.
+  REQUIRE(run("mesh generate sphere --radius 1000 --segments 32 -o " + mm.string()).code == 0);
+  const Run c = run("mesh check " + mm.string() + " --units mm --json");
+  REQUIRE(c.code == 0);
+  const auto j = nlohmann::json::parse(c.out);
+  CHECK(j["bounds_m"]["max"][1].get<double>() == Approx(1.0).epsilon(1e-6));  // float32 STL
+  const fs::path obj = scratch_dir() / "sphere.obj";
+  REQUIRE(run("mesh convert " + mm.string() + " " + obj.string() + " --units mm").code == 0);
+  CHECK(fs::exists(obj));
+
+  // A flipped triangle: check reports it, --repair fixes it and says so.
+  const std::string tet_flipped =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 4 3\n";  // last face flipped
+  const fs::path bad = write_file("tet_flipped.obj", tet_flipped);
+  const fs::path fixed = scratch_dir() / "tet_fixed.obj";
+  const Run r = run("mesh check " + bad.string() + " --repair -o " + fixed.string() + " --json");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const auto rj = nlohmann::json::parse(r.out);
+  CHECK(rj["outward_oriented"] == false);
+  CHECK(rj["repair"]["reoriented_faces"].get<int>() >= 1);
+  CHECK(rj["repair"]["after"]["outward_oriented"] == true);
+  const Run again = run("mesh check " + fixed.string() + " --json");
+  REQUIRE(again.code == 0);
+  CHECK(nlohmann::json::parse(again.out)["outward_oriented"] == true);
+  CHECK(nlohmann::json::parse(again.out)["volume_m3"].get<double>() == Approx(1.0 / 6).epsilon(1e-12));
+}
