@@ -7,9 +7,11 @@ add_library(capsule_aero
   src/trim.cpp
   src/table.cpp
   src/cases.cpp
+  src/render.cpp
+  src/vtk.cpp
 )
 add_library(capsule::aero ALIAS capsule_aero)
 target_include_directories(capsule_aero PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(capsule_aero
   PUBLIC capsule::geometry TBB::tbb
-  PRIVATE capsule_warnings)
+  PRIVATE capsule_warnings opencv_core opencv_imgproc opencv_imgcodecs)

@@ -3,7 +3,9 @@ add_executable(capsule
   main.cpp
   cli.cpp
   mesh_commands.cpp
+  render_command.cpp
+  aero_commands.cpp
 )
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(capsule PRIVATE capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(capsule PRIVATE capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       assimp::assimp embree CGAL::CGAL capsule_warnings)

@@ -1,6 +1,11 @@
 #include "cli.hpp"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
+
+#include "capsule/geometry/error.hpp"
+#include "capsule/geometry/mesh_io.hpp"
 
 namespace capsule::cli {
 
@@ -56,5 +61,129 @@ nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+}  // namespace capsule::cli
+
+// ---- aerodynamic inputs ---------------------------------------------------------------
+
+namespace capsule::cli {
+
+void AeroOptions::add_to(CLI::App& cmd) {
+  cmd.add_option("mesh", mesh_file, "mesh file (or --shape)");
+  cmd.add_option("--shape", shape, "parametric shape preset instead of a mesh file (see 'capsule mesh shapes')");
+  cmd.add_option("--units", units, "unit of the mesh file's coordinates: m, cm, mm, in, ft")->capture_default_str();
+  shape_options.add_to(cmd);
+  cmd.add_option("--case", case_name, "named case for the reference quantities, CG and flow: gemini");
+  cmd.add_option("--mach", mach, "free-stream Mach number (inf allowed)");
+  cmd.add_option("--gamma", gamma, "ratio of specific heats (default 1.4)");
+  cmd.add_option("--cp-max", cp_max, "Cp_max law: newtonian, modified (default) or a number");
+  cmd.add_option("--cg", cg, "moment reference point X,Y,Z in metres, body axes (default: the nose)");
+  cmd.add_option("--ref-area", ref_area_m2, "reference area, m^2");
+  cmd.add_option("--ref-length", ref_length_m, "reference length, m");
+  cmd.add_option("--shadow", shadow, "shadowing: centroid or subsample:K")->capture_default_str();
+  cmd.add_option("--leeward", leeward, "Cp on leeward and shadowed surface: zero, vacuum or base:CP")
+      ->capture_default_str();
+}
+
+geometry::Mesh AeroOptions::mesh() const {
+  if (mesh_file.empty() == shape.empty()) throw UsageError("give either a mesh file or --shape SHAPE (exactly one)");
+  if (!shape.empty()) {
+    return geometry::generate_shape(shape, shape_options.overrides_for(shape), shape_options.resolution());
+  }
+  for (const auto& [name, value] : shape_options.values)
+    if (value) throw UsageError("--" + name + " only applies with --shape");
+  if (shape_options.segments || shape_options.max_edge_m) throw UsageError("--segments/--max-edge only apply with --shape");
+  geometry::ReadOptions ro;
+  ro.units = geometry::parse_length_unit(units, "--units");
+  return geometry::read_mesh(mesh_file, ro);
+}
+
+std::string AeroOptions::body_name() const { return shape.empty() ? mesh_file : shape; }
+
+bool AeroOptions::moments_about_nose() const { return !cg && case_name.empty(); }
+
+aero::AeroCase AeroOptions::aero_case() const {
+  aero::AeroCase c;
+  if (!case_name.empty()) c = aero::case_preset(case_name);
+  if (mach) c.flow.mach = *mach;
+  else if (case_name.empty() && mach_required) throw UsageError("--mach is required (or a --case)");
+  if (gamma) c.flow.gamma = *gamma;
+  if (cp_max) c.flow = aero::with_cp_max_law(c.flow, *cp_max);
+  c.flow.validate();
+  if (ref_area_m2) c.ref.area_m2 = *ref_area_m2;
+  if (ref_length_m) c.ref.length_m = *ref_length_m;
+  if (cg) c.ref.point_B = parse_vector3(*cg, "--cg");
+  if (reference_required && case_name.empty() && (!ref_area_m2 || !ref_length_m))
+    throw UsageError("--ref-area and --ref-length are required (or a --case): reference quantities are never guessed");
+  if (reference_required) c.ref.validate();
+  c.model = aero::PressureModel::uniform(aero::parse_leeward_law(leeward));
+  return c;
+}
+
+aero::ShadowOptions AeroOptions::shadow_options() const { return aero::parse_shadow_options(shadow); }
+
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument("bad");
+      v.push_back(x);
+    } catch (const std::exception&) {
+      throw InputError(flag + ": '" + item + "' is not a finite number (expected X,Y,Z in metres)");
+    }
+  }
+  if (v.size() != 3)
+    throw InputError(flag + " needs three numbers X,Y,Z in metres (got " + std::to_string(v.size()) + ")");
+  return {v[0], v[1], v[2]};
+}
+
+std::vector<double> parse_angle_list_deg(const std::string& text, const std::string& flag, double limit_deg) {
+  auto number = [&](const std::string& s) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(s, &used);
+      if (used != s.size()) throw std::invalid_argument("bad");
+      if (!std::isfinite(x)) throw InputError(flag + ": '" + s + "' is not a finite angle");
+      return x;
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception&) {
+      throw InputError(flag + ": '" + s + "' is not a number (expected a,b,c or start:stop:step in degrees)");
+    }
+  };
+  std::vector<double> deg;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    if (item.find(':') == std::string::npos) {
+      deg.push_back(number(item));
+      continue;
+    }
+    std::vector<std::string> parts;
+    std::stringstream ss(item);
+    std::string field;
+    while (std::getline(ss, field, ':')) parts.push_back(field);
+    if (parts.size() != 3) throw InputError(flag + ": a range is start:stop:step (got '" + item + "')");
+    const double a = number(parts[0]), b = number(parts[1]), step = number(parts[2]);
+    if (step == 0.0 || (b - a) * step < 0.0)
+      throw InputError(flag + ": the step of '" + item + "' must be non-zero and point from start to stop");
+    const double n = std::floor((b - a) / step + 1e-9);
+    if (n > 1e6) throw InputError(flag + ": '" + item + "' has more than a million points");
+    for (int i = 0; i <= static_cast<int>(n); ++i) deg.push_back(a + i * step);
+  }
+  if (deg.empty()) throw InputError(flag + ": empty angle list");
+  std::vector<double> rad;
+  for (double d : deg) {
+    if (std::abs(d) > limit_deg)
+      throw InputError(flag + ": " + std::to_string(d) + " deg is outside -" + std::to_string(int(limit_deg)) + ".." +
+                       std::to_string(int(limit_deg)));
+    rad.push_back(d * 3.14159265358979323846 / 180.0);
+  }
+  return rad;
+}
 
 }  // namespace capsule::cli

@@ -9,6 +9,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "capsule/aero/cases.hpp"
+#include "capsule/aero/coefficients.hpp"
+#include "capsule/aero/solver.hpp"
 #include "capsule/geometry/mesh.hpp"
 #include "capsule/geometry/shapes.hpp"
 
@@ -37,6 +40,49 @@ struct ShapeOptions {
   geometry::ShapeValues overrides_for(const std::string& preset) const;
   geometry::Resolution resolution() const;
 };
+
+/// The inputs of every aerodynamic command: a mesh file or --shape (with its parameters and
+/// resolution), --case, the flow (--mach, --gamma, --cp-max), the reference quantities
+/// (--ref-area, --ref-length, --cg) and the laws (--shadow, --leeward). A --case fills the
+/// reference quantities and the flow; flags given explicitly override it.
+struct AeroOptions {
+  std::string mesh_file;
+  std::string shape;
+  std::string units = "m";
+  ShapeOptions shape_options;
+  std::string case_name;
+  std::optional<double> mach;
+  std::optional<double> gamma;
+  std::optional<std::string> cp_max;
+  std::optional<std::string> cg;  ///< "X,Y,Z" in metres, body axes
+  std::optional<double> ref_area_m2;
+  std::optional<double> ref_length_m;
+  std::string shadow = "centroid";
+  std::string leeward = "zero";
+  bool mach_required = true;
+  /// False for commands that need no --ref-area/--ref-length (render): aero_case() then
+  /// leaves the reference area and length at 0 and checks only the moment point.
+  bool reference_required = true;
+
+  void add_to(CLI::App& cmd);
+
+  /// The mesh: read (with --units) or generated; exactly one of a file and --shape.
+  geometry::Mesh mesh() const;
+  /// Human-readable name of the body: the file name or the shape.
+  std::string body_name() const;
+  /// Flow, pressure model and reference, validated (InputError naming the flag otherwise).
+  aero::AeroCase aero_case() const;
+  aero::ShadowOptions shadow_options() const;
+  /// True if neither --cg nor a --case gave a moment reference: moments about the nose.
+  bool moments_about_nose() const;
+};
+
+/// Parses "X,Y,Z" (three finite numbers); InputError naming `flag` otherwise.
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag);
+/// Parses an angle list in degrees: comma-separated items, each a number or a range
+/// "start:stop:step" (inclusive of stop when it falls on the grid), returned in radians; InputError naming `flag` for NaN, an empty
+/// list, a zero or wrong-signed step, or |angle| > `limit_deg`.
+std::vector<double> parse_angle_list_deg(const std::string& text, const std::string& flag, double limit_deg = 180.0);
 
 /// Part name -> triangle count, as JSON.
 nlohmann::json parts_json(const geometry::Mesh& mesh);

@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_config("--config", "", "read flags from a TOML file (flags on the command line override it)");
   add_mesh_commands(app);
+  add_render_command(app);
+  add_aero_commands(app);
   add_version_command(app);
   try {
     app.parse(argc, argv);

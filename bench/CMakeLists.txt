@@ -3,6 +3,10 @@ add_executable(bench_geometry
   bench_shapes.cpp
   bench_mesh_io.cpp
   bench_mesh_check.cpp
+  bench_rays.cpp
 )
 target_link_libraries(bench_geometry PRIVATE capsule::geometry benchmark::benchmark benchmark::benchmark_main
                       capsule_warnings)
+
+add_executable(bench_aero bench_aero.cpp)
+target_link_libraries(bench_aero PRIVATE capsule::aero benchmark::benchmark benchmark::benchmark_main capsule_warnings)

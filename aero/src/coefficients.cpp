@@ -78,10 +78,13 @@ Coefficients make_coefficients(const Eigen::Vector3d& F, const Eigen::Vector3d& 
   c.L_over_D = c.CD != 0.0 ? c.CL / c.CD : std::numeric_limits<double>::quiet_NaN();
   // Line of action crossing the axis: the x minimising the normal moment about (x, 0, 0),
   // M_x(P) = M_0 + x (0, F_z, -F_y): x = -(M0_y F_z - M0_z F_y) / (F_y^2 + F_z^2).
+  // Below 1e-6 of the resultant, the normal force is float-rounding noise of the
+  // integration pass (an axisymmetric body at zero incidence) and x_cp is undefined.
+  constexpr double kNormalForceFloor = 1e-6;
   const double Fn2 = F.y() * F.y() + F.z() * F.z();
-  const double scale = F.squaredNorm();
-  c.x_cp_m = Fn2 > 1e-24 * scale && Fn2 > 0.0 ? -(M0.y() * F.z() - M0.z() * F.y()) / Fn2
-                                              : std::numeric_limits<double>::quiet_NaN();
+  c.x_cp_m = Fn2 > kNormalForceFloor * kNormalForceFloor * F.squaredNorm() && Fn2 > 0.0
+                 ? -(M0.y() * F.z() - M0.z() * F.y()) / Fn2
+                 : std::numeric_limits<double>::quiet_NaN();
   c.delta_cp_rad = std::atan2(std::sqrt(Fn2), std::abs(F.x()));
   return c;
 }

@@ -255,7 +255,7 @@ const std::vector<Builder>& builders() {
                    {"max-radius", 2.5145, "maximum radius, D = 5.029 m [newtonian_references.md]"},
                    {"shoulder-radius", 0.25145, "shoulder torus radius, 0.05 D [newtonian_references.md]"},
                    {"afterbody-half-angle-deg", 32.5, "afterbody cone half-angle [newtonian_references.md]"},
-                   {"afterbody-length", 2.4, "axial length of the afterbody cone [assumed: about 3.3 m overall]"}}},
+                   {"afterbody-length", 2.4, "axial length of the afterbody cone [assumed; 3.77 m overall]"}}},
                  apollo_type});
     b.push_back({{"sphere", "sphere (front hemisphere tagged heat_shield, rear afterbody)",
                   {{"radius", 1.0, "sphere radius"}}},

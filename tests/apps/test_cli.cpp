@@ -190,3 +190,98 @@ TEST_CASE("cli: --units, convert and repair", "[cli]") {
   CHECK(nlohmann::json::parse(again.out)["outward_oriented"] == true);
   CHECK(nlohmann::json::parse(again.out)["volume_m3"].get<double>() == Approx(1.0 / 6).epsilon(1e-12));
 }
+
+TEST_CASE("cli: aero JSON contract and CSV", "[cli][aero]") {
+  const fs::path csv = scratch_dir() / "sphere.csv";
+  const Run r = run("aero --shape sphere --segments 48 --mach 10 --alpha-deg 0:20:10,45 --beta-deg 0,5 "
+                    "--ref-area 3.14159265 --ref-length 1 --cg -1,0,0 --csv " + csv.string() + " --json");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["cases"].size() == 8);  // 4 alphas x 2 betas
+  CHECK(j["moment_reference_m"][0] == -1.0);
+  for (const auto& c : j["cases"]) {
+    for (const char* key : {"mach", "alpha_deg", "beta_deg", "CA", "CY", "CN", "Cl", "Cm", "Cn", "CL", "CD", "CC",
+                            "L_over_D", "x_cp_m", "wetted_fraction", "parts"}) {
+      CAPTURE(key);
+      CHECK(c.contains(key));
+    }
+    // Sphere, modified Newtonian at M = 10: C_D = Cp_max / 2 = 0.91584, less the faceting
+    // error of 48 segments, about (pi/48)^2 = 4.3e-3 relative.
+    CHECK(c["CD"].get<double>() == Approx(1.8316709773875 / 2).epsilon(6e-3));
+    CHECK(c["parts"].contains("heat_shield"));
+  }
+  const std::string text = slurp(csv);
+  CHECK(text.rfind("mach,alpha_deg,beta_deg,part,CA", 0) == 0);
+  CHECK(count_lines(text) == 1 + 8 * 3);  // header + (total + 2 parts) per case
+
+  // Without --cg the moments are about the nose, and the summary says so.
+  const Run nose = run("aero --shape sphere --segments 32 --mach 10 --alpha-deg 10 --ref-area 3.14 --ref-length 1");
+  REQUIRE(nose.code == 0);
+  CHECK_THAT(nose.out, Contains("about the nose"));
+}
+
+TEST_CASE("cli: trim --case gemini works as is", "[cli][aero]") {
+  const Run r = run("trim --shape gemini --segments 96 --case gemini --mach 20 --json");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["trims"].size() >= 1);
+  for (const char* key : {"alpha_deg", "stable", "CL", "CD", "L_over_D", "Cm_alpha_per_rad", "CL_alpha_per_rad", "x_cp_m"})
+    CHECK(j["trims"][0].contains(key));
+  CHECK(j["trim_alpha_deg"].get<double>() == Approx(17.0).margin(1.0));
+}
+
+TEST_CASE("cli: bad aerodynamic input exits 3 with one line naming the flag", "[cli][aero]") {
+  const std::string base = "aero --shape sphere --segments 16 ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {base + "--mach 10 --alpha-deg nan --ref-area 1 --ref-length 1", "--alpha-deg"},
+      {base + "--mach 10 --alpha-deg 200 --ref-area 1 --ref-length 1", "--alpha-deg"},
+      {base + "--mach 10 --alpha-deg 0 --beta-deg 95 --ref-area 1 --ref-length 1", "--beta-deg"},
+      {base + "--mach 0.8 --alpha-deg 0 --ref-area 1 --ref-length 1", "--mach"},
+      {base + "--mach 0.8 --cp-max modified --alpha-deg 0 --ref-area 1 --ref-length 1", "--mach"},
+      {base + "--mach 10 --gamma 1 --alpha-deg 0 --ref-area 1 --ref-length 1", "--gamma"},
+      {base + "--mach 10 --alpha-deg 0 --ref-area 0 --ref-length 1", "--ref-area"},
+      {base + "--mach 10 --alpha-deg 0 --ref-area 1 --ref-length -2", "--ref-length"},
+      {base + "--mach 10 --alpha-deg 0 --ref-area 1 --ref-length 1 --cg 1,2", "--cg"},
+      {base + "--mach 10 --alpha-deg 0 --ref-area 1 --ref-length 1 --shadow subsample:0", "--shadow"},
+      {"trim --shape gemini --segments 16 --case gemini --alpha-range-deg 30:10", "--alpha-range-deg"},
+      {"aero " + write_file("empty.obj", "# nothing\n").string() + " --mach 10 --ref-area 1 --ref-length 1", "empty.obj"},
+  };
+  for (const auto& [args, flag] : cases) {
+    const Run r = run(args);
+    CAPTURE(args, r.err);
+    CHECK(r.code == 3);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(flag));
+  }
+  // Reference quantities are never guessed: a usage error.
+  const Run no_ref = run(base + "--mach 10 --alpha-deg 0");
+  CHECK(no_ref.code == 2);
+}
+
+TEST_CASE("cli: aero --vtk writes one surface per case; render writes the PNG", "[cli][aero]") {
+  const fs::path dir = scratch_dir() / "vtk";
+  const Run r = run("aero --shape gemini --segments 32 --case gemini --alpha-deg 10,20 --beta-deg 0,5 --vtk " +
+                    dir.string());
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    CHECK(e.path().extension() == ".vtp");
+    ++files;
+  }
+  CHECK(files == 4);
+  const fs::path png = scratch_dir() / "g.png";
+  const Run p = run("render --shape gemini --segments 48 --case gemini --alpha-deg 17 --size 320x240 -o " + png.string() +
+                    " --json");
+  CAPTURE(p.err);
+  REQUIRE(p.code == 0);
+  const auto j = nlohmann::json::parse(p.out);
+  CHECK(j["width"] == 320);
+  CHECK(j["height"] == 240);
+  CHECK(fs::file_size(png) > 1000);
+  const Run bad = run("render --shape gemini --segments 16 --case gemini --alpha-deg 17 --size 0x5 -o " + png.string());
+  CHECK(bad.code == 3);
+  CHECK_THAT(bad.err, Contains("--size"));
+}

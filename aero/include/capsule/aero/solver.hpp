@@ -58,7 +58,7 @@ struct ShadowMask {
     Eigen::Vector3d wetted_centroid_B;   ///< centroid of the wetted sub-samples (if wetted > 0)
   };
   std::vector<Partial> not_wetted;       ///< facing panels with wetted fraction < 1
-  std::size_t facing = 0;                ///< panels with n . v > 0
+  std::size_t facing = 0;                ///< shadow candidates with n . v > 0 (those that got rays)
   std::size_t rays_cast = 0;
 
   /// Dense wetted fraction per panel (for pictures and files; the solver does not need it).

@@ -1,0 +1,272 @@
+#include "capsule/aero/vtk.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string_view>
+
+#include "capsule/aero/solver.hpp"
+#include "capsule/geometry/error.hpp"
+
+namespace capsule::aero {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string extension_lower(const fs::path& path) {
+  std::string e = path.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+/// Shortest text that reads back to the same value.
+template <class T>
+void put_number(std::string& out, T v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// Text inside an XML comment may not contain "--".
+std::string comment_safe(std::string s) {
+  for (std::size_t i = s.find("--"); i != std::string::npos; i = s.find("--", i)) s.replace(i, 2, "- ");
+  return s;
+}
+
+std::string part_list() {
+  std::string s;
+  for (geometry::Part p : geometry::kAllParts) {
+    if (!s.empty()) s += ", ";
+    s += std::to_string(part_index(p)) + " " + std::string(geometry::to_string(p));
+  }
+  return s;
+}
+
+void write_atomically(const fs::path& path, const std::string& text) {
+  std::random_device rd;
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  // Built by appending: GCC 12 warns falsely (-Wrestrict, PR 105329) on "." + std::string.
+  std::string name(1, '.');
+  name += path.filename().string();
+  name += ".tmp-";
+  name += std::to_string(rd());
+  const fs::path tmp = dir / name;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path.string() + ": cannot write (" + std::strerror(errno) + ")");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError(path.string() + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
+  }
+}
+
+struct CellArrays {
+  std::vector<double> cp;
+  std::vector<float> wetted;
+  std::vector<int> part;
+  std::vector<Eigen::Vector3d> normal;
+};
+
+CellArrays by_triangle(const geometry::Mesh& mesh, const Panels& panels, std::span<const double> cp,
+                       std::span<const float> wetted, const fs::path& path) {
+  const std::size_t nf = mesh.num_triangles();
+  if (panels.size() != nf || cp.size() != nf || wetted.size() != nf)
+    throw InputError(path.string() + ": " + std::to_string(nf) + " triangles but " + std::to_string(panels.size()) +
+                     " panels, " + std::to_string(cp.size()) + " Cp values and " + std::to_string(wetted.size()) +
+                     " wetted fractions");
+  CellArrays c;
+  c.cp.assign(nf, 0.0);
+  c.wetted.assign(nf, 0.0f);
+  c.part.assign(nf, 0);
+  c.normal.assign(nf, Eigen::Vector3d::Zero());
+  for (std::size_t p = 0; p < nf; ++p) {
+    const std::uint32_t t = panels.triangle[p];
+    if (t >= nf) throw InputError(path.string() + ": the panels do not belong to this mesh");
+    c.cp[t] = cp[p];
+    c.wetted[t] = wetted[p];
+    c.part[t] = static_cast<int>(part_index(panels.part[p]));
+    c.normal[t] = panels.normal_B[p];
+  }
+  return c;
+}
+
+std::string xml_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkCaseInfo& info) {
+  const std::size_t nf = mesh.num_triangles(), nv = mesh.num_vertices();
+  std::string s;
+  s.reserve(nf * 160 + nv * 60 + 4096);
+  s += "<?xml version=\"1.0\"?>\n";
+  s += "<!-- capsule surface results";
+  if (!info.title.empty()) s += ": " + comment_safe(info.title);
+  s += "\n     cell data: Cp, wetted_fraction, part (" + part_list() + "), normal (unit, outward)\n";
+  s += "     body axes B, metres -->\n";
+  s += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  s += "  <PolyData>\n    <FieldData>\n";
+  s += "      <DataArray type=\"String\" Name=\"part_names\" NumberOfTuples=\"" + std::to_string(geometry::kAllParts.size()) +
+       "\" format=\"ascii\">\n        ";
+  // VTK's ASCII String arrays: each character's code, each string ended by 0.
+  for (geometry::Part p : geometry::kAllParts) {
+    for (char ch : geometry::to_string(p)) s += std::to_string(static_cast<int>(static_cast<unsigned char>(ch))) + " ";
+    s += "0 ";
+  }
+  s += "\n      </DataArray>\n";
+  for (const auto& [name, value] : info.values) {
+    s += "      <DataArray type=\"Float64\" Name=\"" + xml_escape(name) +
+         "\" NumberOfTuples=\"1\" NumberOfComponents=\"1\" format=\"ascii\">";
+    put_number(s, value);
+    s += "</DataArray>\n";
+  }
+  s += "    </FieldData>\n";
+  s += "    <Piece NumberOfPoints=\"" + std::to_string(nv) +
+       "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(nf) +
+       "\">\n";
+  s += "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& v : mesh.vertices_B) {
+    s += "          ";
+    put_number(s, v.x());
+    s += ' ';
+    put_number(s, v.y());
+    s += ' ';
+    put_number(s, v.z());
+    s += '\n';
+  }
+  s += "        </DataArray>\n      </Points>\n";
+  s += "      <Polys>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (const auto& t : mesh.triangles)
+    s += "          " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  s += "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t f = 0; f < nf; ++f) s += (f % 16 == 0 ? "          " : "") + std::to_string(3 * (f + 1)) + (f % 16 == 15 || f + 1 == nf ? "\n" : " ");
+  s += "        </DataArray>\n      </Polys>\n";
+  s += "      <CellData Scalars=\"Cp\" Normals=\"normal\">\n";
+  s += "        <DataArray type=\"Float64\" Name=\"Cp\" format=\"ascii\">\n";
+  for (double v : c.cp) {
+    s += "          ";
+    put_number(s, v);
+    s += '\n';
+  }
+  s += "        </DataArray>\n        <DataArray type=\"Float32\" Name=\"wetted_fraction\" format=\"ascii\">\n";
+  for (float v : c.wetted) {
+    s += "          ";
+    put_number(s, v);
+    s += '\n';
+  }
+  s += "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"part\" format=\"ascii\">\n";
+  for (std::size_t f = 0; f < nf; ++f) s += (f % 32 == 0 ? "          " : "") + std::to_string(c.part[f]) + (f % 32 == 31 || f + 1 == nf ? "\n" : " ");
+  s += "        </DataArray>\n        <DataArray type=\"Float64\" Name=\"normal\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& n : c.normal) {
+    s += "          ";
+    put_number(s, n.x());
+    s += ' ';
+    put_number(s, n.y());
+    s += ' ';
+    put_number(s, n.z());
+    s += '\n';
+  }
+  s += "        </DataArray>\n      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return s;
+}
+
+std::string legacy_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkCaseInfo& info) {
+  const std::size_t nf = mesh.num_triangles(), nv = mesh.num_vertices();
+  std::string s;
+  s.reserve(nf * 160 + nv * 60 + 4096);
+  s += "# vtk DataFile Version 3.0\n";
+  // The header: one line of at most 256 characters.
+  std::string header = "capsule surface; part: " + part_list();
+  if (!info.title.empty()) header += "; " + info.title;
+  for (char& ch : header)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  if (header.size() > 255) header.resize(255);
+  s += header + "\nASCII\nDATASET POLYDATA\n";
+  if (!info.values.empty()) {
+    s += "FIELD FieldData " + std::to_string(info.values.size()) + "\n";
+    for (const auto& [name, value] : info.values) {
+      std::string n = name;
+      for (char& ch : n)
+        if (std::isspace(static_cast<unsigned char>(ch))) ch = '_';
+      s += n + " 1 1 double\n";
+      put_number(s, value);
+      s += '\n';
+    }
+  }
+  s += "POINTS " + std::to_string(nv) + " double\n";
+  for (const auto& v : mesh.vertices_B) {
+    put_number(s, v.x());
+    s += ' ';
+    put_number(s, v.y());
+    s += ' ';
+    put_number(s, v.z());
+    s += '\n';
+  }
+  s += "POLYGONS " + std::to_string(nf) + " " + std::to_string(4 * nf) + "\n";
+  for (const auto& t : mesh.triangles)
+    s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  s += "CELL_DATA " + std::to_string(nf) + "\n";
+  s += "SCALARS Cp double 1\nLOOKUP_TABLE default\n";
+  for (double v : c.cp) {
+    put_number(s, v);
+    s += '\n';
+  }
+  s += "SCALARS wetted_fraction float 1\nLOOKUP_TABLE default\n";
+  for (float v : c.wetted) {
+    put_number(s, v);
+    s += '\n';
+  }
+  s += "SCALARS part int 1\nLOOKUP_TABLE default\n";
+  for (int v : c.part) s += std::to_string(v) + "\n";
+  s += "NORMALS normal double\n";
+  for (const auto& n : c.normal) {
+    put_number(s, n.x());
+    s += ' ';
+    put_number(s, n.y());
+    s += ' ';
+    put_number(s, n.z());
+    s += '\n';
+  }
+  return s;
+}
+
+}  // namespace
+
+bool is_vtk_extension(const std::filesystem::path& path) {
+  const std::string e = extension_lower(path);
+  return e == ".vtp" || e == ".vtk";
+}
+
+void write_surface_vtk(const std::filesystem::path& path, const geometry::Mesh& mesh, const Panels& panels,
+                       std::span<const double> cp, std::span<const float> wetted_fraction, const VtkCaseInfo& info) {
+  const std::string e = extension_lower(path);
+  if (e != ".vtp" && e != ".vtk")
+    throw InputError(path.string() + ": unsupported surface format '" + e + "' (use .vtp or .vtk)");
+  const CellArrays c = by_triangle(mesh, panels, cp, wetted_fraction, path);
+  write_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
+}
+
+}  // namespace capsule::aero

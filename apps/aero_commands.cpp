@@ -1,0 +1,243 @@
+// capsule aero | trim
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include <fmt/core.h>
+
+#include "capsule/aero/cases.hpp"
+#include "capsule/aero/coefficients.hpp"
+#include "capsule/aero/solver.hpp"
+#include "capsule/aero/trim.hpp"
+#include "capsule/aero/vtk.hpp"
+#include "capsule/geometry/error.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace capsule::cli {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json coefficients_json(const aero::Coefficients& c) {
+  return {{"CA", c.CA}, {"CY", c.CY}, {"CN", c.CN}, {"Cl", c.Cl}, {"Cm", c.Cm}, {"Cn", c.Cn},
+          {"CL", c.CL}, {"CD", c.CD}, {"CC", c.CC}, {"L_over_D", number_or_null(c.L_over_D)},
+          {"x_cp_m", number_or_null(c.x_cp_m)}, {"delta_cp_deg", c.delta_cp_rad / kDeg}};
+}
+
+nlohmann::json result_json(const aero::AeroResult& r) {
+  nlohmann::json j = coefficients_json(r.total);
+  j["mach"] = number_or_null(r.mach);  // null with mach_infinite for M -> infinity
+  j["mach_infinite"] = std::isinf(r.mach);
+  j["alpha_deg"] = r.attitude.alpha_rad / kDeg;
+  j["beta_deg"] = r.attitude.beta_rad / kDeg;
+  j["cp_max"] = r.cp_max;
+  j["wetted_fraction"] = r.wetted_fraction;
+  nlohmann::json parts = nlohmann::json::object();
+  for (std::size_t k = 0; k < aero::kNumParts; ++k)
+    if (r.parts[k]) parts[std::string(geometry::to_string(geometry::kAllParts[k]))] = coefficients_json(*r.parts[k]);
+  j["parts"] = parts;
+  return j;
+}
+
+nlohmann::json case_json(const AeroOptions& o, const aero::AeroCase& c) {
+  return {{"body", o.body_name()},
+          {"gamma", c.flow.gamma},
+          {"cp_max_law", aero::to_string(c.flow.cp_max_law)},
+          {"ref_area_m2", c.ref.area_m2},
+          {"ref_length_m", c.ref.length_m},
+          {"moment_reference_m", vector_json(c.ref.point_B)},
+          {"moment_reference", o.moments_about_nose() ? "nose" : "given"},
+          {"shadow", o.shadow},
+          {"leeward", o.leeward}};
+}
+
+std::string fmt_mach(double m) { return std::isinf(m) ? "inf" : fmt::format("{:g}", m); }
+
+// ---- aero -------------------------------------------------------------------------------
+
+struct AeroArgs {
+  AeroOptions in;
+  std::string alpha_deg = "0";
+  std::string beta_deg = "0";
+  std::string csv;
+  std::string vtk_dir;
+  bool json = false;
+};
+
+// One ParaView surface file per case: DIR/case_M<mach>_a<alpha>_b<beta>.vtp.
+void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero::NewtonianSolver& solver,
+                     const aero::AeroCase& c, const std::vector<aero::Attitude>& atts) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError("--vtk " + dir.string() + ": cannot create that folder");
+  for (const auto& att : atts) {
+    const aero::ShadowMask mask = solver.shadow(att);
+    const std::vector<double> cp = aero::panel_cp(solver.panels(), mask, c.flow, c.model);
+    const std::vector<float> w = mask.wetted_fraction(solver.panels());
+    const std::string name = fmt::format("case_M{}_a{:g}_b{:g}.vtp", fmt_mach(c.flow.mach), att.alpha_rad / kDeg,
+                                         att.beta_rad / kDeg);
+    aero::VtkCaseInfo info;
+    info.title = fmt::format("capsule aero: M {} alpha {:g} deg beta {:g} deg Cp_max {}", fmt_mach(c.flow.mach),
+                             att.alpha_rad / kDeg, att.beta_rad / kDeg, aero::cp_max(c.flow));
+    info.values = {{"alpha_deg", att.alpha_rad / kDeg}, {"beta_deg", att.beta_rad / kDeg}, {"cp_max", aero::cp_max(c.flow)}};
+    aero::write_surface_vtk(dir / name, mesh, solver.panels(), cp, w, info);
+  }
+}
+
+void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResult>& results) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError("--csv " + path.string() + ": cannot write there");
+    out.precision(10);
+    out << "mach,alpha_deg,beta_deg,part,CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m,wetted_fraction\n";
+    auto row = [&](const aero::AeroResult& r, const std::string& part, const aero::Coefficients& c) {
+      out << fmt_mach(r.mach) << "," << r.attitude.alpha_rad / kDeg << "," << r.attitude.beta_rad / kDeg << "," << part
+          << "," << c.CA << "," << c.CY << "," << c.CN << "," << c.Cl << "," << c.Cm << "," << c.Cn << "," << c.CL << ","
+          << c.CD << "," << c.CC << "," << c.L_over_D << "," << c.x_cp_m << "," << r.wetted_fraction << "\n";
+    };
+    for (const auto& r : results) {
+      row(r, "total", r.total);
+      for (std::size_t k = 0; k < aero::kNumParts; ++k)
+        if (r.parts[k]) row(r, std::string(geometry::to_string(geometry::kAllParts[k])), *r.parts[k]);
+    }
+    if (!out) {
+      fs::remove(tmp);
+      throw InputError("--csv " + path.string() + ": write failed");
+    }
+  }
+  fs::rename(tmp, path);
+}
+
+void run_aero(const AeroArgs& a) {
+  const aero::AeroCase c = a.in.aero_case();
+  const auto alphas = parse_angle_list_deg(a.alpha_deg, "--alpha-deg");
+  const auto betas = parse_angle_list_deg(a.beta_deg, "--beta-deg", 90.0);
+  const aero::ShadowOptions shadow = a.in.shadow_options();
+  const geometry::Mesh mesh = a.in.mesh();
+  const aero::NewtonianSolver solver(mesh, shadow);
+  std::vector<aero::Attitude> atts;
+  for (double al : alphas)
+    for (double be : betas) atts.push_back({al, be});
+  const auto geo = solver.geometry(atts);
+  std::vector<aero::AeroResult> results;
+  for (const auto& g : geo) results.push_back(aero::evaluate(g, c.flow, c.model, c.ref));
+  if (!a.csv.empty()) write_csv_atomically(a.csv, results);
+  if (!a.vtk_dir.empty()) write_vtk_cases(a.vtk_dir, mesh, solver, c, atts);
+
+  if (a.json) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (const auto& r : results) cases.push_back(result_json(r));
+    nlohmann::json j = case_json(a.in, c);
+    j["cases"] = cases;
+    print_json(j);
+    return;
+  }
+  fmt::print("{}: {} panels, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m\n", a.in.body_name(), solver.panels().size(),
+             fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law), c.ref.area_m2,
+             c.ref.length_m);
+  if (a.in.moments_about_nose())
+    fmt::print("moments about the nose (no --cg given)\n");
+  else
+    fmt::print("moments about ({:g}, {:g}, {:g}) m\n", c.ref.point_B.x(), c.ref.point_B.y(), c.ref.point_B.z());
+  fmt::print("{:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>7}\n", "alpha", "beta", "CA", "CN", "CY",
+             "Cm", "CL", "CD", "L/D", "x_cp_m", "wetted");
+  for (const auto& r : results)
+    fmt::print("{:8.2f} {:7.2f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:8.4f} {:9.4f} {:7.4f}\n",
+               r.attitude.alpha_rad / kDeg, r.attitude.beta_rad / kDeg, r.total.CA, r.total.CN, r.total.CY, r.total.Cm,
+               r.total.CL, r.total.CD, r.total.L_over_D, r.total.x_cp_m, r.wetted_fraction);
+}
+
+// ---- trim -------------------------------------------------------------------------------
+
+struct TrimArgs {
+  AeroOptions in;
+  double beta_deg = 0.0;
+  std::string alpha_range_deg = "-60:60";
+  bool json = false;
+};
+
+void run_trim(const TrimArgs& a) {
+  const aero::AeroCase c = a.in.aero_case();
+  if (!std::isfinite(a.beta_deg) || std::abs(a.beta_deg) > 90.0) throw InputError("--beta-deg must lie in -90..90");
+  aero::TrimOptions opt;
+  {
+    const auto colon = a.alpha_range_deg.find(':');
+    if (colon == std::string::npos) throw InputError("--alpha-range-deg must be A:B in degrees");
+    const auto lo = parse_angle_list_deg(a.alpha_range_deg.substr(0, colon), "--alpha-range-deg");
+    const auto hi = parse_angle_list_deg(a.alpha_range_deg.substr(colon + 1), "--alpha-range-deg");
+    if (lo.size() != 1 || hi.size() != 1) throw InputError("--alpha-range-deg must be A:B in degrees");
+    opt.alpha_min_rad = lo[0];
+    opt.alpha_max_rad = hi[0];
+    opt.validate();
+  }
+  const aero::NewtonianSolver solver(a.in.mesh(), a.in.shadow_options());
+  const aero::TrimAnalysis t = aero::find_trims(solver, a.beta_deg * kDeg, c, opt);
+
+  if (a.json) {
+    nlohmann::json trims = nlohmann::json::array();
+    for (const auto& p : t.trims) {
+      nlohmann::json j = result_json(p.result);
+      j["stable"] = p.stable;
+      j["Cm_alpha_per_rad"] = p.derivatives.Cm_alpha;
+      j["CL_alpha_per_rad"] = p.derivatives.CL_alpha;
+      j["CN_alpha_per_rad"] = p.derivatives.CN_alpha;
+      j["CA_alpha_per_rad"] = p.derivatives.CA_alpha;
+      j["Cm_alpha_error_per_rad"] = p.derivatives.Cm_alpha_error;
+      j["derivative_step_deg"] = p.derivatives.step_rad / kDeg;
+      j["x_cp_minus_cg_m"] = number_or_null(p.x_cp_minus_ref_m);
+      trims.push_back(j);
+    }
+    nlohmann::json j = case_json(a.in, c);
+    j["mach"] = number_or_null(c.flow.mach);
+    j["mach_infinite"] = std::isinf(c.flow.mach);
+    j["beta_deg"] = a.beta_deg;
+    j["trims"] = trims;
+    j["trim_alpha_deg"] = t.primary ? nlohmann::json(t.trims[*t.primary].alpha_rad / kDeg) : nlohmann::json(nullptr);
+    print_json(j);
+    return;
+  }
+  fmt::print("{}: M {}, Cp_max {:.5f} ({}), beta {:g} deg, CG ({:g}, {:g}, {:g}) m, S {:g} m^2, c {:g} m\n",
+             a.in.body_name(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
+             a.beta_deg, c.ref.point_B.x(), c.ref.point_B.y(), c.ref.point_B.z(), c.ref.area_m2, c.ref.length_m);
+  if (t.trims.empty()) fmt::print("no trim (C_m = 0) in alpha {}\n", a.alpha_range_deg);
+  for (const auto& p : t.trims) {
+    const auto& r = p.result.total;
+    fmt::print("trim alpha {:7.3f} deg ({}): CL {:+.4f} CD {:.4f} L/D {:+.4f}  Cm_alpha {:+.4f} /rad  CL_alpha {:+.4f} /rad"
+               "  x_cp {:.4f} m (x_cp - x_cg {:+.4f} m)\n",
+               p.alpha_rad / kDeg, p.stable ? "stable" : "UNSTABLE", r.CL, r.CD, r.L_over_D, p.derivatives.Cm_alpha,
+               p.derivatives.CL_alpha, r.x_cp_m, p.x_cp_minus_ref_m);
+  }
+  fmt::print("lift: C_L < 0 means lift toward +z_B (the CG-offset side; up in lift-up flight)\n");
+}
+
+}  // namespace
+
+void add_aero_commands(CLI::App& app) {
+  auto aa = std::make_shared<AeroArgs>();
+  CLI::App* a = app.add_subcommand("aero", "static aerodynamic coefficients by the modified-Newtonian panel method");
+  aa->in.add_to(*a);
+  a->add_option("--alpha-deg", aa->alpha_deg, "angles of attack: a,b,c or start:stop:step")->capture_default_str();
+  a->add_option("--beta-deg", aa->beta_deg, "sideslip angles: a,b,c or start:stop:step")->capture_default_str();
+  a->add_option("--csv", aa->csv, "write the coefficients (total and per part) as CSV");
+  a->add_option("--vtk", aa->vtk_dir, "write one ParaView surface file (.vtp) per case into this folder");
+  a->add_flag("--json", aa->json, "one JSON object on stdout");
+  a->callback([aa] { run_aero(*aa); });
+
+  auto ta = std::make_shared<TrimArgs>();
+  CLI::App* t = app.add_subcommand("trim", "trim angles (C_m = 0), their stability and static derivatives");
+  ta->in.add_to(*t);
+  t->add_option("--beta-deg", ta->beta_deg, "sideslip, deg")->capture_default_str();
+  t->add_option("--alpha-range-deg", ta->alpha_range_deg, "alpha range A:B, deg")->capture_default_str();
+  t->add_flag("--json", ta->json, "one JSON object on stdout");
+  t->callback([ta] { run_trim(*ta); });
+}
+
+}  // namespace capsule::cli
