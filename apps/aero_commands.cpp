@@ -1,7 +1,7 @@
 // capsule aero | trim
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -13,6 +13,7 @@
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
 #include "capsule/aero/vtk.hpp"
+#include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -68,6 +69,7 @@ struct AeroArgs {
   std::string beta_deg = "0";
   std::string csv;
   std::string vtk_dir;
+  bool derivatives = false;
   bool json = false;
 };
 
@@ -92,10 +94,8 @@ void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero
 }
 
 void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResult>& results) {
-  const fs::path tmp = path.string() + ".tmp";
   {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("--csv " + path.string() + ": cannot write there");
+    std::ostringstream out;
     out.precision(10);
     out << "mach,alpha_deg,beta_deg,part,CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m,wetted_fraction\n";
     auto row = [&](const aero::AeroResult& r, const std::string& part, const aero::Coefficients& c) {
@@ -108,12 +108,8 @@ void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResu
       for (std::size_t k = 0; k < aero::kNumParts; ++k)
         if (r.parts[k]) row(r, std::string(geometry::to_string(geometry::kAllParts[k])), *r.parts[k]);
     }
-    if (!out) {
-      fs::remove(tmp);
-      throw InputError("--csv " + path.string() + ": write failed");
-    }
+    geometry::write_file_atomically(path, out.str());
   }
-  fs::rename(tmp, path);
 }
 
 void run_aero(const AeroArgs& a) {
@@ -129,12 +125,25 @@ void run_aero(const AeroArgs& a) {
   const auto geo = solver.geometry(atts);
   std::vector<aero::AeroResult> results;
   for (const auto& g : geo) results.push_back(aero::evaluate(g, c.flow, c.model, c.ref));
+  std::vector<aero::StaticDerivatives> derivs;
+  if (a.derivatives)
+    for (const auto& att : atts) derivs.push_back(aero::static_derivatives(solver, att, c));
   if (!a.csv.empty()) write_csv_atomically(a.csv, results);
   if (!a.vtk_dir.empty()) write_vtk_cases(a.vtk_dir, mesh, solver, c, atts);
 
   if (a.json) {
     nlohmann::json cases = nlohmann::json::array();
-    for (const auto& r : results) cases.push_back(result_json(r));
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      nlohmann::json j = result_json(results[i]);
+      if (a.derivatives) {
+        j["Cm_alpha_per_rad"] = derivs[i].Cm_alpha;
+        j["CL_alpha_per_rad"] = derivs[i].CL_alpha;
+        j["CN_alpha_per_rad"] = derivs[i].CN_alpha;
+        j["CA_alpha_per_rad"] = derivs[i].CA_alpha;
+        j["derivative_step_deg"] = derivs[i].step_rad / kDeg;
+      }
+      cases.push_back(j);
+    }
     nlohmann::json j = case_json(a.in, c);
     j["cases"] = cases;
     print_json(j);
@@ -149,10 +158,16 @@ void run_aero(const AeroArgs& a) {
     fmt::print("moments about ({:g}, {:g}, {:g}) m\n", c.ref.point_B.x(), c.ref.point_B.y(), c.ref.point_B.z());
   fmt::print("{:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>7}\n", "alpha", "beta", "CA", "CN", "CY",
              "Cm", "CL", "CD", "L/D", "x_cp_m", "wetted");
-  for (const auto& r : results)
-    fmt::print("{:8.2f} {:7.2f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:8.4f} {:9.4f} {:7.4f}\n",
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    fmt::print("{:8.2f} {:7.2f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:9.5f} {:8.4f} {:9.4f} {:7.4f}",
                r.attitude.alpha_rad / kDeg, r.attitude.beta_rad / kDeg, r.total.CA, r.total.CN, r.total.CY, r.total.Cm,
                r.total.CL, r.total.CD, r.total.L_over_D, r.total.x_cp_m, r.wetted_fraction);
+    if (a.derivatives)
+      fmt::print("  Cm_a {:+.4f} CL_a {:+.4f} CN_a {:+.4f} CA_a {:+.4f} /rad", derivs[i].Cm_alpha, derivs[i].CL_alpha,
+                 derivs[i].CN_alpha, derivs[i].CA_alpha);
+    fmt::print("\n");
+  }
 }
 
 // ---- trim -------------------------------------------------------------------------------
@@ -227,6 +242,7 @@ void add_aero_commands(CLI::App& app) {
   a->add_option("--alpha-deg", aa->alpha_deg, "angles of attack: a,b,c or start:stop:step")->capture_default_str();
   a->add_option("--beta-deg", aa->beta_deg, "sideslip angles: a,b,c or start:stop:step")->capture_default_str();
   a->add_option("--csv", aa->csv, "write the coefficients (total and per part) as CSV");
+  a->add_flag("--derivatives", aa->derivatives, "also C_m_alpha, C_L_alpha, C_N_alpha, C_A_alpha per rad at each case");
   a->add_option("--vtk", aa->vtk_dir, "write one ParaView surface file (.vtp) per case into this folder");
   a->add_flag("--json", aa->json, "one JSON object on stdout");
   a->callback([aa] { run_aero(*aa); });

@@ -7,39 +7,18 @@
 #include <cstdint>
 #include <utility>
 
+#include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/mesh_check.hpp"
 
 namespace {
 
 using namespace capsule::geometry;
 
-/// Unit UV sphere with `bands` latitude bands and 2 * bands meridians: 4 bands (bands - 1)
-/// outward triangles, closed, the poles shared by their fans.
+/// Unit sphere (the `sphere` preset) with `bands` meridian steps and 2 * bands azimuthal
+/// segments: about 4 bands^2 outward triangles, closed, the poles shared by their fans.
 Mesh uv_sphere(int bands) {
-  constexpr double kPi = 3.14159265358979323846;
-  const int meridians = 2 * bands;
-  Mesh m;
-  m.vertices_B.emplace_back(0.0, 0.0, 1.0);
-  for (int i = 1; i < bands; ++i) {
-    const double theta = kPi * i / bands;
-    for (int j = 0; j < meridians; ++j) {
-      const double phi = 2.0 * kPi * j / meridians;
-      m.vertices_B.emplace_back(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
-    }
-  }
-  m.vertices_B.emplace_back(0.0, 0.0, -1.0);
-  const auto ring = [&](int i, int j) { return static_cast<std::uint32_t>(1 + (i - 1) * meridians + j % meridians); };
-  const auto south = static_cast<std::uint32_t>(m.vertices_B.size() - 1);
-  for (int j = 0; j < meridians; ++j) {
-    m.triangles.push_back({0, ring(1, j), ring(1, j + 1)});
-    for (int i = 1; i + 1 < bands; ++i) {
-      m.triangles.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
-      m.triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
-    }
-    m.triangles.push_back({ring(bands - 1, j), south, ring(bands - 1, j + 1)});
-  }
-  m.parts.assign(m.triangles.size(), Part::other);
-  return m;
+  // The sphere preset: 2 * bands azimuthal segments, bands meridian steps, ~4 bands^2 triangles.
+  return capsule::geometry::generate_shape("sphere", {}, capsule::geometry::Resolution{2 * bands, 0.0});
 }
 
 void BM_CheckMeshUvSphere(benchmark::State& state) {

@@ -7,6 +7,7 @@ add_library(capsule_geometry
   src/profile.cpp
   src/shapes.cpp
   src/mass_properties.cpp
+  src/atomic_file.cpp
   src/mesh_check.cpp
   src/mesh_io.cpp
   src/ray_scene.cpp

@@ -17,6 +17,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
@@ -508,32 +509,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", mat, png)) throw InputError(path.string() + ": PNG encoding failed");
 
-  std::random_device rd;
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  // Built by appending: GCC 12 warns falsely (-Wrestrict, PR 105329) on "." + std::string.
-  std::string name(1, '.');
-  name += path.filename().string();
-  name += ".tmp-";
-  name += std::to_string(rd());
-  const fs::path tmp = dir / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot write (" + std::strerror(errno) + ")");
-    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
-  }
+  geometry::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 Image read_png(const std::filesystem::path& path) {

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 
 namespace capsule::aero {
@@ -149,10 +150,8 @@ TableSample AeroTable::lookup(double mach, double alpha, double beta,
 }
 
 void AeroTable::write(const std::filesystem::path& path) const {
-  const std::filesystem::path tmp = path.string() + ".tmp";
   {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write aero table '" + path.string() + "'");
+    std::ostringstream out;
     out.precision(17);
     out << "# capsule aero table 1\n";
     out << "# ref_area_m2 = " << ref_.area_m2 << ", ref_length_m = " << ref_.length_m << ", moment_ref_m = "
@@ -172,9 +171,8 @@ void AeroTable::write(const std::filesystem::path& path) const {
             for (std::size_t j = 0; j < kNumCoefs; ++j) out << "," << at(im, ia, ib, slot, static_cast<Coef>(j));
             out << "\n";
           }
-    if (!out) throw InputError("failed writing aero table '" + path.string() + "'");
+    geometry::write_file_atomically(path, out.str());
   }
-  std::filesystem::rename(tmp, path);
 }
 
 AeroTable AeroTable::read(const std::filesystem::path& path) {
@@ -267,6 +265,20 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
     if (!seen[key] && (slot == 0 || parts[slot - 1])) throw InputError(where + ": the grid is incomplete");
   }
   return t;
+}
+
+std::vector<AeroResult> sweep(const NewtonianSolver& solver, std::span<const Attitude> attitudes,
+                              std::span<const FlowCondition> flows, const PressureModel& model,
+                              std::span<const Reference> refs) {
+  for (const auto& f : flows) f.validate();
+  for (const auto& r : refs) r.validate();
+  const auto geo = solver.geometry(attitudes);
+  std::vector<AeroResult> out;
+  out.reserve(geo.size() * flows.size() * refs.size());
+  for (const auto& g : geo)
+    for (const auto& f : flows)
+      for (const auto& r : refs) out.push_back(evaluate(g, f, model, r));
+  return out;
 }
 
 AeroTable build_table(const NewtonianSolver& solver, const std::vector<double>& mach,

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "capsule/aero/solver.hpp"
+#include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 
 namespace capsule::aero {
@@ -59,34 +60,6 @@ std::string part_list() {
   return s;
 }
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  std::random_device rd;
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  // Built by appending: GCC 12 warns falsely (-Wrestrict, PR 105329) on "." + std::string.
-  std::string name(1, '.');
-  name += path.filename().string();
-  name += ".tmp-";
-  name += std::to_string(rd());
-  const fs::path tmp = dir / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot write (" + std::strerror(errno) + ")");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
-  }
-}
 
 struct CellArrays {
   std::vector<double> cp;
@@ -266,7 +239,7 @@ void write_surface_vtk(const std::filesystem::path& path, const geometry::Mesh& 
   if (e != ".vtp" && e != ".vtk")
     throw InputError(path.string() + ": unsupported surface format '" + e + "' (use .vtp or .vtk)");
   const CellArrays c = by_triangle(mesh, panels, cp, wetted_fraction, path);
-  write_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
+  geometry::write_file_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
 }
 
 }  // namespace capsule::aero

@@ -27,6 +27,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 
 namespace capsule::geometry {
@@ -918,12 +919,6 @@ std::unique_ptr<aiScene> make_scene(const Mesh& mesh, bool per_part) {
   return scene;
 }
 
-fs::path temporary_beside(const fs::path& path) {
-  static std::atomic<unsigned> counter{0};
-  std::random_device random;
-  const std::string tag = std::to_string(random()) + "-" + std::to_string(counter++);
-  return path.parent_path() / ("." + path.stem().string() + ".tmp-" + tag + path.extension().string());
-}
 
 void write_checked(const Mesh& mesh, const fs::path& path, const FormatInfo& format) {
   if (const std::string why = validate_arrays(mesh); !why.empty()) fail(path, "cannot write an invalid mesh: " + why);

@@ -72,3 +72,29 @@ TEST_CASE("table: a bad table file is an input error naming it", "[table]") {
   CHECK_THROWS_WITH(AeroTable::read(path), Catch::Contains("bad.csv") && Catch::Contains("line 4"));
   CHECK_THROWS_AS(AeroTable::read(scratch("missing.csv")), InputError);
 }
+
+TEST_CASE("table: a sweep over attitudes x Mach x CG equals separate solutions", "[table][sweep]") {
+  const auto mesh = geometry::generate_shape("gemini-stepped", {}, geometry::Resolution{48, 0.0});
+  const NewtonianSolver solver(mesh);
+  const std::vector<Attitude> atts = {{5 * kDeg, 0}, {18 * kDeg, 3 * kDeg}};
+  std::vector<FlowCondition> flows(3);
+  flows[0].mach = 3;
+  flows[1].mach = 10;
+  flows[2].cp_max_law = CpMaxLaw::newtonian;
+  const std::vector<Reference> refs = {{4.1043, 1.143, Eigen::Vector3d(-1.145, 0, 0.038)},
+                                       {4.1043, 1.143, Eigen::Vector3d(-1.245, 0, 0.020)}};
+  const PressureModel model = PressureModel::uniform(LeewardLaw{LeewardLaw::Kind::vacuum, 0.0});
+  const auto results = sweep(solver, atts, flows, model, refs);
+  REQUIRE(results.size() == 12);
+  for (std::size_t a = 0; a < atts.size(); ++a)
+    for (std::size_t f = 0; f < flows.size(); ++f)
+      for (std::size_t r = 0; r < refs.size(); ++r) {
+        // A fresh, separate solution for this one case: the same numbers to rounding.
+        const AeroResult one = evaluate(solver.geometry(atts[a]), flows[f], model, refs[r]);
+        const AeroResult& s = results[(a * flows.size() + f) * refs.size() + r];
+        CAPTURE(a, f, r);
+        CHECK(s.total.Cm == Approx(one.total.Cm).margin(1e-14));
+        CHECK(s.total.CD == Approx(one.total.CD).margin(1e-14));
+        CHECK(s.mach == flows[f].mach);
+      }
+}

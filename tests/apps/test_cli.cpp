@@ -230,6 +230,16 @@ TEST_CASE("cli: trim --case gemini works as is", "[cli][aero]") {
   for (const char* key : {"alpha_deg", "stable", "CL", "CD", "L_over_D", "Cm_alpha_per_rad", "CL_alpha_per_rad", "x_cp_m"})
     CHECK(j["trims"][0].contains(key));
   CHECK(j["trim_alpha_deg"].get<double>() == Approx(17.0).margin(1.0));
+
+  // The static derivatives at a given alpha, through `aero --derivatives`: the report's
+  // C_m_alpha = -0.2 and C_L_alpha = -1.4 per rad at 13 deg, within 10 % (issue 3).
+  const Run d = run("aero --shape gemini --segments 96 --case gemini --mach inf --alpha-deg 13 --derivatives --json");
+  REQUIRE(d.code == 0);
+  const auto dj = nlohmann::json::parse(d.out)["cases"][0];
+  CHECK(dj["Cm_alpha_per_rad"].get<double>() == Approx(-0.2).epsilon(0.1));
+  CHECK(dj["CL_alpha_per_rad"].get<double>() == Approx(-1.4).epsilon(0.1));
+  CHECK(dj["mach"].is_null());
+  CHECK(dj["mach_infinite"] == true);
 }
 
 TEST_CASE("cli: bad aerodynamic input exits 3 with one line naming the flag", "[cli][aero]") {

@@ -3,7 +3,7 @@
 // The tunnel, the separated-flow model, the pitch integrator and the database read tables,
 // so a trajectory never re-traces rays and a user can feed tables measured in a tunnel.
 //
-// File format (docs/aero_table.md): CSV with '#' header lines
+// File format (docs/aero.md, "Aerodynamic tables"): CSV with '#' header lines
 //   # capsule aero table 1
 //   # ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z
 //   # description = free text
@@ -12,6 +12,7 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,15 @@ class AeroTable {
   std::array<bool, kNumParts> parts_{};
   std::vector<double> data_;
 };
+
+/// A sweep over attitudes x flow conditions x reference points in one call: the geometry of
+/// each attitude is computed once (TBB, in parallel across attitudes) and evaluated for every
+/// flow (Mach, gamma, Cp_max law) and every reference (a CG what-if moves the moment, it does
+/// not recompute pressures). Result (i_attitude, i_flow, i_ref) is at
+/// (i_attitude * flows.size() + i_flow) * refs.size() + i_ref.
+std::vector<AeroResult> sweep(const NewtonianSolver& solver, std::span<const Attitude> attitudes,
+                              std::span<const FlowCondition> flows, const PressureModel& model,
+                              std::span<const Reference> refs);
 
 /// Builds a table: the geometry of each (alpha, beta) is computed once (TBB, in parallel)
 /// and evaluated for every Mach number. `flow` gives gamma and the Cp_max law.

@@ -1,0 +1,16 @@
+#pragma once
+// Output files that are never half-written: the bytes go to a hidden temporary file in the
+// destination's folder, which is then renamed into place (atomic on POSIX file systems).
+#include <filesystem>
+#include <string_view>
+
+namespace capsule::geometry {
+
+/// A fresh hidden temporary name beside `path` (".STEM.tmp-RANDOM-N.EXT"), unique per call.
+std::filesystem::path temporary_beside(const std::filesystem::path& path);
+
+/// Writes `bytes` to `path` through a temporary beside it and a rename. On failure the
+/// temporary is removed and capsule::InputError names `path` and the reason.
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+
+}  // namespace capsule::geometry
