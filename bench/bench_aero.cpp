@@ -63,7 +63,8 @@ void BM_PanelAttitudes(benchmark::State& state, const std::string& shape) {
   state.counters["panel_attitudes_per_s"] = benchmark::Counter(pa, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// Raw Embree: the same shadow rays the solver would cast with no culling, one thread.
+// Raw Embree: exactly the shadow rays the solver casts (facing shadow candidates, from the
+// lifted centroid toward the flow), prepared outside the timed loop, one thread.
 void BM_RawOcclusionRays(benchmark::State& state, const std::string& shape) {
   const int target = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
@@ -71,7 +72,7 @@ void BM_RawOcclusionRays(benchmark::State& state, const std::string& shape) {
   const Eigen::Vector3d v = geometry::velocity_direction_B(20 * kDeg, 2 * kDeg);
   const double off = solver.scene().ray_offset_m();
   std::vector<Eigen::Vector3f> origins;
-  for (std::size_t i = 0; i < solver.panels().size(); ++i)
+  for (const std::uint32_t i : solver.shadow_candidates())
     if (solver.panels().normal_B[i].dot(v) > 0)
       origins.push_back((solver.panels().centroid_B[i] + off * solver.panels().normal_B[i]).cast<float>());
   std::vector<std::uint8_t> hit(origins.size());
