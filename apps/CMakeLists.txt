@@ -7,5 +7,7 @@ add_executable(capsule
   aero_commands.cpp
 )
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# assimp for its version functions; `capsule version` reads the CGAL and Embree versions from
+# their headers only.
 target_link_libraries(capsule PRIVATE capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-                      assimp::assimp embree CGAL::CGAL capsule_warnings)
+                      assimp::assimp capsule_warnings)
