@@ -1,4 +1,5 @@
 // capsule mesh generate | check | convert | shapes
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -166,6 +167,8 @@ void run_check(const CheckArgs& a) {
     return;
   }
   auto yes = [](bool b) { return b ? "yes" : "NO"; };
+  // Rounding noise of an axisymmetric mesh (1e-17 m) would print as "-0.0000".
+  auto c = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; };
   fmt::print("{}: {} triangles, {} vertices{}\n", a.input.string(), check.triangles, check.vertices,
              rr.parts_from_file ? "" : " (parts tagged by geometry)");
   fmt::print("  closed {} ({} boundary edges), manifold {} ({} edges, {} vertices non-manifold)\n", yes(check.closed()),
@@ -175,16 +178,19 @@ void run_check(const CheckArgs& a) {
              check.duplicate_faces, check.connected_components);
   fmt::print("  parts:");
   for (const auto& [part, n] : mesh.part_counts()) fmt::print(" {} {}", geometry::to_string(part), n);
-  fmt::print("\n  bounds [{:.4f} {:.4f} {:.4f}] .. [{:.4f} {:.4f} {:.4f}] m\n", box.min_B.x(), box.min_B.y(),
-             box.min_B.z(), box.max_B.x(), box.max_B.y(), box.max_B.z());
+  fmt::print("\n  bounds [{:.4f} {:.4f} {:.4f}] .. [{:.4f} {:.4f} {:.4f}] m\n", c(box.min_B.x()), c(box.min_B.y()),
+             c(box.min_B.z()), c(box.max_B.x()), c(box.max_B.y()), c(box.max_B.z()));
   fmt::print("  area {:.6f} m^2, volume {:.6f} m^3, volume centroid [{:.5f} {:.5f} {:.5f}] m\n", area, vol.volume_m3,
-             centroid.x(), centroid.y(), centroid.z());
+             c(centroid.x()), c(centroid.y()), c(centroid.z()));
   if (mass) {
     const auto& I = mass->inertia_about_centroid;
     fmt::print("  {} of {:.3f} kg: centre of mass [{:.5f} {:.5f} {:.5f}] m\n", a.shell ? "thin shell" : "uniform solid",
-               mass->mass_kg, mass->centroid_B.x(), mass->centroid_B.y(), mass->centroid_B.z());
+               mass->mass_kg, c(mass->centroid_B.x()), c(mass->centroid_B.y()), c(mass->centroid_B.z()));
+    // Products of inertia below 1e-12 of the largest moment are rounding noise.
+    auto ci = [&](double x) { return std::abs(x) < 1e-12 * I.cwiseAbs().maxCoeff() ? 0.0 : x; };
     fmt::print("  inertia about it, kg m^2: [[{:.4g} {:.4g} {:.4g}] [{:.4g} {:.4g} {:.4g}] [{:.4g} {:.4g} {:.4g}]]\n",
-               I(0, 0), I(0, 1), I(0, 2), I(1, 0), I(1, 1), I(1, 2), I(2, 0), I(2, 1), I(2, 2));
+               ci(I(0, 0)), ci(I(0, 1)), ci(I(0, 2)), ci(I(1, 0)), ci(I(1, 1)), ci(I(1, 2)), ci(I(2, 0)), ci(I(2, 1)),
+               ci(I(2, 2)));
   }
   if (!mass_note.empty()) fmt::print("  {}\n", mass_note);
   if (repair) {
