@@ -158,7 +158,10 @@ std::vector<double> parse_angle_list_deg(const std::string& text, const std::str
   std::vector<double> deg;
   std::stringstream items(text);
   std::string item;
+  if (!text.empty() && (text.back() == ',' || text.front() == ','))
+    throw InputError(flag + ": empty item in '" + text + "'");
   while (std::getline(items, item, ',')) {
+    if (item.empty()) throw InputError(flag + ": empty item in '" + text + "'");
     if (item.find(':') == std::string::npos) {
       deg.push_back(number(item));
       continue;

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <regex>
+#include <charconv>
+#include <string_view>
 #include <tuple>
 
 #include <fmt/core.h>
@@ -46,11 +47,21 @@ std::string lower_extension(const fs::path& p) {
 /// "WxH" -> width, height (InputError naming --size otherwise; the range is checked by
 /// RenderOptions::validate).
 std::pair<int, int> parse_size(const std::string& text) {
-  static const std::regex re(R"(^\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    throw InputError("--size: '" + text + "' is not WIDTHxHEIGHT in pixels (e.g. 1200x900)");
-  return {std::stoi(m[1].str()), std::stoi(m[2].str())};
+  const auto fail = [&] {
+    return InputError("--size: '" + text + "' is not WIDTHxHEIGHT in pixels (e.g. 1200x900)");
+  };
+  const auto x = text.find_first_of("xX");
+  if (x == std::string::npos) throw fail();
+  auto number = [&](std::string_view part) {
+    while (!part.empty() && std::isspace(static_cast<unsigned char>(part.front()))) part.remove_prefix(1);
+    while (!part.empty() && std::isspace(static_cast<unsigned char>(part.back()))) part.remove_suffix(1);
+    int v = 0;
+    const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (part.empty() || part.size() > 6 || ec != std::errc() || ptr != part.data() + part.size() || v < 0) throw fail();
+    return v;
+  };
+  const std::string_view all(text);
+  return {number(all.substr(0, x)), number(all.substr(x + 1))};
 }
 
 std::string cg_text(const AeroOptions& o, const aero::AeroCase& c) {

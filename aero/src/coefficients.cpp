@@ -122,11 +122,12 @@ AeroResult evaluate(const AttitudeGeometry& g, const FlowCondition& flow, const 
 std::vector<double> panel_cp(const Panels& panels, const ShadowMask& mask, const FlowCondition& flow,
                              const PressureModel& model) {
   const Eigen::Vector3d v = geometry::velocity_direction_B(mask.attitude.alpha_rad, mask.attitude.beta_rad);
+  const Eigen::Vector3f vf = v.cast<float>();
   const std::vector<float> w = mask.wetted_fraction(panels);
   const double cpm = cp_max(flow);
   std::vector<double> cp(panels.size());
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    const double s = std::max(0.0, panels.normal_B[i].dot(v));
+    const double s = faces_flow(panels, i, vf) ? std::max(0.0, panels.normal_B[i].dot(v)) : 0.0;
     const double lee = model.leeward[part_index(panels.part[i])].cp(flow);
     cp[i] = w[i] * cpm * s * s + (1.0 - w[i]) * lee;
   }

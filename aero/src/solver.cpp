@@ -88,10 +88,11 @@ void facing_pass(const Panels& P, std::size_t begin, std::size_t end, float vx, 
     }
   }
   flush(s, g, facing);
-  for (; i < end; ++i) {  // tail, in double
+  for (; i < end; ++i) {  // tail: the same float facing test, sums in double
+    const float snf = nx[i] * vx + ny[i] * vy + nz[i] * vz;
+    if (!(snf > 0.0f)) continue;
     const Eigen::Vector3d n(nx[i], ny[i], nz[i]), rxn(rx[i], ry[i], rz[i]);
-    const double sn = n.x() * vx + n.y() * vy + n.z() * vz;
-    if (!(sn > 0.0)) continue;
+    const double sn = snf;
     const double a0 = A[i], a2 = a0 * sn * sn;
     g.pressure_vector += a2 * n;
     g.pressure_moment += a2 * rxn;
@@ -132,9 +133,9 @@ std::string to_string(const ShadowOptions& o) {
 }
 
 std::vector<float> ShadowMask::wetted_fraction(const Panels& panels) const {
-  const Eigen::Vector3d v = geometry::velocity_direction_B(attitude.alpha_rad, attitude.beta_rad);
+  const Eigen::Vector3f v = geometry::velocity_direction_B(attitude.alpha_rad, attitude.beta_rad).cast<float>();
   std::vector<float> w(panels.size());
-  for (std::size_t i = 0; i < panels.size(); ++i) w[i] = panels.normal_B[i].dot(v) > 0.0 ? 1.0f : 0.0f;
+  for (std::size_t i = 0; i < panels.size(); ++i) w[i] = faces_flow(panels, i, v) ? 1.0f : 0.0f;
   for (const auto& p : not_wetted) w[p.panel] = p.wetted;
   return w;
 }
@@ -183,41 +184,48 @@ ShadowMask NewtonianSolver::shadow(const Attitude& attitude) const {
 
   std::vector<std::uint32_t> facing;
   for (std::uint32_t i : candidates_)
-    if (panels_.normal_B[i].dot(v) > 0.0) facing.push_back(i);
+    if (faces_flow(panels_, i, vf)) facing.push_back(i);
   mask.facing = facing.size();
-  if (facing.empty()) return mask;
 
-  std::vector<Eigen::Vector3f> origins(facing.size() * m);
-  for (std::size_t k = 0; k < facing.size(); ++k) {
-    const std::uint32_t i = facing[k];
-    const auto& c = panels_.corners_B[i];
-    const Eigen::Vector3d lift = offset * panels_.normal_B[i];
-    for (std::size_t s = 0; s < m; ++s) {
-      const Eigen::Vector3d p = c[0] + pattern[s].x() * (c[1] - c[0]) + pattern[s].y() * (c[2] - c[0]) + lift;
-      origins[k * m + s] = p.cast<float>();
+  // Rays in chunks of about kRaysPerChunk, so memory stays bounded whatever K and the mesh.
+  constexpr std::size_t kRaysPerChunk = 1 << 16;
+  const std::size_t panels_per_chunk = std::max<std::size_t>(1, kRaysPerChunk / m);
+  std::vector<Eigen::Vector3f> origins;
+  std::vector<std::uint8_t> hit;
+  for (std::size_t first = 0; first < facing.size(); first += panels_per_chunk) {
+    const std::size_t count = std::min(panels_per_chunk, facing.size() - first);
+    origins.resize(count * m);
+    hit.resize(count * m);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t i = facing[first + k];
+      const auto& c = panels_.corners_B[i];
+      const Eigen::Vector3d lift = offset * panels_.normal_B[i];
+      for (std::size_t s = 0; s < m; ++s) {
+        const Eigen::Vector3d p = c[0] + pattern[s].x() * (c[1] - c[0]) + pattern[s].y() * (c[2] - c[0]) + lift;
+        origins[k * m + s] = p.cast<float>();
+      }
     }
-  }
-  std::vector<std::uint8_t> hit(origins.size());
-  scene_->occluded(origins, vf, static_cast<float>(offset), hit);
-  mask.rays_cast = origins.size();
+    scene_->occluded(origins, vf, static_cast<float>(offset), hit);
+    mask.rays_cast += origins.size();
 
-  for (std::size_t k = 0; k < facing.size(); ++k) {
-    std::size_t wet = 0;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (std::size_t s = 0; s < m; ++s) {
-      if (hit[k * m + s]) continue;
-      ++wet;
-      sum += origins[k * m + s].cast<double>();
+    for (std::size_t k = 0; k < count; ++k) {
+      std::size_t wet = 0;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (std::size_t s = 0; s < m; ++s) {
+        if (hit[k * m + s]) continue;
+        ++wet;
+        sum += origins[k * m + s].cast<double>();
+      }
+      if (wet == m) continue;
+      const std::uint32_t i = facing[first + k];
+      ShadowMask::Partial p;
+      p.panel = i;
+      p.wetted = static_cast<float>(static_cast<double>(wet) / m);
+      // Centroid of the wetted sub-samples, back on the panel's plane.
+      p.wetted_centroid_B = wet ? Eigen::Vector3d(sum / wet - offset * panels_.normal_B[i]) : panels_.centroid_B[i];
+      if (!sub) p.wetted_centroid_B = panels_.centroid_B[i];
+      mask.not_wetted.push_back(p);
     }
-    if (wet == m) continue;
-    const std::uint32_t i = facing[k];
-    ShadowMask::Partial p;
-    p.panel = i;
-    p.wetted = static_cast<float>(static_cast<double>(wet) / m);
-    // Centroid of the wetted sub-samples, back on the panel's plane.
-    p.wetted_centroid_B = wet ? Eigen::Vector3d(sum / wet - offset * panels_.normal_B[i]) : panels_.centroid_B[i];
-    if (!sub) p.wetted_centroid_B = panels_.centroid_B[i];
-    mask.not_wetted.push_back(p);
   }
   return mask;
 }
@@ -244,7 +252,10 @@ AttitudeGeometry NewtonianSolver::integrate(const ShadowMask& mask) const {
     const std::size_t i = p.panel;
     PartGeometry& pg = g.parts[part_index(panels_.part[i])];
     const Eigen::Vector3d& n = panels_.normal_B[i];
-    const double A = panels_.area_m2[i], s = n.dot(v), w = p.wetted;
+    // Same incidence as the facing pass gave it (float), so the correction removes exactly
+    // what the pass added, up to rounding.
+    const float sf = panels_.nx[i] * float(v.x()) + panels_.ny[i] * float(v.y()) + panels_.nz[i] * float(v.z());
+    const double A = panels_.area_m2[i], s = sf, w = p.wetted;
     const Eigen::Vector3d arm_full = panels_.centroid_B[i].cross(n);
     const Eigen::Vector3d arm_wet = p.wetted_centroid_B.cross(n);
     pg.pressure_vector += (w - 1.0) * A * s * s * n;

@@ -121,6 +121,9 @@ void AeroTable::set(std::size_t im, std::size_t ia, std::size_t ib, const AeroRe
 
 TableSample AeroTable::lookup(double mach, double alpha, double beta,
                               const std::function<void(const std::string&)>& warn) const {
+  if (!std::isfinite(mach) || !std::isfinite(alpha) || !std::isfinite(beta))
+    throw InputError("aero table lookup at a non-finite point (M " + std::to_string(mach) + ", alpha " +
+                     std::to_string(alpha) + " rad, beta " + std::to_string(beta) + " rad)");
   const Bracket bm = bracket(mach_, mach), ba = bracket(alpha_, alpha), bb = bracket(beta_, beta);
   TableSample s;
   s.clamped = bm.clamped || ba.clamped || bb.clamped;
@@ -233,6 +236,9 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
   }
   if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
   if (!have_ref) throw InputError(where + ": no reference line");
+  if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
+      !ref.point_B.allFinite())
+    throw InputError(where + ": the reference area and length must be positive and the moment reference finite");
   if (rows.empty()) throw InputError(where + ": no data rows");
   std::vector<double> M, A, B;
   std::array<bool, kNumParts> parts{};
@@ -255,6 +261,7 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
   std::vector<char> seen(M.size() * A.size() * B.size() * kSlots, 0);
   for (const Row& r : rows) {
     const std::size_t im = find_index(M, r.m), ia = find_index(A, r.a), ib = find_index(B, r.b);
+    if (im == M.size() || ia == A.size() || ib == B.size()) throw InputError(where + ": a row lies off the grid");
     const std::size_t key = ((im * A.size() + ia) * B.size() + ib) * kSlots + r.slot;
     if (seen[key]) throw InputError(where + ": duplicate row for a grid point");
     seen[key] = 1;

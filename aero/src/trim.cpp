@@ -65,12 +65,14 @@ TrimAnalysis find_trims(const NewtonianSolver& solver, double beta, const AeroCa
 
   TrimAnalysis out;
   auto f = [&](double alpha) { return at_alpha(solver, alpha, beta, c).total.Cm; };
-  for (int i = 0; i + 1 < n; ++i) {
-    double lo = scan[i].alpha_rad, hi = scan[i + 1].alpha_rad;
+  for (int i = 0; i < n; ++i) {
     double root;
     if (cm[i] == 0.0) {
-      root = lo;
+      root = scan[i].alpha_rad;
+    } else if (i + 1 == n) {
+      continue;
     } else if (cm[i] * cm[i + 1] < 0.0) {
+      double lo = scan[i].alpha_rad, hi = scan[i + 1].alpha_rad;
       boost::uintmax_t iterations = 100;
       const auto tol = [&](double x, double y) { return std::abs(x - y) < o.tolerance_rad; };
       const auto bracket = boost::math::tools::toms748_solve(f, lo, hi, cm[i], cm[i + 1], tol, iterations);

@@ -252,20 +252,31 @@ int meridian_steps(const ProfileSegment& seg, double step_m, double max_turn_rad
 
 Mesh revolve(const Profile& profile, const Resolution& resolution) {
   const double r_max = profile.max_radius_m();
-  int n_phi = resolution.azimuthal_segments;
+  double n_phi_d = resolution.azimuthal_segments;
   double step_m = 0.0;
   if (resolution.max_edge_m != 0.0) {
     if (!std::isfinite(resolution.max_edge_m) || resolution.max_edge_m <= 0.0)
       throw InputError("--max-edge must be a positive length in metres");
     // Quad sides <= M / sqrt(2) keep the diagonals <= M as well.
     const double side = resolution.max_edge_m / std::sqrt(2.0);
-    n_phi = std::max(8, static_cast<int>(std::ceil(2 * kPi * r_max / side)));
+    n_phi_d = std::max(8.0, std::ceil(2 * kPi * r_max / side));
     step_m = side;
   } else {
-    if (n_phi < 3) throw InputError("--segments must be at least 3 (got " + std::to_string(n_phi) + ")");
-    step_m = 2 * kPi * r_max / n_phi;
+    if (n_phi_d < 3) throw InputError("--segments must be at least 3 (got " + std::to_string(resolution.azimuthal_segments) + ")");
+    step_m = 2 * kPi * r_max / n_phi_d;
   }
-  if (n_phi > 1'000'000) throw InputError("resolution too fine: more than 1e6 azimuthal segments");
+  // Estimate the size in double before any integer conversion or allocation.
+  double station_estimate = 1.0;
+  for (const auto& seg : profile.segments()) {
+    const double by_turn = seg.is_arc() ? seg.turning_rad() / (2 * kPi / std::max(n_phi_d, 8.0)) + 1 : 1.0;
+    station_estimate += std::max({1.0, std::ceil(seg.length_m() / step_m), by_turn});
+  }
+  const double triangles = 2.0 * n_phi_d * station_estimate;
+  if (!(triangles <= kMaxRevolvedTriangles))
+    throw InputError("resolution too fine: about " + std::to_string(static_cast<long long>(std::min(triangles, 9e18))) +
+                     " triangles (more than " + std::to_string(static_cast<long long>(kMaxRevolvedTriangles)) +
+                     "); raise --max-edge or lower --segments");
+  const int n_phi = static_cast<int>(n_phi_d);
   const double max_turn = 2 * kPi / std::max(n_phi, 8);
 
   // Meridian stations: (point, part of the interval that ends at it).

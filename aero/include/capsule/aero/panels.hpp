@@ -48,4 +48,12 @@ Panels make_panels(const geometry::Mesh& mesh);
 
 inline std::size_t part_index(Part p) { return static_cast<std::size_t>(p); }
 
+/// The one facing test every pass uses: n . v > 0 in float, on the float normals, with the
+/// float velocity direction `v` (the integration pass evaluates exactly this expression, so
+/// shadow masks, pictures and integrals agree on which panels face the flow even at
+/// grazing incidence).
+inline bool faces_flow(const Panels& p, std::size_t i, const Eigen::Vector3f& v) {
+  return p.nx[i] * v.x() + p.ny[i] * v.y() + p.nz[i] * v.z() > 0.0f;
+}
+
 }  // namespace capsule::aero

@@ -54,7 +54,9 @@ class AeroTable {
   void set(std::size_t im, std::size_t ia, std::size_t ib, const AeroResult& r);
 
   /// Multilinear interpolation; outside the axes the coordinate is clamped and `warn` (if
-  /// set) is called once per call with a message naming the axis and the value.
+  /// set) is called once per call with a message naming the axis and the value. A
+  /// non-finite coordinate throws capsule::InputError. (Axes are finite: an M -> infinity
+  /// table is tabulated at a large finite Mach.)
   TableSample lookup(double mach, double alpha_rad, double beta_rad,
                      const std::function<void(const std::string&)>& warn = {}) const;
 

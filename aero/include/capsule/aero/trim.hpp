@@ -20,14 +20,17 @@ struct AeroCase {
 struct StaticDerivatives {
   double Cm_alpha = 0, CL_alpha = 0, CN_alpha = 0, CA_alpha = 0;
   double step_rad = 0;
-  /// |Richardson-extrapolated - central| for C_m_alpha: the truncation error of the plain
-  /// central difference at this step, an error estimate of the reported value's last digits.
+  /// |Richardson-extrapolated - central difference at h/2| for C_m_alpha: an estimate of the
+  /// truncation error of the h/2 difference, hence a conservative bound on that of the
+  /// reported (extrapolated) value.
   double Cm_alpha_error = 0;
 };
 std::ostream& operator<<(std::ostream& os, const StaticDerivatives& d);
 
-/// Default step 0.5 deg. Why: C_m(alpha) of a faceted body is smooth between shadow events
-/// (s^2 makes a panel's appearance at grazing incidence C^1), so the central difference's
+/// Default step 0.5 deg. Why: with the zero leeward law, C_m(alpha) of a faceted body is
+/// smooth between shadow events (s^2 makes a panel's appearance at grazing incidence C^1;
+/// a non-zero leeward Cp or a centroid-mode shadow boundary makes it jump by one panel's
+/// share, which a difference straddling the jump sees as O(jump/h)), so the central difference's
 /// truncation error h^2 C_m'''/6 is ~1e-5 /rad at h = 0.5 deg, while the float rounding of
 /// the integration (~1e-7 relative) divided by 2h stays ~1e-5 too; a smaller step buys
 /// rounding, a larger one truncation. The reported value is Richardson-extrapolated from h

@@ -128,10 +128,13 @@ struct Resolution {
   double max_edge_m = 0.0;
 };
 inline constexpr int kMinTorusSteps = 8;
+/// The largest mesh revolve() makes (about 3 GB of vertices and indices).
+inline constexpr double kMaxRevolvedTriangles = 5e7;
 
 /// Revolves the profile into a closed, manifold, outward mesh; each triangle tagged with
 /// its segment's part; a single vertex at each pole. Throws capsule::InputError for an
-/// invalid resolution (fewer than 3 azimuthal segments, non-positive or non-finite edge).
+/// invalid resolution (fewer than 3 azimuthal segments, non-positive or non-finite edge,
+/// more than kMaxRevolvedTriangles triangles).
 Mesh revolve(const Profile& profile, const Resolution& resolution = {});
 
 }  // namespace capsule::geometry
