@@ -1,6 +1,7 @@
 // Aerodynamic tables: round trip through the file, interpolation, range warnings.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -62,6 +63,9 @@ TEST_CASE("table: built from the solver, written, read back identical, interpola
   CHECK(out.clamped);
   CHECK(out.get(Coef::Cm) == t.at(2, 4, 0, 0, Coef::Cm));
   CHECK_THAT(warning, Catch::Contains("outside the table"));
+  // A NaN coordinate (a trajectory gone wrong) is an error, not a read past the table.
+  CHECK_THROWS_AS(back.lookup(std::nan(""), 0, 0), InputError);
+  CHECK_THROWS_AS(back.lookup(10, std::nan(""), 0), InputError);
 }
 
 TEST_CASE("table: a bad table file is an input error naming it", "[table]") {

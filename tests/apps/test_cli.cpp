@@ -247,6 +247,8 @@ TEST_CASE("cli: bad aerodynamic input exits 3 with one line naming the flag", "[
   const std::vector<std::pair<std::string, std::string>> cases = {
       {base + "--mach 10 --alpha-deg nan --ref-area 1 --ref-length 1", "--alpha-deg"},
       {base + "--mach 10 --alpha-deg 200 --ref-area 1 --ref-length 1", "--alpha-deg"},
+      {base + "--mach 10 --alpha-deg 10, --ref-area 1 --ref-length 1", "--alpha-deg"},
+      {base + "--mach 10 --alpha-deg 0:10:-1 --ref-area 1 --ref-length 1", "--alpha-deg"},
       {base + "--mach 10 --alpha-deg 0 --beta-deg 95 --ref-area 1 --ref-length 1", "--beta-deg"},
       {base + "--mach 0.8 --alpha-deg 0 --ref-area 1 --ref-length 1", "--mach"},
       {base + "--mach 0.8 --cp-max modified --alpha-deg 0 --ref-area 1 --ref-length 1", "--mach"},

@@ -213,6 +213,9 @@ TEST_CASE("shapes: resolution controls", "[shapes]") {
     CHECK_THROWS_AS(generate_shape("sphere", {}, Resolution{2, 0.0}), capsule::InputError);
     CHECK_THROWS_AS(generate_shape("sphere", {}, Resolution{0, -1.0}), capsule::InputError);
     CHECK_THROWS_AS(generate_shape("sphere", {}, Resolution{0, std::nan("")}), capsule::InputError);
+    // Too fine to allocate: refused before any allocation, not an overflow or bad_alloc.
+    CHECK_THROWS_WITH(generate_shape("gemini", {}, Resolution{0, 1e-9}), Contains("resolution too fine"));
+    CHECK_THROWS_WITH(generate_shape("gemini", {}, Resolution{1'000'000, 0.0}), Contains("resolution too fine"));
   }
 }
 
