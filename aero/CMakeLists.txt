@@ -13,6 +13,7 @@ add_library(capsule_aero
   src/dynamic_derivatives.cpp
   src/afterbody.cpp
   src/calibration.cpp
+  src/damping.cpp
 )
 add_library(capsule::aero ALIAS capsule_aero)
 target_include_directories(capsule_aero PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

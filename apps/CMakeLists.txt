@@ -8,6 +8,7 @@ add_executable(capsule
   flight_commands.cpp
   stability_commands.cpp
   tunnel_command.cpp
+  pitch_command.cpp
   plot.cpp
 )
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

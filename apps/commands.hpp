@@ -13,5 +13,6 @@ void add_aero_commands(CLI::App& app);
 void add_flight_commands(CLI::App& app);
 void add_stability_commands(CLI::App& app);
 void add_tunnel_command(CLI::App& app);
+void add_pitch_command(CLI::App& app);
 
 }  // namespace capsule::cli

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   add_flight_commands(app);
   add_stability_commands(app);
   add_tunnel_command(app);
+  add_pitch_command(app);
   add_version_command(app);
   try {
     app.parse(argc, argv);

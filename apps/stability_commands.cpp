@@ -1,13 +1,16 @@
 // capsule derivs | calibrate
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 #include <fmt/core.h>
 
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
+#include "capsule/aero/damping.hpp"
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/geometry/error.hpp"
@@ -31,24 +34,24 @@ struct DerivsArgs {
   std::optional<double> diameter_m;
   std::string split_table;
   std::string split_range_deg = "-15:15:1";
+  std::string damping_table;
+  std::string table_mach;
   std::optional<double> q_Pa, rho, mass, Iy;
   bool json = false;
 };
 
-// The front panel's own C_L_alpha and C_m_alpha (heat shield and shoulder), central differences
-// at h = 0.5 deg with Richardson extrapolation (as aero::static_derivatives).
-std::pair<double, double> front_derivatives(const aero::SplitBody& body, double a0, const aero::AeroCase& c) {
-  auto coef = [&](double a) {
-    const auto [F, M] = body.front_load(a, c.flow);
-    return aero::make_coefficients(F, M, aero::Attitude{a, 0.0}, c.ref);
-  };
-  auto diff = [&](double h) {
-    const auto p = coef(a0 + h), m = coef(a0 - h);
-    return std::pair{(p.CL - m.CL) / (2 * h), (p.Cm - m.Cm) / (2 * h)};
-  };
-  const double h = aero::kDefaultDerivativeStepRad;
-  const auto d1 = diff(h), d2 = diff(h / 2);
-  return {(4 * d2.first - d1.first) / 3, (4 * d2.second - d1.second) / 3};
+// The Mach numbers of the damping table: --table-mach, or the case's --mach; finite, above 1,
+// sorted, duplicates dropped.
+std::vector<double> damping_table_machs(const DerivsArgs& a, const aero::AeroCase& c) {
+  std::vector<double> machs =
+      a.table_mach.empty() ? std::vector<double>{c.flow.mach} : parse_number_list(a.table_mach, "--table-mach", "Mach numbers");
+  for (double m : machs)
+    if (!std::isfinite(m) || m <= 1.0)
+      throw InputError("--table-mach: the damping table's Mach numbers must be finite and above 1 (the default is --mach; "
+                       "tabulate M -> infinity at a large finite Mach such as 1e6), got " + fmt::format("{:g}", m));
+  std::sort(machs.begin(), machs.end());
+  machs.erase(std::unique(machs.begin(), machs.end()), machs.end());
+  return machs;
 }
 
 void run_derivs(const DerivsArgs& a) {
@@ -57,6 +60,7 @@ void run_derivs(const DerivsArgs& a) {
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
   if (!(std::isfinite(a.vbar_ratio) && a.vbar_ratio > 0))
     throw InputError(fmt::format("--vbar-ratio: V_bar / V must be positive, got {}", a.vbar_ratio));
+  const std::vector<double> table_machs = a.damping_table.empty() ? std::vector<double>{} : damping_table_machs(a, c);
   const geometry::Mesh mesh = a.in.mesh();
   aero::SplitBody body(mesh, c.ref.point_B, a.in.shadow_options());
 
@@ -73,25 +77,14 @@ void run_derivs(const DerivsArgs& a) {
     if (!(std::isfinite(a0) && std::abs(a0) < 60 * kDeg))
       throw InputError(fmt::format("--alpha0-deg: must lie in (-60, 60), got {}", *a.alpha0_deg));
   }
-  const aero::SplitDerivatives s = aero::split_derivatives(body, a0, c.flow, model, c.ref, a.step_deg * kDeg);
-  const auto [CLbar, Cmbar] = front_derivatives(body, a0, c);
-  aero::EricssonInput ei;
-  ei.dCS_dalphaS = s.dCS_dalphaS;
-  ei.dCS_dalphaN = s.dCS_dalphaN;
-  ei.xi_S = std::isfinite(s.xi_S) ? s.xi_S : 0.0;  // no afterbody force: no arm either
-  ei.xi_N = s.xi_N;
-  ei.alpha0_rad = a0;
-  ei.CLbar_alpha = CLbar;
-  ei.Cmbar_alpha = Cmbar;
-  ei.vbar_ratio = a.vbar_ratio;
-  const aero::EricssonDerivatives e = aero::ericsson(ei);
-
-  // The forebody's quasi-steady rotational damping from its panels (heat shield and shoulder).
-  const aero::RateDerivatives rate = aero::rate_derivatives(body.solver(), aero::Attitude{a0, 0.0}, c);
-  double forebody_Cmq = 0.0;
-  for (geometry::Part p : {geometry::Part::heat_shield, geometry::Part::shoulder})
-    if (const auto& r = rate.parts[aero::part_index(p)]) forebody_Cmq += r->Cm_q;
-  const double Cmq = e.Cmq_cV + forebody_Cmq, Cmad = e.Cmalphadot_cV;
+  aero::DampingOptions opt;
+  opt.step_rad = a.step_deg * kDeg;
+  opt.vbar_ratio = a.vbar_ratio;
+  const aero::DampingDerivatives dd = aero::damping_derivatives(body, a0, c, model, opt);
+  const aero::SplitDerivatives& s = dd.split;
+  const aero::EricssonDerivatives& e = dd.ericsson;
+  const double CLbar = dd.CLbar_alpha, Cmbar = dd.Cmbar_alpha, forebody_Cmq = dd.forebody_Cmq_cV;
+  const double Cmq = dd.Cmq_cV, Cmad = dd.Cmalphadot_cV;
   const double cref = c.ref.length_m, D = a.diameter_m ? *a.diameter_m : 2 * cref;
   if (!(std::isfinite(D) && D > 0)) throw InputError("--diameter: must be a positive length in metres");
 
@@ -152,6 +145,13 @@ void run_derivs(const DerivsArgs& a) {
     aero::split_table(body, grid, grid, c.flow, model, c.ref).write(a.split_table);
     j["split_table"] = a.split_table;
   }
+  std::optional<aero::DampingTable> damping;
+  if (!a.damping_table.empty()) {
+    damping = aero::build_damping_table(body, c, model, table_machs, opt);
+    damping->description = a.in.body_name() + "; " + damping->description;
+    damping->write(a.damping_table);
+    j["damping_table"] = a.damping_table;
+  }
   if (a.json) {
     print_json(j);
     return;
@@ -174,6 +174,14 @@ void run_derivs(const DerivsArgs& a) {
                j["stability"]["zeta"].is_null() ? NAN : j["stability"]["zeta"].get<double>(),
                j["stability"]["static_stable"].get<bool>() ? "statically stable" : "statically UNSTABLE",
                j["stability"]["dynamic_stable"].get<bool>() ? "dynamically stable" : "dynamically UNSTABLE");
+  if (damping) {
+    fmt::print("  damping table {} (c/V, per rad):\n", a.damping_table);
+    for (const aero::DampingRow& r : damping->rows())
+      fmt::print("    M {:<8g} trim {:7.3f} deg  C_L_alpha {:8.4f}  C_m_alpha {:8.4f}  C_mq {:8.4f}  C_malphadot {:8.4f}  "
+                 "sum {:8.4f}\n",
+                 r.mach, r.alpha_trim_rad / kDeg, r.CL_alpha, r.Cm_alpha, r.Cmq_cV, r.Cmalphadot_cV,
+                 r.Cmq_plus_Cmalphadot_cV());
+  }
 }
 
 struct CalibrateArgs {
@@ -241,6 +249,12 @@ void add_stability_commands(CLI::App& app) {
   d->add_option("--split-table", da->split_table, "write C_S over (alpha_S, alpha_N) as CSV (the table model's format)");
   d->add_option("--split-range-deg", da->split_range_deg, "offsets from alpha0 of the split table's grid, deg")
       ->capture_default_str();
+  CLI::Option* dt = d->add_option("--damping-table", da->damping_table,
+                                  "write the damping table (per Mach: the stable trim under the afterbody model and the "
+                                  "dynamic derivatives there, docs/dynamic_stability.md) to this CSV");
+  d->add_option("--table-mach", da->table_mach,
+                "Mach numbers of the damping table: a,b,c or start:stop:step (default: --mach)")
+      ->needs(dt);
   d->add_option("--q-Pa", da->q_Pa, "flight condition: dynamic pressure, Pa");
   d->add_option("--rho", da->rho, "flight condition: density, kg/m^3");
   d->add_option("--mass", da->mass, "flight condition: mass, kg");

@@ -16,3 +16,6 @@ target_link_libraries(bench_dynamics PRIVATE capsule::dynamics benchmark::benchm
 
 add_executable(bench_tunnel bench_tunnel.cpp)
 target_link_libraries(bench_tunnel PRIVATE capsule::windtunnel benchmark::benchmark benchmark::benchmark_main capsule_warnings)
+
+add_executable(bench_pitch bench_pitch.cpp)
+target_link_libraries(bench_pitch PRIVATE capsule::dynamics benchmark::benchmark benchmark::benchmark_main capsule_warnings)

@@ -7,6 +7,8 @@ add_library(capsule_dynamics
   src/chapman.cpp
   src/point_mass.cpp
   src/aero_tables.cpp
+  src/pitch.cpp
+  src/pitch_analysis.cpp
 )
 add_library(capsule::dynamics ALIAS capsule_dynamics)
 target_include_directories(capsule_dynamics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -24,7 +24,8 @@ catch_discover_tests(test_geometry ${CAPSULE_CATCH_PROPERTIES})
 
 # The program's command-line contract, run against the real executable.
 add_executable(test_cli apps/test_cli.cpp)
-target_link_libraries(test_cli PRIVATE capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
+# capsule::aero only to read back the files the program writes (DampingTable::read).
+target_link_libraries(test_cli PRIVATE capsule::aero capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
 target_compile_definitions(test_cli PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
 add_dependencies(test_cli capsule)
 catch_discover_tests(test_cli ${CAPSULE_CATCH_PROPERTIES})
@@ -39,6 +40,7 @@ add_executable(test_aero
   aero/test_rate_derivatives.cpp
   aero/test_dynamic_derivatives.cpp
   aero/test_afterbody.cpp
+  aero/test_damping.cpp
 )
 target_link_libraries(test_aero PRIVATE capsule::aero capsule_catch_main capsule_warnings)
 catch_discover_tests(test_aero ${CAPSULE_CATCH_PROPERTIES})
@@ -51,6 +53,7 @@ add_executable(test_dynamics
   dynamics/test_point_mass.cpp
   dynamics/test_aero_tables.cpp
   dynamics/test_entry_models.cpp
+  dynamics/test_pitch.cpp
 )
 target_link_libraries(test_dynamics PRIVATE capsule::dynamics capsule_catch_main capsule_warnings)
 catch_discover_tests(test_dynamics ${CAPSULE_CATCH_PROPERTIES})

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capsule/aero/damping.hpp"
+
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
@@ -546,6 +548,51 @@ TEST_CASE("cli: calibrate to the flight trim", "[cli][derivs]") {
   CHECK(e["stability"]["static_stable"].get<bool>());
 }
 
+TEST_CASE("cli: derivs --damping-table writes the per-Mach table the pitch integrator reads", "[cli][derivs]") {
+  const fs::path table = scratch_dir() / "damping.csv";
+  const std::string base = "derivs --shape gemini --segments 72 --case gemini --at-trim ";
+  const auto j = json_of(base + "--damping-table " + table.string() + " --table-mach 20,5,10,5 --json");
+  CHECK(j["damping_table"].get<std::string>() == table.string());
+  const capsule::aero::DampingTable t = capsule::aero::DampingTable::read(table);
+  // Sorted, the duplicate dropped; the reference and the model carried.
+  REQUIRE(t.rows().size() == 3);
+  CHECK(t.rows()[0].mach == 5.0);
+  CHECK(t.rows()[2].mach == 20.0);
+  CHECK(t.afterbody() == "newtonian");
+  CHECK(t.reference().area_m2 == 4.1043);
+  CHECK(t.reference().point_B.z() == 0.038);
+  // At the case's own Mach the row is the derivs output at trim (both printed to round-trip precision).
+  const capsule::aero::DampingRow& r = t.rows()[2];
+  CHECK(r.alpha_trim_rad * 180 / 3.14159265358979323846 == Approx(j["alpha0_deg"].get<double>()).epsilon(1e-14));
+  CHECK(r.CL_alpha == j["CL_alpha_per_rad"].get<double>());
+  CHECK(r.Cm_alpha == j["Cm_alpha_per_rad"].get<double>());
+  CHECK(r.Cmq_cV == j["Cmq_cV"].get<double>());
+  CHECK(r.Cmalphadot_cV == j["Cmalphadot_cV"].get<double>());
+  // The default Mach list is the case's --mach; the text summary lists the rows.
+  const fs::path one = scratch_dir() / "damping_one.csv";
+  const Run text = run(base + "--mach 8 --damping-table " + one.string());
+  CAPTURE(text.err);
+  REQUIRE(text.code == 0);
+  CHECK_THAT(text.out, Contains("damping table"));
+  REQUIRE(capsule::aero::DampingTable::read(one).rows().size() == 1);
+  CHECK(capsule::aero::DampingTable::read(one).rows()[0].mach == 8.0);
+
+  const fs::path never = scratch_dir() / "damping_never.csv";
+  expect_invalid_input({
+      {base + "--damping-table " + never.string() + " --table-mach 0.5", "--table-mach"},
+      {base + "--damping-table " + never.string() + " --table-mach 5,inf", "--table-mach"},
+      {base + "--damping-table " + never.string() + " --table-mach 5,x", "--table-mach"},
+      {base + "--mach inf --afterbody reattachment:turn_deg=25,q_ratio=0.15 --damping-table " + never.string(),
+       "--table-mach"},
+      // The mirror image of the report's CG trims at negative alpha: no stable trim for the table.
+      {"derivs --shape gemini --segments 72 --case gemini --cg -1.145,0,-0.038 --alpha0-deg 14 --damping-table " +
+           never.string(), "--table-mach"},
+  });
+  CHECK_FALSE(fs::exists(never));
+  // --table-mach without --damping-table is a usage error.
+  CHECK(run(base + "--table-mach 5").code == 2);
+}
+
 // ---- the virtual tunnel (issue 6) ------------------------------------------------------------
 
 TEST_CASE("cli: tunnel free and forced, JSON contract and the model's own linearisation", "[cli][tunnel]") {
@@ -581,4 +628,81 @@ TEST_CASE("cli: tunnel free and forced, JSON contract and the model's own linear
       {cmd("free", "--scale 3"), "--scale"},
   });
   CHECK(run(cmd("sideways", "")).code == 2);
+}
+
+// ---- the pitching motion along the entry (issue 7) -------------------------------------------
+
+TEST_CASE("cli: pitch JSON contract, the report's constants in the run", "[cli][pitch]") {
+  const auto j = json_of("pitch --json");
+  for (const char* k : {"omega_n_at_max_q_rad_s", "zeta_at_max_q", "max_q_Pa", "t_max_q_s", "alpha_amplitude_deg",
+                        "equivalent_zeta_after_max_q", "thruster_on_time_s", "thruster_angular_impulse_Nms", "divergent"})
+    CHECK(j.contains(k));
+  // The run's omega_n and zeta at its maximum q follow (6.15) and (6.16) with the report's
+  // derivatives: the closed forms sqrt(S c 0.2/(m c^2)) sqrt(q) and 0.07338 sqrt(rho) (the
+  // latter printed to 4 digits: 1e-3).
+  const double S = 4.1043, c = 1.143, m = 2178;
+  const double q = j["max_q_Pa"].get<double>();
+  CHECK(j["omega_n_at_max_q_rad_s"].get<double>() == Approx(std::sqrt(S * c * 0.2 / (m * c * c) * q)).epsilon(1e-12));
+  CHECK(j["zeta_at_max_q"].get<double>() == Approx(0.07338 * std::sqrt(j["rho_max_q_kg_m3"].get<double>())).epsilon(1e-3));
+  // The amplitudes at the fixed times; released 10 deg off trim.
+  for (const char* t : {"0", "100", "170", "280", "360"}) CHECK(j["alpha_amplitude_deg"].contains(t));
+  CHECK(j["alpha_amplitude_deg"]["0"].get<double>() == 10.0);
+  // The report's damping (zeta 4e-3 to 2e-2) outweighs the decreasing frequency's zeta_eq
+  // (-1.5e-3) after maximum q: the amplitude decays and the run is not divergent.
+  CHECK(j["equivalent_zeta_after_max_q"].get<double>() < 0);
+  CHECK(j["alpha_amplitude_at_end_deg"].get<double>() < j["alpha_amplitude_at_max_q_deg"].get<double>());
+  CHECK_FALSE(j["divergent"].get<bool>());
+  CHECK(j["thruster_on_time_s"].get<double>() == 0.0);
+}
+
+TEST_CASE("cli: pitch with the rate deadband writes the CSV and the plot", "[cli][pitch]") {
+  const fs::path csv = scratch_dir() / "pitch.csv", png = scratch_dir() / "pitch.png";
+  const auto j = json_of("pitch --control rate-deadband:0.5:200 --moment-arm-m 1 --isp-s 273 --csv " + csv.string() +
+                         " --plot " + png.string() + " --json");
+  CHECK(j["control"] == "rate-deadband:0.5:200");
+  CHECK(j["thruster_on_time_s"].get<double>() > 0);
+  CHECK(j["thruster_angular_impulse_Nms"].get<double>() == Approx(200 * j["thruster_on_time_s"].get<double>()).epsilon(1e-9));
+  CHECK(j["propellant_kg"].get<double>() == Approx(j["thruster_angular_impulse_Nms"].get<double>() / (273 * 9.80665)).epsilon(1e-12));
+  const std::string text = slurp(csv);
+  CHECK(text.rfind("t_s,altitude_km,V_m_s,q_Pa,", 0) == 0);
+  CHECK(count_lines(text) > 10000);  // 0.02 s over ~367 s
+  CHECK(fs::file_size(png) > 10000);
+}
+
+TEST_CASE("cli: pitch, the nonlinear model on tables written by aero and derivs", "[cli][pitch]") {
+  // Tables over Mach 3-20 only: the entry (Mach 27 to 0.8) is clamped, with one warning naming
+  // the range.
+  const fs::path dir = scratch_dir() / "pitch_tables";
+  fs::create_directories(dir);
+  const std::string shape = "--shape gemini --segments 72 --case gemini --mach 20 ";
+  REQUIRE(run("aero " + shape + "--alpha-deg 0:40:1 --table-mach 3,20 --table " + (dir / "aero_table.csv").string()).code == 0);
+  REQUIRE(run("derivs " + shape + "--at-trim --table-mach 3,20 --damping-table " + (dir / "damping_table.csv").string()).code == 0);
+  const Run r = run("pitch --model nonlinear --tables " + dir.string() + " --amplitude0-deg 2 --json");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.err, Contains("warning: --tables: Mach") && Contains("3 to 20") && Contains("clamped"));
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["clamped"]["mach"][0].get<double>() < 3);
+  CHECK(j["clamped"]["mach"][1].get<double>() > 20);
+  CHECK(j["reached_end"].get<bool>());
+  // Its omega_n at max q is (6.13) with the tables' own C_m_alpha there.
+  const double Cma = j["derivatives_at_max_q"]["Cm_alpha_per_rad"].get<double>();
+  CHECK(j["omega_n_at_max_q_rad_s"].get<double>() ==
+        Approx(std::sqrt(-4.1043 * j["max_q_Pa"].get<double>() * 1.143 * Cma / (2178 * 1.143 * 1.143))).epsilon(1e-9));
+}
+
+TEST_CASE("cli: bad pitch input exits 3 with one line naming the flag", "[cli][pitch]") {
+  const fs::path none = scratch_dir() / "no_such_folder";
+  expect_invalid_input({
+      {"pitch --scenario apollo-4", "--scenario"},
+      {"pitch --Iy=-2845", "--Iy"},
+      {"pitch --mass-kg 0", "--mass-kg"},
+      {"pitch --control pid:1:2", "--control"},
+      {"pitch --control rate-deadband:0:200", "--control"},
+      {"pitch --amplitude0-deg 90", "--amplitude0-deg"},
+      {"pitch --model nonlinear --tables " + none.string(), "--tables"},
+      {"pitch --csv " + (none / "x.csv").string(), "--csv"},
+      {"pitch --control-period-s 0 --control rate-deadband:4:200", "--control-period-s"},
+  });
+  CHECK(run("pitch --model quadratic").code == 2);
 }

@@ -1,0 +1,116 @@
+#pragma once
+// The capsule's dynamic derivatives at one angle of attack (TR-651 sec. 6.4): the split-model
+// experiment's partials of C_S, Ericsson's time-lag relations (6.30)-(6.31) for the afterbody,
+// and the front panel's quasi-steady rotational damping (rate_derivatives.hpp); and the
+// per-Mach damping table that the pitch-motion integrator reads (docs/dynamic_stability.md,
+// "The damping table").
+//
+// Rates are non-dimensional with c/V (the report's convention, docs/notation.md); names ending
+// in _cV carry it. Derivatives are per rad, moments about ref.point_B (the CG, also the
+// rotation centre), reference area ref.area_m2 and length ref.length_m.
+//
+// Damping table file format: CSV with '#' header lines
+//   # capsule damping table 1
+//   # ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z
+//   # afterbody = <to_string(model)>
+//   # description = free text
+// then a header row
+//   mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV
+// and one row per Mach number, ascending. The last column is the sum of the two before it
+// (written for readers; checked on reading).
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/dynamic_derivatives.hpp"
+#include "capsule/aero/trim.hpp"
+
+namespace capsule::aero {
+
+struct DampingOptions {
+  /// The split-model difference step (split_derivatives: (0, 5 deg], else InputError naming --step-deg).
+  double step_rad = kDefaultSplitStepRad;
+  /// V_bar / V, the mean convective speed past the shoulder (> 0, else InputError naming --vbar-ratio).
+  double vbar_ratio = 1.0;
+};
+
+/// The dynamic derivatives at alpha0 (beta 0), rates with c/V, per rad.
+struct DampingDerivatives {
+  double alpha0_rad = 0.0;
+  SplitDerivatives split;          ///< the partials of C_S at (alpha0, alpha0) and the arms
+  EricssonDerivatives ericsson;    ///< (6.30)-(6.31): the afterbody's terms and the totals C_L_alpha, C_m_alpha
+  double CLbar_alpha = 0.0;        ///< the front panel's own C_L_alpha (heat shield + shoulder)
+  double Cmbar_alpha = 0.0;        ///< the front panel's own C_m_alpha about the CG
+  double forebody_Cmq_cV = 0.0;    ///< heat shield + shoulder, quasi-steady (rate_derivatives)
+  double Cmq_cV = 0.0;             ///< ericsson.Cmq_cV (afterbody) + forebody_Cmq_cV
+  double Cmalphadot_cV = 0.0;      ///< ericsson.Cmalphadot_cV (the afterbody's lag; the forebody has none)
+  double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }
+};
+std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d);
+
+/// The derivatives of `body` (whose pivot must be c.ref.point_B) at alpha0 under the afterbody
+/// `model` at c.flow: split_derivatives at opt.step_rad; the front panel's C_L_alpha and
+/// C_m_alpha by central differences at h = kDefaultDerivativeStepRad and h/2 with Richardson
+/// extrapolation; ericsson() with opt.vbar_ratio (xi_S taken as 0 when the afterbody carries no
+/// force, x_S being undefined); the forebody's C_m_q as the heat-shield and shoulder parts of
+/// rate_derivatives at (alpha0, 0). Throws capsule::InputError naming --step-deg or --vbar-ratio.
+DampingDerivatives damping_derivatives(const SplitBody& body, double alpha0_rad, const AeroCase& c,
+                                       const AfterbodyModel& model, const DampingOptions& opt = {});
+
+/// One Mach number of the damping table: the stable trim and the derivatives there.
+struct DampingRow {
+  double mach = 0.0;
+  double alpha_trim_rad = 0.0;
+  double CL_alpha = 0.0;        ///< per rad, the whole capsule (EricssonDerivatives::CL_alpha)
+  double Cm_alpha = 0.0;        ///< per rad, the whole capsule (EricssonDerivatives::Cm_alpha)
+  double Cmq_cV = 0.0;          ///< DampingDerivatives::Cmq_cV
+  double Cmalphadot_cV = 0.0;   ///< DampingDerivatives::Cmalphadot_cV
+  double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }
+};
+std::ostream& operator<<(std::ostream& os, const DampingRow& r);
+
+class DampingTable {
+ public:
+  /// Throws capsule::InputError unless there is at least one row, every Mach is finite and > 1
+  /// and the Mach numbers ascend strictly, and every other field is finite. `ref` is the
+  /// reference the coefficients belong to (written to the file; write() needs it positive),
+  /// `afterbody` the model's to_string() (free text; may be empty).
+  explicit DampingTable(std::vector<DampingRow> rows, Reference ref = {}, std::string afterbody = {});
+
+  const std::vector<DampingRow>& rows() const { return rows_; }
+  const Reference& reference() const { return ref_; }
+  const std::string& afterbody() const { return afterbody_; }
+  std::string description;  ///< one line of free text for the file
+
+  /// Every field linear in Mach between the two rows that bracket `mach`; outside the table the
+  /// end row is held (and `*clamped`, if given, set true; false otherwise). The returned row's
+  /// `mach` is the query clamped to the table's range. Throws capsule::InputError for a
+  /// non-finite Mach.
+  DampingRow at(double mach, bool* clamped = nullptr) const;
+
+  /// Writes the documented CSV, 17 significant digits (temporary file, then rename). Throws
+  /// capsule::InputError naming the file, also when the reference area or length is not positive.
+  void write(const std::filesystem::path& path) const;
+  /// Reads it back. Throws capsule::InputError naming the file (and the line) for a missing or
+  /// bad file: no '# capsule damping table 1' line, no or a bad reference line, a header row
+  /// other than the documented one, a field that is not a finite number, a Mach not above 1 or
+  /// not above the previous row's, a sum column that is not the sum, no data rows.
+  static DampingTable read(const std::filesystem::path& path);
+
+ private:
+  std::vector<DampingRow> rows_;
+  Reference ref_;
+  std::string afterbody_;
+};
+
+/// One row per Mach number (finite, > 1, strictly ascending, else InputError naming
+/// --table-mach): at c.flow with its Mach set to it (gamma and the Cp_max law kept), the stable
+/// trim of the capsule under `model` nearest alpha = 0 in 0..40 deg (find_model_trim; none is an
+/// InputError naming --table-mach and the Mach), and damping_derivatives there. The split body is
+/// built once (Mach only scales the pressures). The table carries c.ref and to_string(model).
+DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const AfterbodyModel& model,
+                                 const std::vector<double>& mach, const DampingOptions& opt = {});
+
+}  // namespace capsule::aero

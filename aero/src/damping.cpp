@@ -1,0 +1,275 @@
+#include "capsule/aero/damping.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "capsule/aero/calibration.hpp"
+#include "capsule/aero/rate_derivatives.hpp"
+#include "capsule/geometry/atomic_file.hpp"
+#include "capsule/geometry/error.hpp"
+
+namespace capsule::aero {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr const char* kMagic = "# capsule damping table 1";
+constexpr const char* kHeader =
+    "mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV";
+constexpr std::size_t kFields = 7;
+
+// The front panel's own C_L_alpha and C_m_alpha (heat shield and shoulder), central differences
+// at h = 0.5 deg with Richardson extrapolation (as static_derivatives).
+std::pair<double, double> front_derivatives(const SplitBody& body, double a0, const AeroCase& c) {
+  auto coef = [&](double a) {
+    const auto [F, M] = body.front_load(a, c.flow);
+    return make_coefficients(F, M, Attitude{a, 0.0}, c.ref);
+  };
+  auto diff = [&](double h) {
+    const auto p = coef(a0 + h), m = coef(a0 - h);
+    return std::pair{(p.CL - m.CL) / (2 * h), (p.Cm - m.Cm) / (2 * h)};
+  };
+  const double h = kDefaultDerivativeStepRad;
+  const auto d1 = diff(h), d2 = diff(h / 2);
+  return {(4 * d2.first - d1.first) / 3, (4 * d2.second - d1.second) / 3};
+}
+
+// A number for a message (6 significant digits).
+std::string number_text(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(line);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+double parse_number(const std::string& text, const std::string& where) {
+  std::string t = text;
+  t.erase(0, t.find_first_not_of(" \t"));
+  t.erase(t.find_last_not_of(" \t\r") + 1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
+    throw InputError(where + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+}  // namespace
+
+// ---- the derivatives at one angle -------------------------------------------------------------
+
+DampingDerivatives damping_derivatives(const SplitBody& body, double a0, const AeroCase& c, const AfterbodyModel& model,
+                                       const DampingOptions& opt) {
+  EricssonInput ei;
+  ei.vbar_ratio = opt.vbar_ratio;
+  ei.validate();  // before the split-model experiment, not after it
+  DampingDerivatives d;
+  d.alpha0_rad = a0;
+  d.split = split_derivatives(body, a0, c.flow, model, c.ref, opt.step_rad);
+  const SplitDerivatives& s = d.split;
+  std::tie(d.CLbar_alpha, d.Cmbar_alpha) = front_derivatives(body, a0, c);
+  ei.dCS_dalphaS = s.dCS_dalphaS;
+  ei.dCS_dalphaN = s.dCS_dalphaN;
+  ei.xi_S = std::isfinite(s.xi_S) ? s.xi_S : 0.0;  // no afterbody force: no arm either
+  ei.xi_N = s.xi_N;
+  ei.alpha0_rad = a0;
+  ei.CLbar_alpha = d.CLbar_alpha;
+  ei.Cmbar_alpha = d.Cmbar_alpha;
+  d.ericsson = ericsson(ei);
+
+  // The forebody's quasi-steady rotational damping from its panels (heat shield and shoulder).
+  const RateDerivatives rate = rate_derivatives(body.solver(), Attitude{a0, 0.0}, c);
+  d.forebody_Cmq_cV = 0.0;
+  for (geometry::Part p : {geometry::Part::heat_shield, geometry::Part::shoulder})
+    if (const auto& r = rate.parts[part_index(p)]) d.forebody_Cmq_cV += r->Cm_q;
+  d.Cmq_cV = d.ericsson.Cmq_cV + d.forebody_Cmq_cV;
+  d.Cmalphadot_cV = d.ericsson.Cmalphadot_cV;
+  return d;
+}
+
+std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d) {
+  return os << "DampingDerivatives{alpha0 " << d.alpha0_rad / kDeg << " deg, CLbar_alpha " << d.CLbar_alpha
+            << ", Cmbar_alpha " << d.Cmbar_alpha << ", " << d.ericsson << ", forebody Cmq " << d.forebody_Cmq_cV
+            << ", Cmq " << d.Cmq_cV << ", Cmalphadot " << d.Cmalphadot_cV << " (c/V)}";
+}
+
+std::ostream& operator<<(std::ostream& os, const DampingRow& r) {
+  return os << "DampingRow{M " << r.mach << ", trim " << r.alpha_trim_rad / kDeg << " deg, CL_alpha " << r.CL_alpha
+            << ", Cm_alpha " << r.Cm_alpha << ", Cmq " << r.Cmq_cV << ", Cmalphadot " << r.Cmalphadot_cV << " (c/V)}";
+}
+
+// ---- the table --------------------------------------------------------------------------------
+
+DampingTable::DampingTable(std::vector<DampingRow> rows, Reference ref, std::string afterbody)
+    : rows_(std::move(rows)), ref_(ref), afterbody_(std::move(afterbody)) {
+  if (rows_.empty()) throw InputError("damping table: no rows");
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const DampingRow& r = rows_[i];
+    const std::string row = "damping table: row " + std::to_string(i + 1) + " (M " + number_text(r.mach) + ")";
+    if (!(std::isfinite(r.mach) && r.mach > 1.0)) throw InputError(row + ": the Mach number must be finite and above 1");
+    if (i > 0 && !(r.mach > rows_[i - 1].mach))
+      throw InputError(row + ": the Mach numbers must ascend strictly (previous row M " + number_text(rows_[i - 1].mach) +
+                       ")");
+    for (double v : {r.alpha_trim_rad, r.CL_alpha, r.Cm_alpha, r.Cmq_cV, r.Cmalphadot_cV})
+      if (!std::isfinite(v)) throw InputError(row + ": a non-finite value");
+  }
+}
+
+DampingRow DampingTable::at(double mach, bool* clamped) const {
+  if (!std::isfinite(mach)) throw InputError("damping table lookup at a non-finite Mach number (" + number_text(mach) + ")");
+  if (clamped) *clamped = false;
+  if (mach <= rows_.front().mach || mach >= rows_.back().mach) {
+    const DampingRow& end = mach <= rows_.front().mach ? rows_.front() : rows_.back();
+    if (clamped) *clamped = mach != end.mach;
+    return end;
+  }
+  const auto it = std::upper_bound(rows_.begin(), rows_.end(), mach,
+                                   [](double m, const DampingRow& r) { return m < r.mach; });
+  const DampingRow& b = *it;
+  const DampingRow& a = *(it - 1);
+  const double w = (mach - a.mach) / (b.mach - a.mach);
+  auto lerp = [w](double x0, double x1) { return x0 + w * (x1 - x0); };
+  DampingRow r;
+  r.mach = mach;
+  r.alpha_trim_rad = lerp(a.alpha_trim_rad, b.alpha_trim_rad);
+  r.CL_alpha = lerp(a.CL_alpha, b.CL_alpha);
+  r.Cm_alpha = lerp(a.Cm_alpha, b.Cm_alpha);
+  r.Cmq_cV = lerp(a.Cmq_cV, b.Cmq_cV);
+  r.Cmalphadot_cV = lerp(a.Cmalphadot_cV, b.Cmalphadot_cV);
+  return r;
+}
+
+void DampingTable::write(const std::filesystem::path& path) const {
+  if (!(std::isfinite(ref_.area_m2) && ref_.area_m2 > 0 && std::isfinite(ref_.length_m) && ref_.length_m > 0 &&
+        ref_.point_B.allFinite()))
+    throw InputError("cannot write damping table '" + path.string() +
+                     "': the reference area and length must be positive and the moment reference finite");
+  std::ostringstream out;
+  out.precision(std::numeric_limits<double>::max_digits10);
+  out << kMagic << "\n";
+  out << "# ref_area_m2 = " << ref_.area_m2 << ", ref_length_m = " << ref_.length_m << ", moment_ref_m = "
+      << ref_.point_B.x() << " " << ref_.point_B.y() << " " << ref_.point_B.z() << "\n";
+  std::string ab = afterbody_, d = description;
+  std::replace(ab.begin(), ab.end(), '\n', ' ');
+  std::replace(d.begin(), d.end(), '\n', ' ');
+  out << "# afterbody = " << ab << "\n";
+  out << "# description = " << d << "\n";
+  out << "# per rad at the stable trim; rates non-dimensional with c/V, moments with S c (TR-651)\n";
+  out << kHeader << "\n";
+  for (const DampingRow& r : rows_)
+    out << r.mach << "," << r.alpha_trim_rad / kDeg << "," << r.CL_alpha << "," << r.Cm_alpha << "," << r.Cmq_cV << ","
+        << r.Cmalphadot_cV << "," << r.Cmq_plus_Cmalphadot_cV() << "\n";
+  geometry::write_file_atomically(path, out.str());
+}
+
+DampingTable DampingTable::read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open damping table '" + path.string() + "'");
+  const std::string where = "damping table '" + path.string() + "'";
+  Reference ref;
+  std::string afterbody, description;
+  bool magic = false, have_ref = false, have_header = false;
+  std::vector<DampingRow> rows;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string at_line = where + " line " + std::to_string(lineno);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (line.rfind(kMagic, 0) == 0) magic = true;
+      if (line.rfind("# ref_area_m2 = ", 0) == 0) {
+        std::string s = line.substr(2);
+        std::replace(s.begin(), s.end(), ',', ' ');
+        std::istringstream is(s);
+        std::string k1, eq1, k2, eq2, k3, eq3;
+        if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >>
+              ref.point_B.y() >> ref.point_B.z()) ||
+            k2 != "ref_length_m" || k3 != "moment_ref_m")
+          throw InputError(at_line + ": malformed reference line");
+        have_ref = true;
+      }
+      if (line.rfind("# afterbody = ", 0) == 0) afterbody = line.substr(14);
+      if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
+      continue;
+    }
+    if (!have_header) {
+      if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line before the data)");
+      if (line != kHeader) throw InputError(at_line + ": unexpected header row (expected '" + kHeader + "')");
+      have_header = true;
+      continue;
+    }
+    const auto f = split(line, ',');
+    if (f.size() != kFields) throw InputError(at_line + ": expected " + std::to_string(kFields) + " fields");
+    std::array<double, kFields> v{};
+    for (std::size_t k = 0; k < kFields; ++k) v[k] = parse_number(f[k], at_line);
+    DampingRow r{v[0], v[1] * kDeg, v[2], v[3], v[4], v[5]};
+    if (!(r.mach > 1.0)) throw InputError(at_line + ": the Mach number " + f[0] + " is not above 1");
+    if (!rows.empty() && !(r.mach > rows.back().mach))
+      throw InputError(at_line + ": the Mach number " + f[0] + " does not ascend (previous row M " +
+                       number_text(rows.back().mach) + ")");
+    // The sum column is redundant; a hand-edited file whose sum disagrees with its parts is refused.
+    // 1e-9 relative: a file printed to 10 digits passes, a changed digit does not.
+    if (std::abs(v[6] - (v[4] + v[5])) > 1e-9 * std::max(1.0, std::abs(v[4]) + std::abs(v[5])))
+      throw InputError(at_line + ": Cmq_plus_Cmalphadot_cV " + f[6] + " is not Cmq_cV + Cmalphadot_cV");
+    rows.push_back(r);
+  }
+  if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line)");
+  if (!have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
+  if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
+      !ref.point_B.allFinite())
+    throw InputError(where + ": the reference area and length must be positive and the moment reference finite");
+  if (!have_header) throw InputError(where + ": no header row ('" + kHeader + "')");
+  if (rows.empty()) throw InputError(where + ": no data rows");
+  DampingTable t(std::move(rows), ref, afterbody);
+  t.description = description;
+  return t;
+}
+
+DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const AfterbodyModel& model,
+                                 const std::vector<double>& mach, const DampingOptions& opt) {
+  if (mach.empty()) throw InputError("--table-mach: empty list");
+  for (std::size_t i = 0; i < mach.size(); ++i) {
+    if (!(std::isfinite(mach[i]) && mach[i] > 1.0))
+      throw InputError("--table-mach: the damping table's Mach numbers must be finite and above 1, got " +
+                       number_text(mach[i]));
+    if (i > 0 && !(mach[i] > mach[i - 1])) throw InputError("--table-mach: the Mach numbers must ascend strictly");
+  }
+  std::vector<DampingRow> rows;
+  rows.reserve(mach.size());
+  for (double m : mach) {
+    AeroCase cm = c;
+    cm.flow.mach = m;
+    cm.flow.validate();
+    const auto t = find_model_trim(body, cm.flow, model, cm.ref);
+    if (!t)
+      throw InputError("--table-mach: no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
+                       to_string(model));
+    const DampingDerivatives d = damping_derivatives(body, t->alpha_rad, cm, model, opt);
+    rows.push_back({m, t->alpha_rad, d.ericsson.CL_alpha, d.ericsson.Cm_alpha, d.Cmq_cV, d.Cmalphadot_cV});
+  }
+  DampingTable table(std::move(rows), c.ref, to_string(model));
+  std::ostringstream d;
+  d << "stable trim per Mach; vbar_ratio = " << opt.vbar_ratio << ", step_deg = " << opt.step_rad / kDeg
+    << ", gamma = " << c.flow.gamma << ", cp_max = " << to_string(c.flow.cp_max_law);
+  if (c.flow.cp_max_law == CpMaxLaw::given) d << " " << c.flow.cp_max_given;
+  table.description = d.str();
+  return table;
+}
+
+}  // namespace capsule::aero

@@ -1,0 +1,453 @@
+// capsule pitch: the pitching motion along the entry, free and controlled (TR-651 sec. 6.3).
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <fmt/core.h>
+
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/table.hpp"
+#include "capsule/dynamics/aero_tables.hpp"
+#include "capsule/dynamics/pitch.hpp"
+#include "capsule/dynamics/pitch_analysis.hpp"
+#include "capsule/geometry/atomic_file.hpp"
+#include "capsule/geometry/error.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+
+namespace capsule::cli {
+namespace {
+
+using namespace capsule::dynamics;
+constexpr double kDeg = kPi / 180.0;
+constexpr double km = 1e3;
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+struct PitchArgs {
+  std::string scenario = "gemini-xii";
+  std::string model = "linear";
+  std::string derivatives = "report";
+  double damping_bracket = -2.0;
+  std::string control = "none";
+  double control_period_s = 0.01;
+  double moment_arm_m = 0.0, isp_s = 0.0;
+  double amplitude0_deg = 10.0;
+  std::string tables;
+  std::string afterbody = "newtonian";
+  double ld = 0.19;
+  double roll_start_s = 170.0, roll_rate_deg_s = 15.0;
+  double ballistic_coefficient = 1.46045e-3;
+  double mass_kg = 2178.0;
+  std::optional<double> Iy;
+  double entry_altitude_km = 90.0, end_altitude_km = 15.0;
+  double inclination_deg = 30.0;
+  std::string atmosphere = "us76";
+  double output_interval_s = 0.02;
+  double fit_window_s = 80.0;
+  std::string csv, plot;
+  bool json = false;
+};
+
+// The tables of the nonlinear model (and of --derivatives computed): DIR/aero_table.csv and
+// DIR/damping_table.csv, or built here from the gemini preset.
+struct LoadedTables {
+  std::unique_ptr<PitchTables> tables;
+  aero::AeroTable statics;
+  std::string source;
+};
+
+LoadedTables load_tables(const PitchArgs& a) {
+  LoadedTables t;
+  if (!a.tables.empty()) {
+    const std::filesystem::path dir(a.tables);
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw InputError("--tables: '" + a.tables + "' is not a folder");
+    const auto st = dir / "aero_table.csv", dm = dir / "damping_table.csv";
+    if (!std::filesystem::exists(st, ec))
+      throw InputError("--tables: no " + st.string() + " (write it with `capsule aero ... --table`)");
+    if (!std::filesystem::exists(dm, ec))
+      throw InputError("--tables: no " + dm.string() + " (write it with `capsule derivs ... --damping-table`)");
+    t.statics = aero::AeroTable::read(st);
+    t.tables = std::make_unique<PitchTables>(t.statics, aero::DampingTable::read(dm));
+    t.source = a.tables;
+    return t;
+  }
+  // The gemini preset: the Newtonian table over the Mach numbers of the entry, the damping of the
+  // separated-flow model (--afterbody) at each Mach's trim.
+  AeroOptions o;
+  o.shape = "gemini";
+  o.case_name = "gemini";
+  o.mach = 20.0;
+  const geometry::Mesh mesh = o.mesh();
+  const aero::AeroCase c = o.aero_case();
+  const aero::NewtonianSolver solver(mesh, o.shadow_options());
+  const std::vector<double> mach = {1.5, 2, 3, 5, 10, 20, 30};
+  std::vector<double> alpha;
+  for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
+  t.statics = aero::build_table(solver, mach, alpha, {0.0}, c);
+  const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
+  const aero::SplitBody body(mesh, c.ref.point_B, o.shadow_options());
+  t.tables = std::make_unique<PitchTables>(t.statics, aero::build_damping_table(body, c, model, mach));
+  t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
+  return t;
+}
+
+// The derivatives of the tables at their Mach rows, linear in Mach between (held outside).
+std::function<PitchDerivatives(double)> tabulated_derivatives(const PitchTables& t) {
+  auto rows = std::make_shared<std::vector<std::pair<double, PitchDerivatives>>>();
+  for (double m : t.mach())
+    if (const auto d = t.derivatives(m)) rows->push_back({m, *d});
+  if (rows->empty()) throw InputError("--tables: the aerodynamic table has no stable trim at any Mach");
+  return [rows](double mach) {
+    const auto& r = *rows;
+    if (mach <= r.front().first || r.size() == 1) return r.front().second;
+    if (mach >= r.back().first) return r.back().second;
+    std::size_t i = 0;
+    while (r[i + 1].first < mach) ++i;
+    const double w = (mach - r[i].first) / (r[i + 1].first - r[i].first);
+    const PitchDerivatives &p = r[i].second, &q = r[i + 1].second;
+    PitchDerivatives d;
+    auto lerp = [w](double x, double y) { return x + w * (y - x); };
+    d.alpha_trim_rad = lerp(p.alpha_trim_rad, q.alpha_trim_rad);
+    d.Cm_alpha = lerp(p.Cm_alpha, q.Cm_alpha);
+    d.CL_alpha = lerp(p.CL_alpha, q.CL_alpha);
+    d.Cmq_cV = lerp(p.Cmq_cV, q.Cmq_cV);
+    d.Cmalphadot_cV = lerp(p.Cmalphadot_cV, q.Cmalphadot_cV);
+    return d;
+  };
+}
+
+void write_csv(const std::string& path, const PitchRun& run) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t_s,altitude_km,V_m_s,q_Pa,rho_kg_m3,mach,alpha_deg,alpha_trim_deg,delta_alpha_deg,alpha_dot_deg_s,"
+         "pitch_rate_deg_s,omega_n_rad_s,zeta,control_torque_Nm,bank_deg\n";
+  for (const PitchSample& s : run.history)
+    out << s.time_s << ',' << s.altitude_m / km << ',' << s.speed_m_s << ',' << s.dynamic_pressure_Pa << ','
+        << s.density_kg_m3 << ',' << s.mach << ',' << s.alpha_rad / kDeg << ',' << s.alpha_trim_rad / kDeg << ','
+        << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
+        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ',' << s.bank_rad / kDeg << '\n';
+  geometry::write_file_atomically(path, out.str());
+}
+
+void plot_run(const std::string& path, const PitchRun& run, const std::vector<AmplitudePoint>& env,
+              const std::vector<AmplitudePoint>& wkb, const std::string& title) {
+  PlotData h{"h", {}}, e{"e", {}}, w{"w", {}};
+  // At most ~20000 rows: every k-th sample.
+  const std::size_t k = std::max<std::size_t>(1, run.history.size() / 20000);
+  for (std::size_t i = 0; i < run.history.size(); i += k) {
+    const PitchSample& s = run.history[i];
+    h.rows.push_back({s.time_s, s.alpha_rad / kDeg, s.alpha_trim_rad / kDeg, s.dynamic_pressure_Pa / 1e3,
+                      s.control_torque_Nm, s.pitch_rate_rad_s / kDeg});
+  }
+  // The envelope drawn about the local trim.
+  auto trim_at = [&](double t) {
+    for (const PitchSample& s : run.history)
+      if (s.time_s >= t) return s.alpha_trim_rad;
+    return run.final.alpha_trim_rad;
+  };
+  for (const AmplitudePoint& p : env) {
+    const double tr = trim_at(p.time_s);
+    e.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
+  }
+  for (const AmplitudePoint& p : wkb) {
+    const double tr = trim_at(p.time_s);
+    w.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
+  }
+  std::string t = title;
+  for (char& c : t)
+    if (c == '\'' || c == '"') c = ' ';
+  const std::string script = fmt::format(R"(set multiplot layout 3,1 title '{}'
+set grid
+set key top right
+set xlabel 't (s)'
+set ylabel 'alpha (deg)'
+plot $h using 1:2 with lines lw 1 title 'alpha', $h using 1:3 with lines dt 3 lw 2 title 'static trim', $e using 1:2 with lines lw 2 lc rgb 'red' title 'envelope (extrema)', $e using 1:3 with lines lw 2 lc rgb 'red' notitle, $w using 1:2 with lines dt 2 lw 2 lc rgb 'dark-green' title 'free flight, slowly varying (Sommer-Tobak) envelope', $w using 1:3 with lines dt 2 lw 2 lc rgb 'dark-green' notitle
+set ylabel 'dynamic pressure (kPa)'
+unset key
+plot $h using 1:4 with lines lw 2
+set ylabel 'control torque (N m)'
+set y2label 'pitch rate (deg/s)'
+set y2tics
+set key top right
+plot $h using 1:5 with lines lw 2 title 'torque', $h using 1:6 axes x1y2 with lines lw 1 dt 2 title 'pitch rate'
+unset multiplot)",
+                                         t);
+  render_gnuplot_png(path, {h, e, w}, script, 1200, 1200);
+}
+
+void run_pitch(const PitchArgs& a) {
+  if (a.scenario != "gemini-xii") throw InputError("--scenario: unknown scenario '" + a.scenario + "' (known: gemini-xii)");
+  if (a.model != "linear" && a.model != "nonlinear")
+    throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
+  if (a.derivatives != "report" && a.derivatives != "computed")
+    throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
+  if (a.model == "nonlinear" && a.derivatives == "report" && a.damping_bracket != -2.0)
+    throw UsageError("--damping-bracket sets the report's derivatives of the linear model");
+  if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
+    throw InputError(fmt::format("--amplitude0-deg: must lie in [-45, 45], got {}", a.amplitude0_deg));
+  if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 1))
+    throw InputError(fmt::format("--ld: the lift-up phase's L/D must lie in [-1, 1], got {}", a.ld));
+  if (!(std::isfinite(a.roll_start_s) && a.roll_start_s >= 0))
+    throw InputError(fmt::format("--roll-start-s: must be >= 0, got {}", a.roll_start_s));
+  if (!(std::isfinite(a.roll_rate_deg_s) && std::abs(a.roll_rate_deg_s) <= 360))
+    throw InputError(fmt::format("--roll-rate-deg-s: must lie in [-360, 360], got {}", a.roll_rate_deg_s));
+  if (!(std::isfinite(a.entry_altitude_km) && a.entry_altitude_km > 20 && a.entry_altitude_km <= 200))
+    throw InputError(fmt::format("--entry-altitude-km: must lie in (20, 200] km, got {}", a.entry_altitude_km));
+  if (!(std::isfinite(a.end_altitude_km) && a.end_altitude_km >= 0 && a.end_altitude_km < a.entry_altitude_km))
+    throw InputError(fmt::format("--end-altitude-km: must lie in [0, entry altitude), got {}", a.end_altitude_km));
+  if (!(std::isfinite(a.ballistic_coefficient) && a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0))
+    throw InputError(fmt::format("--ballistic-coefficient: must lie in (1e-5, 1) m^2/kg, got {}", a.ballistic_coefficient));
+  if (!(std::isfinite(a.fit_window_s) && a.fit_window_s > 0))
+    throw InputError(fmt::format("--fit-window-s: must be positive, got {}", a.fit_window_s));
+  if (!(std::isfinite(a.inclination_deg) && std::abs(a.inclination_deg) <= 180))
+    throw InputError(fmt::format("--inclination-deg: must lie in [-180, 180], got {}", a.inclination_deg));
+  if (!a.csv.empty()) {
+    std::error_code ec;
+    const std::filesystem::path p(a.csv);
+    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
+      throw InputError("--csv: the folder of '" + a.csv + "' does not exist");
+  }
+
+  PitchVehicle vehicle;
+  vehicle.mass_kg = a.mass_kg;
+  vehicle.Iy_kg_m2 = a.Iy ? *a.Iy : a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
+  vehicle.validate();
+  ControlLaw control = parse_control(a.control);
+  control.period_s = a.control_period_s;
+  control.moment_arm_m = a.moment_arm_m;
+  control.isp_s = a.isp_s;
+  PitchOptions opt;
+  opt.output_interval_s = a.output_interval_s;
+
+  const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
+  LoadedTables lt;
+  if (need_tables) {
+    lt = load_tables(a);
+    vehicle.ref_area_m2 = lt.tables->reference().area_m2;
+    vehicle.ref_length_m = lt.tables->reference().length_m;
+    if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
+  }
+
+  const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
+  EntryOptions entry;
+  entry.atmosphere = atm.get();
+  entry.inclination_rad = a.inclination_deg * kDeg;
+  entry.end_altitude_m = a.end_altitude_km * km;
+  const PlanarState s0 = gemini_xii_entry_state(a.entry_altitude_km * km);
+
+  BankProgram bank;
+  bank.roll_start_s = a.roll_start_s;
+  bank.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
+  if (a.roll_rate_deg_s == 0.0) bank.rolling_bank_rad = 90.0 * kDeg;  // no lift in the vertical plane
+  double ld_trim = a.ld;
+  std::function<PitchDerivatives(double)> derivs;
+  std::unique_ptr<EntryAerodynamics> path_aero;
+  if (need_tables) {
+    derivs = tabulated_derivatives(*lt.tables);
+    // The lift-up phase flies the bank that gives the vertical L/D --ld (lift modulation).
+    const double M0 = s0.along_track_speed_m_s / atm->state(a.entry_altitude_km * km).speed_of_sound_m_s;
+    const PitchDerivatives d0 = derivs(M0);
+    const auto s = lt.tables->at(M0, d0.alpha_trim_rad);
+    ld_trim = -s.CL / s.CD;
+    bank.sigma0_rad = std::abs(a.ld) < std::abs(ld_trim) ? std::acos(a.ld / ld_trim) : (a.ld * ld_trim >= 0 ? 0.0 : kPi);
+    path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
+  } else {
+    const PitchDerivatives d = report_gemini_derivatives(vehicle, a.damping_bracket);
+    derivs = [d](double) { return d; };
+    path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
+  }
+  const double A0 = a.amplitude0_deg * kDeg;
+
+  PitchRun run;
+  std::optional<EntryResult> path_entry;
+  if (a.model == "linear") {
+    path_entry = entry_trajectory(s0, *path_aero, bank, entry);
+    run = simulate_linear_pitch(FlightPath::from_entry(*path_entry), vehicle, derivs, A0, control, opt);
+  } else {
+    run = simulate_nonlinear_pitch(s0, vehicle, *lt.tables, bank, A0, control, entry, opt);
+  }
+  if (run.clamped_mach.any)
+    fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; clamped\n",
+               run.clamped_mach.min, run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
+  if (run.clamped_alpha_rad.any)
+    fmt::print(stderr, "warning: --tables: alpha {:.3g} to {:.3g} deg lies outside the table's {:g} to {:g} deg; clamped\n",
+               run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg, lt.tables->alpha_rad().front() / kDeg,
+               lt.tables->alpha_rad().back() / kDeg);
+
+  // ---- analysis ----
+  const PitchSample* mq = &run.history.front();
+  for (const PitchSample& s : run.history)
+    if (s.dynamic_pressure_Pa > mq->dynamic_pressure_Pa) mq = &s;
+  const std::vector<Extremum> ext = extrema(run.history);
+  const std::vector<AmplitudePoint> env = amplitude_envelope(ext);
+  const double t0 = run.history.front().time_s, A0abs = std::abs(A0);
+  nlohmann::json amp = nlohmann::json::object();
+  const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
+  for (double t : fixed_times)
+    amp[fmt::format("{:g}", t)] = t <= run.final.time_s ? nlohmann::json(amplitude_at(env, t, t0, A0abs) / kDeg)
+                                                        : nlohmann::json(nullptr);
+  const auto fit = fit_frequency(run.history, mq->time_s, std::min(mq->time_s + a.fit_window_s, run.final.time_s));
+  const double amp_max_q = amplitude_at(env, mq->time_s, t0, A0abs);
+  const double amp_end = amplitude_at(env, run.final.time_s, t0, A0abs);
+  const bool divergent = amp_end > amp_max_q;
+  // The slowly-varying envelope from the first measured amplitude where omega_n changes slowly
+  // (|d omega_n/dt| < 0.05 omega_n^2: twenty cycles per e-fold of the frequency and more).
+  std::optional<AmplitudePoint> anchor;
+  for (std::size_t i = 1; i < run.history.size() && !anchor; ++i) {
+    const PitchSample &p = run.history[i - 1], &s = run.history[i];
+    const double w = s.omega_n_rad_s, dw = (s.omega_n_rad_s - p.omega_n_rad_s) / (s.time_s - p.time_s);
+    if (std::isfinite(w) && w > 0 && std::abs(dw) < 0.05 * w * w)
+      for (const AmplitudePoint& e : env)
+        if (e.time_s >= s.time_s) {
+          anchor = e;
+          break;
+        }
+  }
+  std::vector<AmplitudePoint> wkb;
+  nlohmann::json wkb_json = nullptr;
+  if (anchor) {
+    std::vector<double> times;
+    for (double t = anchor->time_s; t <= run.final.time_s; t += 2.0) times.push_back(t);
+    wkb = slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, times);
+    nlohmann::json at = nlohmann::json::object();
+    for (double t : fixed_times)
+      if (t >= anchor->time_s && t <= run.final.time_s)
+        at[fmt::format("{:g}", t)] =
+            number_or_null(slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, {t})[0].amplitude_rad / kDeg);
+    wkb_json = {{"anchor_time_s", anchor->time_s}, {"anchor_amplitude_deg", anchor->amplitude_rad / kDeg},
+                {"alpha_amplitude_deg", at}};
+  }
+  nlohmann::json peaks = nlohmann::json::array();
+  for (const Extremum& e : ext)
+    if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
+
+  const PitchDerivatives dmq = derivs(mq->mach);
+  nlohmann::json j;
+  j["scenario"] = a.scenario;
+  j["model"] = a.model;
+  j["derivatives_source"] = need_tables ? "tables" : "report";
+  j["tables"] = need_tables ? nlohmann::json(lt.source) : nlohmann::json(nullptr);
+  j["control"] = to_string(control);
+  j["vehicle"] = {{"mass_kg", vehicle.mass_kg}, {"Iy_kg_m2", vehicle.Iy_kg_m2}, {"ref_area_m2", vehicle.ref_area_m2},
+                  {"ref_length_m", vehicle.ref_length_m}};
+  j["derivatives_at_max_q"] = {{"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
+                               {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV},
+                               {"Cmalphadot_cV", dmq.Cmalphadot_cV}};
+  j["frequency_constant_rad_s_per_sqrtPa"] = number_or_null(frequency_constant(vehicle, dmq));
+  j["damping_constant_per_sqrt_kg_m3"] = number_or_null(damping_constant(vehicle, dmq));
+  j["bank"] = {{"sigma0_deg", bank.sigma0_rad / kDeg}, {"roll_start_s", bank.roll_start_s},
+               {"roll_rate_deg_s", a.roll_rate_deg_s}, {"ld", a.ld}, {"ld_at_trim", ld_trim}};
+  j["amplitude0_deg"] = a.amplitude0_deg;
+  j["max_q_Pa"] = mq->dynamic_pressure_Pa;
+  j["t_max_q_s"] = mq->time_s;
+  j["h_max_q_km"] = mq->altitude_m / km;
+  j["V_max_q_m_s"] = mq->speed_m_s;
+  j["rho_max_q_kg_m3"] = mq->density_kg_m3;
+  j["mach_max_q"] = mq->mach;
+  j["omega_n_at_max_q_rad_s"] = number_or_null(mq->omega_n_rad_s);
+  j["zeta_at_max_q"] = number_or_null(mq->zeta);
+  if (control.kind == ControlLaw::Kind::pd && std::isfinite(mq->omega_n_rad_s)) {
+    const ClosedLoop cl = closed_loop(mq->omega_n_rad_s, mq->zeta, control.K0_Nm_per_rad / vehicle.Iy_kg_m2,
+                                      control.K1_Nms_per_rad / vehicle.Iy_kg_m2);
+    j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
+  }
+  j["alpha_amplitude_deg"] = amp;
+  j["alpha_amplitude_at_max_q_deg"] = amp_max_q / kDeg;
+  j["alpha_amplitude_at_end_deg"] = amp_end / kDeg;
+  j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : nlohmann::json(nullptr);
+  if (fit)
+    j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
+                                    {"slope_rad_s2", fit->slope_rad_s2}};
+  j["slowly_varying_envelope"] = wkb_json;
+  j["peaks_after_max_q"] = peaks;
+  j["divergent"] = divergent;
+  j["thruster_on_time_s"] = run.thruster_on_time_s;
+  j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
+  j["propellant_kg"] = run.propellant_kg ? nlohmann::json(*run.propellant_kg) : nlohmann::json(nullptr);
+  j["clamped"] = {{"mach", run.clamped_mach.any ? nlohmann::json({run.clamped_mach.min, run.clamped_mach.max})
+                                                : nlohmann::json(nullptr)},
+                  {"alpha_deg", run.clamped_alpha_rad.any
+                                    ? nlohmann::json({run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg})
+                                    : nlohmann::json(nullptr)}};
+  j["final"] = {{"t_s", run.final.time_s}, {"altitude_km", run.final.altitude_m / km},
+                {"V_m_s", run.final.speed_m_s}, {"mach", run.final.mach}};
+  j["reached_end"] = run.reached_end;
+  j["steps"] = run.steps;
+
+  const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
+                                        need_tables ? "tabulated" : "report", to_string(control));
+  if (!a.plot.empty()) plot_run(a.plot, run, env, wkb, title);
+  if (!a.csv.empty()) write_csv(a.csv, run);
+  if (a.json) {
+    print_json(j);
+    return;
+  }
+  fmt::print("{}\n", title);
+  fmt::print("  from {:g} km to {:.1f} km in {:.1f} s; released {:g} deg off trim\n", a.entry_altitude_km,
+             run.final.altitude_m / km, run.final.time_s, a.amplitude0_deg);
+  fmt::print("  max q {:.0f} Pa at {:.1f} s ({:.2f} km, M {:.2f}): omega_n {:.4f} rad/s, zeta {:.4g}\n",
+             mq->dynamic_pressure_Pa, mq->time_s, mq->altitude_m / km, mq->mach, mq->omega_n_rad_s, mq->zeta);
+  fmt::print("  amplitude (deg):");
+  for (double t : fixed_times)
+    if (!amp[fmt::format("{:g}", t)].is_null()) fmt::print(" {:g} s {:.2f};", t, amp[fmt::format("{:g}", t)].get<double>());
+  fmt::print("\n");
+  if (fit)
+    fmt::print("  after max q: omega_n {:.4f} {:+.5f} t rad/s, equivalent zeta (6.24) {:.4g}; {}\n", fit->omega_rad_s,
+               fit->slope_rad_s2, fit->zeta_eq, divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
+  if (control.kind != ControlLaw::Kind::none)
+    fmt::print("  thrusters: on {:.2f} s, angular impulse {:.1f} N m s{}\n", run.thruster_on_time_s,
+               run.thruster_angular_impulse_Nms,
+               run.propellant_kg ? fmt::format(", propellant {:.3f} kg", *run.propellant_kg) : std::string());
+}
+
+}  // namespace
+
+void add_pitch_command(CLI::App& app) {
+  auto pa = std::make_shared<PitchArgs>();
+  CLI::App* p = app.add_subcommand("pitch", "the pitching motion along the entry, free and controlled (TR-651 sec. 6.3)");
+  p->add_option("--scenario", pa->scenario, "gemini-xii")->capture_default_str();
+  p->add_option("--model", pa->model, "linear (6.7)-(6.9) about trim | nonlinear (point mass + (6.3), tables)")
+      ->capture_default_str();
+  p->add_option("--derivatives", pa->derivatives, "report (C_m_alpha -0.2, C_L_alpha -1.4, bracket -2) | computed (tables)")
+      ->capture_default_str();
+  p->add_option("--damping-bracket", pa->damping_bracket,
+                "the report's damping bracket (2 zeta omega_n = -(S q/(m V)) x bracket; report: -2)")
+      ->capture_default_str();
+  p->add_option("--control", pa->control, "none | pd:K0:K1 (N m/rad, N m s/rad) | rate-deadband:DEG_S:TORQUE_NM")
+      ->capture_default_str();
+  p->add_option("--control-period-s", pa->control_period_s, "rate-deadband: the rate gyro's sampling period, s")
+      ->capture_default_str();
+  p->add_option("--moment-arm-m", pa->moment_arm_m, "thrusters' moment arm, m (with --isp-s: propellant mass)");
+  p->add_option("--isp-s", pa->isp_s, "thrusters' specific impulse, s");
+  p->add_option("--amplitude0-deg", pa->amplitude0_deg, "initial offset from trim at the entry, deg (flight: about 10)")
+      ->capture_default_str();
+  p->add_option("--tables", pa->tables, "folder with aero_table.csv (capsule aero --table) and damping_table.csv "
+                                        "(capsule derivs --damping-table); default: built from the gemini preset");
+  p->add_option("--afterbody", pa->afterbody, "afterbody model of the in-process damping table")->capture_default_str();
+  p->add_option("--ld", pa->ld, "vertical L/D of the lift-up phase (Gemini XII: 0.19)")->capture_default_str();
+  p->add_option("--roll-start-s", pa->roll_start_s, "the capsule starts rolling (mean L/D 0), s")->capture_default_str();
+  p->add_option("--roll-rate-deg-s", pa->roll_rate_deg_s, "roll rate, deg/s (0: hold 90 deg bank instead)")
+      ->capture_default_str();
+  p->add_option("--ballistic-coefficient", pa->ballistic_coefficient, "B of the report's trajectory, m^2/kg")
+      ->capture_default_str();
+  p->add_option("--mass-kg", pa->mass_kg, "mass, kg")->capture_default_str();
+  p->add_option("--Iy", pa->Iy, "pitch moment of inertia, kg m^2 (default m c^2 = 2845)");
+  p->add_option("--entry-altitude-km", pa->entry_altitude_km, "start (t = 0), km")->capture_default_str();
+  p->add_option("--end-altitude-km", pa->end_altitude_km, "end (drogue), km")->capture_default_str();
+  p->add_option("--inclination-deg", pa->inclination_deg, "orbit inclination, deg")->capture_default_str();
+  p->add_option("--atmosphere", pa->atmosphere, "us76 | exponential")->capture_default_str();
+  p->add_option("--output-interval-s", pa->output_interval_s, "history sampling, s")->capture_default_str();
+  p->add_option("--fit-window-s", pa->fit_window_s, "omega_n fit after max q for (6.24), s (report: 280-360 s)")
+      ->capture_default_str();
+  p->add_option("--csv", pa->csv, "write the time history as CSV");
+  p->add_option("--plot", pa->plot, "draw alpha with its envelope, q and the thrusters (PNG)");
+  p->add_flag("--json", pa->json, "one JSON object on stdout");
+  p->callback([pa] { run_pitch(*pa); });
+}
+
+}  // namespace capsule::cli

@@ -1,0 +1,127 @@
+#include "capsule/dynamics/pitch_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace capsule::dynamics {
+
+std::vector<Extremum> extrema(const std::vector<PitchSample>& h) {
+  std::vector<Extremum> out;
+  for (std::size_t i = 0; i + 1 < h.size(); ++i) {
+    const PitchSample &a = h[i], &b = h[i + 1];
+    const double fa = a.alpha_dot_rad_s, fb = b.alpha_dot_rad_s;
+    // A sign change, or an exact zero at the right end (counted once, there).
+    if (!((fa > 0 && fb <= 0) || (fa < 0 && fb >= 0))) continue;
+    if (fb == 0.0 && i + 2 < h.size() && ((fa > 0) == (h[i + 2].alpha_dot_rad_s > 0))) continue;  // a touch
+    const double dt = b.time_s - a.time_s;
+    if (!(dt > 0)) continue;
+    const double s = fa / (fa - fb);  // fraction of the interval
+    // Cubic Hermite of alpha on [0, 1] with end slopes alpha-dot * dt.
+    const double s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    Extremum e;
+    e.time_s = a.time_s + s * dt;
+    e.alpha_rad = h00 * a.alpha_rad + h10 * dt * fa + h01 * b.alpha_rad + h11 * dt * fb;
+    const double trim = a.alpha_trim_rad + s * (b.alpha_trim_rad - a.alpha_trim_rad);
+    e.delta_alpha_rad = e.alpha_rad - trim;
+    e.maximum = fa > 0;
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::vector<AmplitudePoint> amplitude_envelope(const std::vector<Extremum>& e) {
+  std::vector<AmplitudePoint> out;
+  for (std::size_t i = 0; i + 1 < e.size(); ++i)
+    out.push_back({0.5 * (e[i].time_s + e[i + 1].time_s), 0.5 * std::abs(e[i].alpha_rad - e[i + 1].alpha_rad)});
+  return out;
+}
+
+double amplitude_at(const std::vector<AmplitudePoint>& env, double t, double t0, double A0) {
+  if (env.empty()) return A0;
+  if (t <= env.front().time_s) {
+    const double span = env.front().time_s - t0;
+    if (!(span > 0)) return env.front().amplitude_rad;
+    const double w = std::clamp((t - t0) / span, 0.0, 1.0);
+    return A0 + w * (env.front().amplitude_rad - A0);
+  }
+  if (t >= env.back().time_s) return env.back().amplitude_rad;
+  const auto it = std::upper_bound(env.begin(), env.end(), t,
+                                   [](double x, const AmplitudePoint& p) { return x < p.time_s; });
+  const AmplitudePoint &b = *it, &a = *(it - 1);
+  return a.amplitude_rad + (t - a.time_s) / (b.time_s - a.time_s) * (b.amplitude_rad - a.amplitude_rad);
+}
+
+std::vector<AmplitudePoint> measured_frequency(const std::vector<Extremum>& e) {
+  std::vector<AmplitudePoint> out;
+  for (std::size_t i = 0; i + 2 < e.size(); ++i) {
+    const double T = e[i + 2].time_s - e[i].time_s;
+    if (T > 0) out.push_back({0.5 * (e[i].time_s + e[i + 2].time_s), 2.0 * 3.14159265358979323846 / T});
+  }
+  return out;
+}
+
+std::optional<FrequencyFit> fit_frequency(const std::vector<PitchSample>& h, double t0, double t1) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const PitchSample& s : h) {
+    if (s.time_s < t0 || s.time_s > t1 || !std::isfinite(s.omega_n_rad_s)) continue;
+    const double x = s.time_s - t0, y = s.omega_n_rad_s;
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  if (n < 3) return std::nullopt;
+  const double det = n * sxx - sx * sx;
+  if (!(det > 0)) return std::nullopt;
+  FrequencyFit f;
+  f.t0_s = t0;
+  f.t1_s = t1;
+  f.slope_rad_s2 = (n * sxy - sx * sy) / det;
+  f.omega_rad_s = (sy - f.slope_rad_s2 * sx) / n;
+  f.zeta_eq = equivalent_damping_ratio(f.omega_rad_s, f.slope_rad_s2);
+  f.samples = static_cast<std::size_t>(n);
+  return f;
+}
+
+std::vector<AmplitudePoint> slowly_varying_envelope(const std::vector<PitchSample>& h, double ta, double Aa,
+                                                    const std::vector<double>& times) {
+  std::vector<AmplitudePoint> out;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto interp = [&](double t, auto field) {
+    if (h.empty()) return nan;
+    if (t <= h.front().time_s) return field(h.front());
+    if (t >= h.back().time_s) return field(h.back());
+    const auto it = std::upper_bound(h.begin(), h.end(), t, [](double x, const PitchSample& s) { return x < s.time_s; });
+    const PitchSample &b = *it, &a = *(it - 1);
+    return field(a) + (t - a.time_s) / (b.time_s - a.time_s) * (field(b) - field(a));
+  };
+  auto omega = [](const PitchSample& s) { return s.omega_n_rad_s; };
+  auto rate = [](const PitchSample& s) { return s.zeta * s.omega_n_rad_s; };
+  const double wa = interp(ta, omega);
+  for (double t : times) {
+    // Trapezoid rule for int zeta omega_n dt from ta to t over the samples between.
+    double integral = 0.0, tp = ta, fp = interp(ta, rate);
+    for (const PitchSample& s : h) {
+      if (s.time_s <= ta) continue;
+      if (s.time_s >= t) break;
+      const double f = rate(s);
+      integral += 0.5 * (f + fp) * (s.time_s - tp);
+      tp = s.time_s;
+      fp = f;
+    }
+    integral += 0.5 * (interp(t, rate) + fp) * (t - tp);
+    const double w = interp(t, omega);
+    const double A = (t >= ta && w > 0 && wa > 0) ? Aa * std::sqrt(wa / w) * std::exp(-integral) : nan;
+    out.push_back({t, A});
+  }
+  return out;
+}
+
+double asymptotic_solution_623(double A, double omega, double slope, double t) {
+  return A * (1.0 - slope * t / (2.0 * omega)) * std::cos((omega + 0.5 * slope * t) * t);
+}
+
+}  // namespace capsule::dynamics

@@ -1,0 +1,332 @@
+// The dynamic derivatives at one angle (damping.hpp) against their parts computed on their own
+// paths and the calibrated Gemini's documented damping sum; the per-Mach damping table: the
+// file round trip, linear interpolation and clamping in closed form, bad tables and bad files.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "capsule/aero/calibration.hpp"
+#include "capsule/aero/cases.hpp"
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/rate_derivatives.hpp"
+#include "capsule/geometry/error.hpp"
+#include "capsule/geometry/shapes.hpp"
+
+using namespace capsule;
+using namespace capsule::aero;
+using Catch::Matchers::Contains;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180;
+
+// The default 180-segment Gemini: at 72 segments single panels entering the turned stream make
+// C_S(alpha_N) too steppy for the 1-deg split difference (docs/dynamic_stability.md).
+SplitBody& gemini_split() {
+  static SplitBody body(geometry::generate_shape("gemini"), case_preset("gemini").ref.point_B);
+  return body;
+}
+AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian, the report's CG and reference
+// The reattachment model calibrated to the flight trim of 14 deg (capsule calibrate --shape gemini
+// --case gemini --target-trim-deg 14).
+AfterbodyModel calibrated() { return parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153191"); }
+
+std::filesystem::path scratch(const std::string& name) {
+  static const std::filesystem::path dir = [] {
+    std::random_device rd;
+    auto d = std::filesystem::temp_directory_path() / ("capsule_test_damping_" + std::to_string(rd()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+Reference unit_reference() {
+  Reference r;
+  r.area_m2 = 4.1043;
+  r.length_m = 1.143;
+  r.point_B = {-1.145, 0.0, 0.038};
+  return r;
+}
+
+// Three hand rows whose fields are simple numbers, so that interpolation has a closed form.
+DampingTable hand_table() {
+  return DampingTable({{2.0, 10 * kDeg, -1.0, -0.10, -0.50, 0.02},
+                       {4.0, 12 * kDeg, -1.2, -0.20, -0.40, 0.04},
+                       {10.0, 15 * kDeg, -1.8, -0.26, -0.10, 0.10}},
+                      unit_reference(), "reattachment:turn_deg=25,q_ratio=0.153191");
+}
+
+const char* kHeaderRow = "mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV\n";
+const char* kPreamble = "# capsule damping table 1\n# ref_area_m2 = 4.1043, ref_length_m = 1.143, moment_ref_m = -1.145 0 0.038\n"
+                        "# afterbody = newtonian\n";
+}  // namespace
+
+TEST_CASE("damping: the totals are the sums of their parts, each computed on its own path", "[damping]") {
+  const SplitBody& body = gemini_split();
+  const AeroCase c = gemini();
+  const AfterbodyModel model = calibrated();
+  const double a0 = 14 * kDeg;
+  DampingOptions opt;
+  opt.vbar_ratio = 0.8;
+  const DampingDerivatives d = damping_derivatives(body, a0, c, model, opt);
+  CAPTURE(d);
+  CHECK(d.alpha0_rad == a0);
+
+  // The split-model experiment and Ericsson's relations, called here directly.
+  const SplitDerivatives s = split_derivatives(body, a0, c.flow, model, c.ref, opt.step_rad);
+  CHECK(d.split.dCS_dalphaS == s.dCS_dalphaS);
+  CHECK(d.split.dCS_dalphaN == s.dCS_dalphaN);
+  CHECK(d.split.xi_S == s.xi_S);
+  EricssonInput ei;
+  ei.dCS_dalphaS = s.dCS_dalphaS;
+  ei.dCS_dalphaN = s.dCS_dalphaN;
+  ei.xi_S = s.xi_S;  // the calibrated afterbody carries a force at 14 deg: x_S is defined
+  ei.xi_N = s.xi_N;
+  ei.alpha0_rad = a0;
+  ei.CLbar_alpha = d.CLbar_alpha;
+  ei.Cmbar_alpha = d.Cmbar_alpha;
+  ei.vbar_ratio = 0.8;
+  const EricssonDerivatives e = ericsson(ei);
+  CHECK(d.ericsson.Cmq_cV == e.Cmq_cV);
+  CHECK(d.ericsson.Cmalphadot_cV == e.Cmalphadot_cV);
+  CHECK(d.ericsson.CL_alpha == e.CL_alpha);
+  CHECK(d.ericsson.Cm_alpha == e.Cm_alpha);
+
+  // The forebody: rate_derivatives of the whole-body solver, heat shield and shoulder.
+  const RateDerivatives rate = rate_derivatives(body.solver(), Attitude{a0, 0.0}, c);
+  const double forebody = rate.parts[part_index(geometry::Part::heat_shield)]->Cm_q +
+                          rate.parts[part_index(geometry::Part::shoulder)]->Cm_q;
+  CHECK(d.forebody_Cmq_cV == Approx(forebody).epsilon(1e-15));
+  CHECK(d.Cmq_cV == Approx(e.Cmq_cV + forebody).epsilon(1e-15));
+  CHECK(d.Cmalphadot_cV == e.Cmalphadot_cV);  // the forebody has no lag
+  CHECK(d.Cmq_plus_Cmalphadot_cV() == d.Cmq_cV + d.Cmalphadot_cV);
+
+  // The front panel's own static derivatives against a plain central difference of its load at
+  // a quarter of the library's step (h = 0.125 deg: truncation h^2 f'''/6 ~ 1e-6 /rad; the float
+  // rounding of the panel sums, ~1e-7 relative, over 2h = 4.4e-3 rad gives ~3e-5 /rad).
+  constexpr double kFrontTol = 2e-4;  // /rad, a few times the rounding above
+  const double h = 0.125 * kDeg;
+  auto front = [&](double a) {
+    const auto [F, M] = body.front_load(a, c.flow);
+    return make_coefficients(F, M, Attitude{a, 0.0}, c.ref);
+  };
+  const Coefficients p = front(a0 + h), m = front(a0 - h);
+  CHECK(d.CLbar_alpha == Approx((p.CL - m.CL) / (2 * h)).epsilon(0).margin(kFrontTol));
+  CHECK(d.Cmbar_alpha == Approx((p.Cm - m.Cm) / (2 * h)).epsilon(0).margin(kFrontTol));
+
+  // Bad options name their flags.
+  DampingOptions bad;
+  bad.vbar_ratio = 0.0;
+  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--vbar-ratio"));
+  bad = DampingOptions{};
+  bad.step_rad = 10 * kDeg;
+  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+}
+
+TEST_CASE("damping: the calibrated Gemini at its 14-deg trim, the documented damping sum", "[damping]") {
+  const SplitBody& body = gemini_split();
+  const AeroCase c = gemini();
+  const auto trim = find_model_trim(body, c.flow, calibrated(), c.ref);
+  REQUIRE(trim);
+  CHECK(trim->alpha_rad / kDeg == Approx(14.0).epsilon(0).margin(1e-3));  // q_ratio is printed to 6 digits
+  const DampingDerivatives d = damping_derivatives(body, trim->alpha_rad, c, calibrated());
+  CAPTURE(d);
+  // docs/dynamic_stability.md: C_mq + C_malphadot = -0.411 (c/V), C_mq = +0.003 - 0.421 (afterbody +
+  // forebody). The margin: the split-model partials carry their own error estimate (+-0.013 and
+  // +-0.015 /rad, from the panel steps of C_S); the sum moves with them by -xi_S^2 dC_S,aS and
+  // -xi_S (2 xi_N - xi_S) dC_S,aN, 0.023 x 0.013 + 0.28 x 0.015 = 4.5e-3; plus half a unit of the
+  // documented third decimal.
+  constexpr double kSumTol = 5e-3;
+  CHECK(d.Cmq_plus_Cmalphadot_cV() == Approx(-0.411).epsilon(0).margin(kSumTol));
+  // The forebody's share is smooth in the geometry (no split difference): the documented -0.421 to
+  // half a unit of its third decimal.
+  CHECK(d.forebody_Cmq_cV == Approx(-0.421).epsilon(0).margin(5e-4));
+  // The late restoring afterbody force undamps (sec. 6.4).
+  CHECK(d.Cmalphadot_cV > 0.0);
+  CHECK(d.ericsson.Cm_alpha < 0.0);
+}
+
+TEST_CASE("damping: a table built per Mach, written and read back exactly", "[damping][table]") {
+  const SplitBody& body = gemini_split();
+  const AeroCase c = gemini();
+  const std::vector<double> mach = {5, 10, 20};
+  const DampingTable t = build_damping_table(body, c, calibrated(), mach);
+  REQUIRE(t.rows().size() == 3);
+  CHECK(t.afterbody() == to_string(calibrated()));
+  CHECK(t.reference().area_m2 == c.ref.area_m2);
+  // Each row is the trim at its Mach and the derivatives there; M 20 is the case's own Mach.
+  const auto trim = find_model_trim(body, c.flow, calibrated(), c.ref);
+  REQUIRE(trim);
+  const DampingDerivatives d20 = damping_derivatives(body, trim->alpha_rad, c, calibrated());
+  const DampingRow& r20 = t.rows()[2];
+  CHECK(r20.mach == 20.0);
+  CHECK(r20.alpha_trim_rad == trim->alpha_rad);
+  CHECK(r20.CL_alpha == d20.ericsson.CL_alpha);
+  CHECK(r20.Cm_alpha == d20.ericsson.Cm_alpha);
+  CHECK(r20.Cmq_cV == d20.Cmq_cV);
+  CHECK(r20.Cmalphadot_cV == d20.Cmalphadot_cV);
+  for (const DampingRow& r : t.rows()) {
+    CAPTURE(r);
+    CHECK(r.Cm_alpha < 0.0);  // a stable trim
+    CHECK(r.alpha_trim_rad > 0.0);
+  }
+
+  for (const DampingTable& table : {t, hand_table()}) {
+    const auto path = scratch("round_trip.csv");
+    table.write(path);
+    const DampingTable back = DampingTable::read(path);
+    REQUIRE(back.rows().size() == table.rows().size());
+    CHECK(back.afterbody() == table.afterbody());
+    CHECK(back.description == table.description);
+    CHECK(back.reference().area_m2 == table.reference().area_m2);
+    CHECK(back.reference().length_m == table.reference().length_m);
+    CHECK(back.reference().point_B == table.reference().point_B);
+    for (std::size_t i = 0; i < table.rows().size(); ++i) {
+      const DampingRow &a = table.rows()[i], &b = back.rows()[i];
+      CAPTURE(i, a, b);
+      // max_digits10 (17) significant digits are written: the stored doubles come back exactly ...
+      CHECK(b.mach == a.mach);
+      CHECK(b.CL_alpha == a.CL_alpha);
+      CHECK(b.Cm_alpha == a.Cm_alpha);
+      CHECK(b.Cmq_cV == a.Cmq_cV);
+      CHECK(b.Cmalphadot_cV == a.Cmalphadot_cV);
+      // ... except the trim angle, which the file holds in degrees: rad -> deg -> rad rounds twice,
+      // at most a couple of units in the last place.
+      CHECK(b.alpha_trim_rad == Approx(a.alpha_trim_rad).epsilon(4 * std::numeric_limits<double>::epsilon()));
+    }
+  }
+}
+
+TEST_CASE("damping: the table interpolates linearly in Mach and holds its ends", "[damping][table]") {
+  const DampingTable t = hand_table();
+  bool clamped = true;
+  // At a node: the node, not clamped (also at the end nodes).
+  for (const DampingRow& node : t.rows()) {
+    const DampingRow r = t.at(node.mach, &clamped);
+    CHECK_FALSE(clamped);
+    CHECK(r.Cmq_cV == node.Cmq_cV);
+    CHECK(r.alpha_trim_rad == node.alpha_trim_rad);
+  }
+  // Between M 4 and 10 at M 6: a third of the way, by hand.
+  const DampingRow r6 = t.at(6.0, &clamped);
+  CHECK_FALSE(clamped);
+  CHECK(r6.mach == 6.0);
+  CHECK(r6.alpha_trim_rad == Approx(13 * kDeg).epsilon(1e-14));
+  CHECK(r6.CL_alpha == Approx(-1.4).epsilon(1e-14));
+  CHECK(r6.Cm_alpha == Approx(-0.22).epsilon(1e-14));
+  CHECK(r6.Cmq_cV == Approx(-0.30).epsilon(1e-14));
+  CHECK(r6.Cmalphadot_cV == Approx(0.06).epsilon(1e-14));
+  CHECK(r6.Cmq_plus_Cmalphadot_cV() == Approx(-0.24).epsilon(1e-14));
+  // Between M 2 and 4 at M 2.5: a quarter.
+  const DampingRow r25 = t.at(2.5);
+  CHECK(r25.Cmq_cV == Approx(-0.475).epsilon(1e-14));
+  CHECK(r25.Cm_alpha == Approx(-0.125).epsilon(1e-14));
+  // Linear: the midpoint of any two points within one cell is the value at their mean.
+  for (double m : {4.3, 5.0, 9.1}) {
+    const double lo = 4.0 + (m - 4.0) * 0.5, hi = m + (10.0 - m) * 0.5;
+    CHECK(t.at(0.5 * (lo + hi)).Cmq_cV == Approx(0.5 * (t.at(lo).Cmq_cV + t.at(hi).Cmq_cV)).epsilon(1e-13));
+  }
+  // Outside: the end row held, the flag set; the returned Mach is clamped to the range.
+  const DampingRow lo = t.at(1.5, &clamped);
+  CHECK(clamped);
+  CHECK(lo.mach == 2.0);
+  CHECK(lo.Cmq_cV == -0.50);
+  CHECK(lo.CL_alpha == -1.0);
+  clamped = false;
+  const DampingRow hi = t.at(40.0, &clamped);
+  CHECK(clamped);
+  CHECK(hi.mach == 10.0);
+  CHECK(hi.Cmalphadot_cV == 0.10);
+  CHECK(hi.alpha_trim_rad == 15 * kDeg);
+  CHECK_THROWS_AS(t.at(std::nan("")), InputError);
+  CHECK_THROWS_AS(t.at(std::numeric_limits<double>::infinity()), InputError);
+  // One row: that row everywhere, clamped off its Mach.
+  const DampingTable one({{5.0, 14 * kDeg, -1.1, -0.2, -0.4, 0.01}}, unit_reference());
+  CHECK(one.at(5.0, &clamped).Cmq_cV == -0.4);
+  CHECK_FALSE(clamped);
+  CHECK(one.at(7.0, &clamped).Cmq_cV == -0.4);
+  CHECK(clamped);
+}
+
+TEST_CASE("damping: bad tables are input errors", "[damping][table]") {
+  const DampingRow r{5.0, 14 * kDeg, -1.1, -0.2, -0.4, 0.01};
+  DampingRow below = r, nan = r, bad_value = r;
+  below.mach = 1.0;
+  nan.mach = std::nan("");
+  bad_value.Cmq_cV = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_AS(DampingTable(std::vector<DampingRow>{}), InputError);
+  CHECK_THROWS_AS(DampingTable({below}), InputError);
+  CHECK_THROWS_AS(DampingTable({nan}), InputError);
+  CHECK_THROWS_AS(DampingTable({bad_value}), InputError);
+  CHECK_THROWS_WITH(DampingTable({r, r}), Contains("ascend"));  // equal Mach numbers
+  DampingRow r3 = r;
+  r3.mach = 3.0;
+  CHECK_THROWS_WITH(DampingTable({r, r3}), Contains("ascend"));
+  // A table without reference quantities cannot be written (the file would mean nothing).
+  CHECK_THROWS_WITH(DampingTable({r}).write(scratch("noref.csv")), Contains("noref.csv"));
+  CHECK_FALSE(std::filesystem::exists(scratch("noref.csv")));
+
+  // build_damping_table names --table-mach for a bad Mach list and for a Mach with no stable trim.
+  const SplitBody& body = gemini_split();
+  const AeroCase c = gemini();
+  const AfterbodyModel newt = parse_afterbody_model("newtonian");
+  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {0.5}), Contains("--table-mach"));
+  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {std::numeric_limits<double>::infinity()}), Contains("--table-mach"));
+  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {10, 5}), Contains("--table-mach"));
+  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {}), Contains("--table-mach"));
+  // The mirror image of the report's CG (toward -z_B) trims at negative alpha: none in 0..40 deg.
+  AeroCase mirror = c;
+  mirror.ref.point_B.z() = -0.038;
+  const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}), mirror.ref.point_B);
+  CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}),
+                    Contains("--table-mach") && Contains("no stable trim") && Contains("20"));
+}
+
+TEST_CASE("damping: a bad table file is an input error naming the file", "[damping][table]") {
+  auto write = [](const std::string& name, const std::string& text) {
+    const auto p = scratch(name);
+    std::ofstream(p) << text;
+    return p;
+  };
+  const std::string row5 = "5,14,-1.1,-0.2,-0.4,0.01,-0.39000000000000001\n";
+  // A good one for contrast.
+  CHECK(DampingTable::read(write("good.csv", std::string(kPreamble) + kHeaderRow + row5)).rows().size() == 1);
+
+  CHECK_THROWS_WITH(DampingTable::read(scratch("missing.csv")), Contains("missing.csv"));
+  CHECK_THROWS_WITH(DampingTable::read(write("header.csv", std::string(kPreamble) +
+                                                               "mach,alpha_deg,CL_alpha,Cm_alpha,Cmq,Cmad,sum\n" + row5)),
+                    Contains("header.csv") && Contains("line 4") && Contains("header"));
+  CHECK_THROWS_WITH(DampingTable::read(write("order.csv", std::string(kPreamble) + kHeaderRow + row5 +
+                                                              "3,14,-1.1,-0.2,-0.4,0.01,-0.39\n")),
+                    Contains("order.csv") && Contains("line 6") && Contains("ascend"));
+  CHECK_THROWS_WITH(DampingTable::read(write("equal.csv", std::string(kPreamble) + kHeaderRow + row5 + row5)),
+                    Contains("equal.csv") && Contains("line 6"));
+  CHECK_THROWS_WITH(DampingTable::read(write("subsonic.csv", std::string(kPreamble) + kHeaderRow +
+                                                                 "0.8,14,-1.1,-0.2,-0.4,0.01,-0.39\n")),
+                    Contains("subsonic.csv") && Contains("line 5"));
+  CHECK_THROWS_WITH(DampingTable::read(write("number.csv", std::string(kPreamble) + kHeaderRow +
+                                                               "5,14,-1.1,x,-0.4,0.01,-0.39\n")),
+                    Contains("number.csv") && Contains("line 5") && Contains("'x'"));
+  CHECK_THROWS_WITH(DampingTable::read(write("fields.csv", std::string(kPreamble) + kHeaderRow + "5,14,-1.1\n")),
+                    Contains("fields.csv") && Contains("line 5"));
+  CHECK_THROWS_WITH(DampingTable::read(write("sum.csv", std::string(kPreamble) + kHeaderRow +
+                                                            "5,14,-1.1,-0.2,-0.4,0.01,-0.49\n")),
+                    Contains("sum.csv") && Contains("line 5") && Contains("Cmq_plus_Cmalphadot_cV"));
+  CHECK_THROWS_WITH(DampingTable::read(write("magic.csv", std::string(kHeaderRow) + row5)),
+                    Contains("magic.csv") && Contains("# capsule damping table 1"));
+  CHECK_THROWS_WITH(DampingTable::read(write("aero.csv", "# capsule aero table 1\n" + std::string(kHeaderRow) + row5)),
+                    Contains("aero.csv"));
+  CHECK_THROWS_WITH(DampingTable::read(write("noref.csv", "# capsule damping table 1\n" + std::string(kHeaderRow) + row5)),
+                    Contains("noref.csv") && Contains("reference"));
+  CHECK_THROWS_WITH(DampingTable::read(write("badref.csv", "# capsule damping table 1\n# ref_area_m2 = 0, ref_length_m = 1, "
+                                                           "moment_ref_m = 0 0 0\n" + std::string(kHeaderRow) + row5)),
+                    Contains("badref.csv") && Contains("reference"));
+  CHECK_THROWS_WITH(DampingTable::read(write("empty.csv", std::string(kPreamble) + kHeaderRow)),
+                    Contains("empty.csv") && Contains("no data rows"));
+}
