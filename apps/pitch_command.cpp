@@ -32,6 +32,7 @@ struct PitchArgs {
   std::string model = "linear";
   std::string derivatives = "report";
   double damping_bracket = -2.0;
+  std::optional<double> cm_alpha, cl_alpha, cmq_sum, alpha_trim_deg;
   std::string control = "none";
   double control_period_s = 0.01;
   double moment_arm_m = 0.0, isp_s = 0.0;
@@ -180,14 +181,40 @@ unset multiplot)",
   render_gnuplot_png(path, {h, e, w}, script, 1200, 1200);
 }
 
+// The report's derivatives, with the ones given on the command line instead. A given C_L_alpha
+// keeps the damping bracket (C_mq follows it) unless C_mq + C_malphadot is given too.
+PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
+  if (a.cmq_sum && a.damping_bracket != -2.0)
+    throw UsageError("give either --damping-bracket or --cmq-plus-cmalphadot, not both");
+  PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket);
+  auto finite = [](const std::optional<double>& x, const char* flag) {
+    if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
+  };
+  finite(a.cm_alpha, "--cm-alpha");
+  finite(a.cl_alpha, "--cl-alpha");
+  finite(a.cmq_sum, "--cmq-plus-cmalphadot");
+  if (a.alpha_trim_deg && !(std::isfinite(*a.alpha_trim_deg) && std::abs(*a.alpha_trim_deg) < 60))
+    throw InputError(fmt::format("--alpha-trim-deg: must lie in (-60, 60), got {}", *a.alpha_trim_deg));
+  if (a.cm_alpha) d.Cm_alpha = *a.cm_alpha;
+  if (a.cl_alpha) {
+    d.CL_alpha = *a.cl_alpha;
+    d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket);
+  }
+  if (a.cmq_sum) d.Cmq_cV = *a.cmq_sum;
+  if (a.alpha_trim_deg) d.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
+  return d;
+}
+
 void run_pitch(const PitchArgs& a) {
   if (a.scenario != "gemini-xii") throw InputError("--scenario: unknown scenario '" + a.scenario + "' (known: gemini-xii)");
   if (a.model != "linear" && a.model != "nonlinear")
     throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
   if (a.derivatives != "report" && a.derivatives != "computed")
     throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  if (a.model == "nonlinear" && a.derivatives == "report" && a.damping_bracket != -2.0)
-    throw UsageError("--damping-bracket sets the report's derivatives of the linear model");
+  const bool given = a.damping_bracket != -2.0 || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.alpha_trim_deg;
+  if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
+    throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot and --alpha-trim-deg set the "
+                     "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
   if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
     throw InputError(fmt::format("--amplitude0-deg: must lie in [-45, 45], got {}", a.amplitude0_deg));
   if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 1))
@@ -257,7 +284,7 @@ void run_pitch(const PitchArgs& a) {
     bank.sigma0_rad = std::abs(a.ld) < std::abs(ld_trim) ? std::acos(a.ld / ld_trim) : (a.ld * ld_trim >= 0 ? 0.0 : kPi);
     path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
   } else {
-    const PitchDerivatives d = report_gemini_derivatives(vehicle, a.damping_bracket);
+    const PitchDerivatives d = given_derivatives(a, vehicle);
     derivs = [d](double) { return d; };
     path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
   }
@@ -413,11 +440,16 @@ void add_pitch_command(CLI::App& app) {
   p->add_option("--scenario", pa->scenario, "gemini-xii")->capture_default_str();
   p->add_option("--model", pa->model, "linear (6.7)-(6.9) about trim | nonlinear (point mass + (6.3), tables)")
       ->capture_default_str();
-  p->add_option("--derivatives", pa->derivatives, "report (C_m_alpha -0.2, C_L_alpha -1.4, bracket -2) | computed (tables)")
+  p->add_option("--derivatives", pa->derivatives,
+                "report (C_m_alpha -0.2, C_L_alpha -1.4, bracket -2; or as given) | computed (from the tables)")
       ->capture_default_str();
   p->add_option("--damping-bracket", pa->damping_bracket,
                 "the report's damping bracket (2 zeta omega_n = -(S q/(m V)) x bracket; report: -2)")
       ->capture_default_str();
+  p->add_option("--cm-alpha", pa->cm_alpha, "linear model: C_m_alpha, per rad (report: -0.2)");
+  p->add_option("--cl-alpha", pa->cl_alpha, "linear model: C_L_alpha, per rad (report: -1.4)");
+  p->add_option("--cmq-plus-cmalphadot", pa->cmq_sum, "linear model: C_mq + C_malphadot, c/V (report's damping: -3.4)");
+  p->add_option("--alpha-trim-deg", pa->alpha_trim_deg, "linear model: the trim the motion is about, deg (report: 13)");
   p->add_option("--control", pa->control, "none | pd:K0:K1 (N m/rad, N m s/rad) | rate-deadband:DEG_S:TORQUE_NM")
       ->capture_default_str();
   p->add_option("--control-period-s", pa->control_period_s, "rate-deadband: the rate gyro's sampling period, s")

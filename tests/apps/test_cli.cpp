@@ -706,3 +706,27 @@ TEST_CASE("cli: bad pitch input exits 3 with one line naming the flag", "[cli][p
   });
   CHECK(run("pitch --model quadratic").code == 2);
 }
+
+TEST_CASE("cli: pitch with given derivatives and with the tables' own", "[cli][pitch]") {
+  // The corrected (6.12'): C_mq + C_malphadot = (I_y/(m c^2)) C_L_alpha = -1.4 is neutral.
+  const auto neutral = json_of("pitch --cmq-plus-cmalphadot -1.4 --json");
+  CHECK(std::abs(neutral["zeta_at_max_q"].get<double>()) < 1e-15);
+  CHECK(neutral["derivatives_at_max_q"]["Cmq_cV"].get<double>() == -1.4);
+  // A given C_L_alpha keeps the bracket: C_mq = C_L_alpha + bracket for I_y = m c^2.
+  const auto lift = json_of("pitch --cl-alpha -1 --json");
+  CHECK(lift["derivatives_at_max_q"]["Cmq_cV"].get<double>() == Approx(-3.0).epsilon(1e-12));
+  CHECK(lift["zeta_at_max_q"].get<double>() == Approx(neutral["zeta_at_max_q"].get<double>() + 0.07338 *
+        std::sqrt(lift["rho_max_q_kg_m3"].get<double>())).epsilon(1e-3));
+  // The tables' own (Newtonian statics, separated-flow damping) along the same kind of path.
+  const auto computed = json_of("pitch --derivatives computed --json");
+  const auto& d = computed["derivatives_at_max_q"];
+  CHECK(d["alpha_trim_deg"].get<double>() == Approx(16.356).epsilon(0).margin(0.01));  // the Newtonian trim
+  const double q = computed["max_q_Pa"].get<double>(), Cma = d["Cm_alpha_per_rad"].get<double>();
+  CHECK(computed["omega_n_at_max_q_rad_s"].get<double>() ==
+        Approx(std::sqrt(-4.1043 * q * 1.143 * Cma / (2178 * 1.143 * 1.143))).epsilon(1e-9));
+  // Given derivatives belong to the linear model with the report's set.
+  CHECK(run("pitch --model nonlinear --cm-alpha -0.3").code == 2);
+  CHECK(run("pitch --derivatives computed --cl-alpha -1").code == 2);
+  CHECK(run("pitch --damping-bracket -1 --cmq-plus-cmalphadot -1").code == 2);
+  expect_invalid_input({{"pitch --alpha-trim-deg 70", "--alpha-trim-deg"}, {"pitch --cm-alpha nan", "--cm-alpha"}});
+}
