@@ -14,6 +14,7 @@
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
+#include "capsule/aero/flow.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/shapes.hpp"
@@ -201,6 +202,27 @@ TEST_CASE("damping: a table built per Mach, written and read back exactly", "[da
       CHECK(b.alpha_trim_rad == Approx(a.alpha_trim_rad).epsilon(4 * std::numeric_limits<double>::epsilon()));
     }
   }
+}
+
+TEST_CASE("damping: with the newtonian afterbody every row scales with Cp_max(M)", "[damping][table]") {
+  // With the zero leeward law and the newtonian afterbody every pressure on the body is Cp_max(M)
+  // times a function of the geometry, so the trim does not move with Mach and every derivative
+  // (the split differences of C_S, the front panel's, the forebody's rate term) is proportional to
+  // Cp_max (Rayleigh's pitot formula, an independent closed form).
+  const SplitBody& body = gemini_split();
+  const DampingTable t = build_damping_table(body, gemini(), parse_afterbody_model("newtonian"), {3, 20});
+  const DampingRow &m3 = t.rows()[0], &m20 = t.rows()[1];
+  CAPTURE(m3, m20);
+  const double ratio = rayleigh_pitot_cp_max(3, 1.4) / rayleigh_pitot_cp_max(20, 1.4);
+  // Measured: the ratios agree to 2e-14 relative (the two trim roots differ by 1e-14 rad, and the
+  // split difference divides the rounding of the panel sums by 2h); 1e-12 leaves a factor 50.
+  constexpr double kScaleTol = 1e-12;
+  CHECK(m3.alpha_trim_rad == Approx(m20.alpha_trim_rad).epsilon(0).margin(1e-12));
+  CHECK(m3.CL_alpha == Approx(ratio * m20.CL_alpha).epsilon(kScaleTol));
+  CHECK(m3.Cm_alpha == Approx(ratio * m20.Cm_alpha).epsilon(kScaleTol));
+  CHECK(m3.Cmq_cV == Approx(ratio * m20.Cmq_cV).epsilon(kScaleTol));
+  CHECK(m3.Cmalphadot_cV == Approx(ratio * m20.Cmalphadot_cV).epsilon(kScaleTol));
+  CHECK(ratio == Approx(0.9555).epsilon(0).margin(1e-4));  // Cp_max 1.7557 at M 3 against 1.8374 at M 20
 }
 
 TEST_CASE("damping: the table interpolates linearly in Mach and holds its ends", "[damping][table]") {
