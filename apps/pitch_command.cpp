@@ -31,7 +31,8 @@ struct PitchArgs {
   std::string scenario = "gemini-xii";
   std::string model = "linear";
   std::string derivatives = "report";
-  double damping_bracket = -2.0;
+  std::optional<double> damping_bracket_given;  // the report's -2 unless given
+  double damping_bracket() const { return damping_bracket_given.value_or(-2.0); }
   std::optional<double> cm_alpha, cl_alpha, cmq_sum, alpha_trim_deg;
   std::string control = "none";
   double control_period_s = 0.01;
@@ -48,6 +49,7 @@ struct PitchArgs {
   double inclination_deg = 30.0;
   std::string atmosphere = "us76";
   double output_interval_s = 0.02;
+  double max_time_s = 3600.0;
   double fit_window_s = 80.0;
   std::string csv, plot;
   bool json = false;
@@ -131,7 +133,8 @@ void write_csv(const std::string& path, const PitchRun& run) {
     out << s.time_s << ',' << s.altitude_m / km << ',' << s.speed_m_s << ',' << s.dynamic_pressure_Pa << ','
         << s.density_kg_m3 << ',' << s.mach << ',' << s.alpha_rad / kDeg << ',' << s.alpha_trim_rad / kDeg << ','
         << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
-        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ',' << s.bank_rad / kDeg << '\n';
+        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ','
+        << std::remainder(s.bank_rad, 2 * kPi) / kDeg << '\n';
   geometry::write_file_atomically(path, out.str());
 }
 
@@ -184,9 +187,9 @@ unset multiplot)",
 // The report's derivatives, with the ones given on the command line instead. A given C_L_alpha
 // keeps the damping bracket (C_mq follows it) unless C_mq + C_malphadot is given too.
 PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
-  if (a.cmq_sum && a.damping_bracket != -2.0)
+  if (a.cmq_sum && a.damping_bracket_given)
     throw UsageError("give either --damping-bracket or --cmq-plus-cmalphadot, not both");
-  PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket);
+  PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket());
   auto finite = [](const std::optional<double>& x, const char* flag) {
     if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
   };
@@ -198,7 +201,7 @@ PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
   if (a.cm_alpha) d.Cm_alpha = *a.cm_alpha;
   if (a.cl_alpha) {
     d.CL_alpha = *a.cl_alpha;
-    d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket);
+    d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket());
   }
   if (a.cmq_sum) d.Cmq_cV = *a.cmq_sum;
   if (a.alpha_trim_deg) d.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
@@ -211,7 +214,7 @@ void run_pitch(const PitchArgs& a) {
     throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
   if (a.derivatives != "report" && a.derivatives != "computed")
     throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  const bool given = a.damping_bracket != -2.0 || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.alpha_trim_deg;
+  const bool given = a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.alpha_trim_deg;
   if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
@@ -233,12 +236,15 @@ void run_pitch(const PitchArgs& a) {
     throw InputError(fmt::format("--fit-window-s: must be positive, got {}", a.fit_window_s));
   if (!(std::isfinite(a.inclination_deg) && std::abs(a.inclination_deg) <= 180))
     throw InputError(fmt::format("--inclination-deg: must lie in [-180, 180], got {}", a.inclination_deg));
-  if (!a.csv.empty()) {
+  for (const auto& [flag, file] : {std::pair{"--csv", a.csv}, std::pair{"--plot", a.plot}}) {
+    if (file.empty()) continue;
     std::error_code ec;
-    const std::filesystem::path p(a.csv);
+    const std::filesystem::path p(file);
     if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
-      throw InputError("--csv: the folder of '" + a.csv + "' does not exist");
+      throw InputError(std::string(flag) + ": the folder of '" + file + "' does not exist");
   }
+  if (!a.plot.empty() && std::filesystem::path(a.plot).extension() != ".png")
+    throw InputError("--plot: the figure is a PNG; give a file name ending in .png, got '" + a.plot + "'");
 
   PitchVehicle vehicle;
   vehicle.mass_kg = a.mass_kg;
@@ -250,6 +256,7 @@ void run_pitch(const PitchArgs& a) {
   control.isp_s = a.isp_s;
   PitchOptions opt;
   opt.output_interval_s = a.output_interval_s;
+  opt.max_time_s = a.max_time_s;
 
   const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
   LoadedTables lt;
@@ -277,7 +284,9 @@ void run_pitch(const PitchArgs& a) {
   if (need_tables) {
     derivs = tabulated_derivatives(*lt.tables);
     // The lift-up phase flies the bank that gives the vertical L/D --ld (lift modulation).
-    const double M0 = s0.along_track_speed_m_s / atm->state(a.entry_altitude_km * km).speed_of_sound_m_s;
+    const double w = kReportEarth.omega_rad_s * std::cos(a.inclination_deg * kDeg) * s0.radius_m;
+    const double V0 = std::hypot(s0.radial_speed_m_s, s0.along_track_speed_m_s - w);  // air-relative
+    const double M0 = V0 / atm->state(a.entry_altitude_km * km).speed_of_sound_m_s;
     const PitchDerivatives d0 = derivs(M0);
     const auto s = lt.tables->at(M0, d0.alpha_trim_rad);
     ld_trim = -s.CL / s.CD;
@@ -297,10 +306,17 @@ void run_pitch(const PitchArgs& a) {
     run = simulate_linear_pitch(FlightPath::from_entry(*path_entry), vehicle, derivs, A0, control, opt);
   } else {
     run = simulate_nonlinear_pitch(s0, vehicle, *lt.tables, bank, A0, control, entry, opt);
+    if (!run.reached_end)
+      throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
+                                   a.end_altitude_km, a.max_time_s));
   }
   if (run.clamped_mach.any)
     fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; clamped\n",
                run.clamped_mach.min, run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
+  if (run.clamped_damping_mach.any)
+    fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the damping table's {:g} to {:g}; clamped\n",
+               run.clamped_damping_mach.min, run.clamped_damping_mach.max, lt.tables->damping().rows().front().mach,
+               lt.tables->damping().rows().back().mach);
   if (run.clamped_alpha_rad.any)
     fmt::print(stderr, "warning: --tables: alpha {:.3g} to {:.3g} deg lies outside the table's {:g} to {:g} deg; clamped\n",
                run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg, lt.tables->alpha_rad().front() / kDeg,
@@ -393,11 +409,15 @@ void run_pitch(const PitchArgs& a) {
   j["slowly_varying_envelope"] = wkb_json;
   j["peaks_after_max_q"] = peaks;
   j["divergent"] = divergent;
-  j["thruster_on_time_s"] = run.thruster_on_time_s;
+  // On-time means pulses: for the continuous pd law it is null (the torque is never off).
+  j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? nlohmann::json(nullptr) : nlohmann::json(run.thruster_on_time_s);
   j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
   j["propellant_kg"] = run.propellant_kg ? nlohmann::json(*run.propellant_kg) : nlohmann::json(nullptr);
   j["clamped"] = {{"mach", run.clamped_mach.any ? nlohmann::json({run.clamped_mach.min, run.clamped_mach.max})
                                                 : nlohmann::json(nullptr)},
+                  {"damping_mach", run.clamped_damping_mach.any
+                                       ? nlohmann::json({run.clamped_damping_mach.min, run.clamped_damping_mach.max})
+                                       : nlohmann::json(nullptr)},
                   {"alpha_deg", run.clamped_alpha_rad.any
                                     ? nlohmann::json({run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg})
                                     : nlohmann::json(nullptr)}};
@@ -426,7 +446,9 @@ void run_pitch(const PitchArgs& a) {
   if (fit)
     fmt::print("  after max q: omega_n {:.4f} {:+.5f} t rad/s, equivalent zeta (6.24) {:.4g}; {}\n", fit->omega_rad_s,
                fit->slope_rad_s2, fit->zeta_eq, divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
-  if (control.kind != ControlLaw::Kind::none)
+  if (control.kind == ControlLaw::Kind::pd)
+    fmt::print("  control: angular impulse {:.1f} N m s (continuous torque)\n", run.thruster_angular_impulse_Nms);
+  else if (control.kind != ControlLaw::Kind::none)
     fmt::print("  thrusters: on {:.2f} s, angular impulse {:.1f} N m s{}\n", run.thruster_on_time_s,
                run.thruster_angular_impulse_Nms,
                run.propellant_kg ? fmt::format(", propellant {:.3f} kg", *run.propellant_kg) : std::string());
@@ -443,9 +465,8 @@ void add_pitch_command(CLI::App& app) {
   p->add_option("--derivatives", pa->derivatives,
                 "report (C_m_alpha -0.2, C_L_alpha -1.4, bracket -2; or as given) | computed (from the tables)")
       ->capture_default_str();
-  p->add_option("--damping-bracket", pa->damping_bracket,
-                "the report's damping bracket (2 zeta omega_n = -(S q/(m V)) x bracket; report: -2)")
-      ->capture_default_str();
+  p->add_option("--damping-bracket", pa->damping_bracket_given,
+                "the report's damping bracket (2 zeta omega_n = -(S q/(m V)) x bracket; report: -2)");
   p->add_option("--cm-alpha", pa->cm_alpha, "linear model: C_m_alpha, per rad (report: -0.2)");
   p->add_option("--cl-alpha", pa->cl_alpha, "linear model: C_L_alpha, per rad (report: -1.4)");
   p->add_option("--cmq-plus-cmalphadot", pa->cmq_sum, "linear model: C_mq + C_malphadot, c/V (report's damping: -3.4)");
@@ -474,6 +495,7 @@ void add_pitch_command(CLI::App& app) {
   p->add_option("--inclination-deg", pa->inclination_deg, "orbit inclination, deg")->capture_default_str();
   p->add_option("--atmosphere", pa->atmosphere, "us76 | exponential")->capture_default_str();
   p->add_option("--output-interval-s", pa->output_interval_s, "history sampling, s")->capture_default_str();
+  p->add_option("--max-time-s", pa->max_time_s, "duration limit of the nonlinear run, s")->capture_default_str();
   p->add_option("--fit-window-s", pa->fit_window_s, "omega_n fit after max q for (6.24), s (report: 280-360 s)")
       ->capture_default_str();
   p->add_option("--csv", pa->csv, "write the time history as CSV");

@@ -199,6 +199,18 @@ FlightPath FlightPath::constant(const FlightPoint& point, double duration_s) {
 
 PitchTables::PitchTables(const aero::AeroTable& statics, aero::DampingTable damping)
     : mach_(statics.mach()), alpha_(statics.alpha_rad()), ref_(statics.reference()), damping_(std::move(damping)) {
+  // A damping table that carries its reference must share the statics' (S, c and the CG).
+  const aero::Reference& dr = damping_.reference();
+  if (dr.area_m2 > 0.0) {
+    auto differs = [](double x, double y) { return std::abs(x - y) > 1e-9 * std::max(std::abs(x), std::abs(y)); };
+    if (differs(dr.area_m2, ref_.area_m2) || differs(dr.length_m, ref_.length_m) ||
+        (dr.point_B - ref_.point_B).norm() > 1e-9)
+      throw InputError(fmt::format(
+          "--tables: the damping table's reference (S {} m^2, c {} m, CG {} {} {} m) is not the aerodynamic "
+          "table's (S {} m^2, c {} m, CG {} {} {} m)",
+          dr.area_m2, dr.length_m, dr.point_B.x(), dr.point_B.y(), dr.point_B.z(), ref_.area_m2, ref_.length_m,
+          ref_.point_B.x(), ref_.point_B.y(), ref_.point_B.z()));
+  }
   const auto& beta = statics.beta_rad();
   if (beta.empty() || beta.front() > 0.0 || beta.back() < 0.0)
     throw InputError("--tables: the aerodynamic table does not contain beta = 0 (the pitch plane)");
@@ -216,7 +228,8 @@ PitchTables::PitchTables(const aero::AeroTable& statics, aero::DampingTable damp
     }
 }
 
-PitchTables::Sample PitchTables::at(double mach, double alpha_rad, bool* clamped_mach, bool* clamped_alpha) const {
+PitchTables::Sample PitchTables::at(double mach, double alpha_rad, bool* clamped_mach, bool* clamped_alpha,
+                                    bool* clamped_damping_mach) const {
   const Cell m = locate(mach_, mach), a = locate(alpha_, alpha_rad);
   if (clamped_mach) *clamped_mach = m.clamped;
   if (clamped_alpha) *clamped_alpha = a.clamped;
@@ -234,7 +247,7 @@ PitchTables::Sample PitchTables::at(double mach, double alpha_rad, bool* clamped
   const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
   s.CL = s.CN * ca - s.CA * sa;
   s.CD = s.CA * ca + s.CN * sa;
-  const aero::DampingRow d = damping_.at(mach);
+  const aero::DampingRow d = damping_.at(mach, clamped_damping_mach);
   s.Cmq_plus_Cmalphadot_cV = d.Cmq_cV + d.Cmalphadot_cV;
   return s;
 }
@@ -503,8 +516,10 @@ class NonlinearSystem {
     const double dr = vr, dth = vt / r, dvr = vt * vt / r - g + a_r, dvt = -vr * vt / r + a_t;
     // The inertial turn rate of the air-relative velocity in the vertical plane (gamma sense),
     // less the lift's part, projected into the pitch plane (about +y_B: minus at sigma = 0).
+    // gamma is measured from the local horizontal, which turns at v_t/r against the gamma sense
+    // (in circular flight the velocity turns down at V/r while gamma stays 0).
     const double gamma_dot = (vtr * dvr - vr * (dvt - Omega_ * dr)) * inv_V * inv_V;
-    const double psi_dot = gamma_dot + dth;
+    const double psi_dot = gamma_dot - dth;
     const double non_lift = psi_dot - Lc * inv_V;
     p.Gamma_p_dot = p.aero.CL * qS_m * inv_V - non_lift * cs;
     if (dx) {
@@ -623,11 +638,13 @@ PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle
   x0[5] = sys.evaluate(x0, 0.0, nullptr).Gamma_p_dot;  // alpha-dot = 0
   PitchRun run = integrate<8>(sys, x0, 0.0, control, options);
   for (const PitchSample& s : run.history) {
-    bool cm = false, ca = false;
-    tables.at(s.mach, s.alpha_rad, &cm, &ca);
+    bool cm = false, ca = false, cd = false;
+    tables.at(s.mach, s.alpha_rad, &cm, &ca, &cd);
     if (cm) run.clamped_mach.add(s.mach);
     if (ca) run.clamped_alpha_rad.add(s.alpha_rad);
+    if (cd) run.clamped_damping_mach.add(s.mach);
   }
+
   return run;
 }
 

@@ -90,31 +90,32 @@ std::vector<AmplitudePoint> slowly_varying_envelope(const std::vector<PitchSampl
                                                     const std::vector<double>& times) {
   std::vector<AmplitudePoint> out;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto interp = [&](double t, auto field) {
-    if (h.empty()) return nan;
-    if (t <= h.front().time_s) return field(h.front());
-    if (t >= h.back().time_s) return field(h.back());
-    const auto it = std::upper_bound(h.begin(), h.end(), t, [](double x, const PitchSample& s) { return x < s.time_s; });
-    const PitchSample &b = *it, &a = *(it - 1);
-    return field(a) + (t - a.time_s) / (b.time_s - a.time_s) * (field(b) - field(a));
-  };
-  auto omega = [](const PitchSample& s) { return s.omega_n_rad_s; };
+  if (h.empty()) {
+    for (double t : times) out.push_back({t, nan});
+    return out;
+  }
+  // The cumulative trapezoid integral of zeta omega_n over the samples, then each time by binary
+  // search and linear interpolation (exact for the piecewise-linear integrand within a sample).
+  std::vector<double> cum(h.size(), 0.0);
   auto rate = [](const PitchSample& s) { return s.zeta * s.omega_n_rad_s; };
-  const double wa = interp(ta, omega);
+  for (std::size_t i = 1; i < h.size(); ++i)
+    cum[i] = cum[i - 1] + 0.5 * (rate(h[i]) + rate(h[i - 1])) * (h[i].time_s - h[i - 1].time_s);
+  struct Here {
+    double omega, integral;
+  };
+  auto at = [&](double t) -> Here {
+    if (t <= h.front().time_s) return {h.front().omega_n_rad_s, 0.0};
+    if (t >= h.back().time_s) return {h.back().omega_n_rad_s, cum.back()};
+    const auto it = std::upper_bound(h.begin(), h.end(), t, [](double x, const PitchSample& s) { return x < s.time_s; });
+    const std::size_t j = static_cast<std::size_t>(it - h.begin()), i = j - 1;
+    const double dt = h[j].time_s - h[i].time_s, u = (t - h[i].time_s) / dt;
+    const double fi = rate(h[i]), ft = fi + u * (rate(h[j]) - fi);
+    return {h[i].omega_n_rad_s + u * (h[j].omega_n_rad_s - h[i].omega_n_rad_s), cum[i] + 0.5 * (fi + ft) * (t - h[i].time_s)};
+  };
+  const Here a = at(ta);
   for (double t : times) {
-    // Trapezoid rule for int zeta omega_n dt from ta to t over the samples between.
-    double integral = 0.0, tp = ta, fp = interp(ta, rate);
-    for (const PitchSample& s : h) {
-      if (s.time_s <= ta) continue;
-      if (s.time_s >= t) break;
-      const double f = rate(s);
-      integral += 0.5 * (f + fp) * (s.time_s - tp);
-      tp = s.time_s;
-      fp = f;
-    }
-    integral += 0.5 * (interp(t, rate) + fp) * (t - tp);
-    const double w = interp(t, omega);
-    const double A = (t >= ta && w > 0 && wa > 0) ? Aa * std::sqrt(wa / w) * std::exp(-integral) : nan;
+    const Here x = at(t);
+    const double A = (t >= ta && x.omega > 0 && a.omega > 0) ? Aa * std::sqrt(a.omega / x.omega) * std::exp(-(x.integral - a.integral)) : nan;
     out.push_back({t, A});
   }
   return out;

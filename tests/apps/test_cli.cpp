@@ -646,7 +646,12 @@ TEST_CASE("cli: pitch JSON contract, the report's constants in the run", "[cli][
   CHECK(j["zeta_at_max_q"].get<double>() == Approx(0.07338 * std::sqrt(j["rho_max_q_kg_m3"].get<double>())).epsilon(1e-3));
   // The amplitudes at the fixed times; released 10 deg off trim.
   for (const char* t : {"0", "100", "170", "280", "360"}) CHECK(j["alpha_amplitude_deg"].contains(t));
-  CHECK(j["alpha_amplitude_deg"]["0"].get<double>() == 10.0);
+  // The measured envelope (from the extrema) against the slowly-varying (WKB) envelope of the
+  // same run's omega_n(t) and zeta(t), a second path: within 1 % at 100-280 s (the WKB error is
+  // of order |d omega/dt|/omega^2 < 0.05 from its anchor on, measured 0.02-0.1 %).
+  for (const char* t : {"100", "170", "280"})
+    CHECK(j["alpha_amplitude_deg"][t].get<double>() ==
+          Approx(j["slowly_varying_envelope"]["alpha_amplitude_deg"][t].get<double>()).epsilon(1e-2));
   // The report's damping (zeta 4e-3 to 2e-2) outweighs the decreasing frequency's zeta_eq
   // (-1.5e-3) after maximum q: the amplitude decays and the run is not divergent.
   CHECK(j["equivalent_zeta_after_max_q"].get<double>() < 0);
@@ -661,11 +666,30 @@ TEST_CASE("cli: pitch with the rate deadband writes the CSV and the plot", "[cli
                          " --plot " + png.string() + " --json");
   CHECK(j["control"] == "rate-deadband:0.5:200");
   CHECK(j["thruster_on_time_s"].get<double>() > 0);
+  // On-time from the CSV's torque column (0.02-s samples) as a second count; one interval per
+  // pulse edge.
   CHECK(j["thruster_angular_impulse_Nms"].get<double>() == Approx(200 * j["thruster_on_time_s"].get<double>()).epsilon(1e-9));
   CHECK(j["propellant_kg"].get<double>() == Approx(j["thruster_angular_impulse_Nms"].get<double>() / (273 * 9.80665)).epsilon(1e-12));
   const std::string text = slurp(csv);
   CHECK(text.rfind("t_s,altitude_km,V_m_s,q_Pa,", 0) == 0);
   CHECK(count_lines(text) > 10000);  // 0.02 s over ~367 s
+  std::istringstream rows(text);
+  std::string line;
+  std::getline(rows, line);
+  std::size_t on = 0, edges = 0;
+  bool was_on = false;
+  while (std::getline(rows, line)) {
+    // control_torque_Nm is the 14th column.
+    std::size_t pos = 0;
+    for (int k = 0; k < 13; ++k) pos = line.find(',', pos) + 1;
+    const bool is_on = std::stod(line.substr(pos)) != 0.0;
+    on += is_on;
+    edges += is_on != was_on;
+    was_on = is_on;
+  }
+  CHECK(j["thruster_on_time_s"].get<double>() == within(on * 0.02, (edges + 1) * 0.02));
+  // pd has no on-time: its torque is continuous.
+  CHECK(json_of("pitch --control pd:1462:1462 --json")["thruster_on_time_s"].is_null());
   CHECK(fs::file_size(png) > 10000);
 }
 

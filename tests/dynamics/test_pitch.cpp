@@ -228,9 +228,10 @@ TEST_CASE("pitch: at constant q the amplitude decays at zeta omega_n of the corr
     const double rate = std::log(amplitude_at(env, 150.0, 0, A) / amplitude_at(env, 50.0, 0, A)) / 100.0;
     const double expected = -0.5 * two_zeta_omega_n_per_s(v, d, kMaxQ_Pa, kVMaxQ);
     CAPTURE(d.Cmq_cV, rate, expected);
-    // The third-order system's pitching pair differs from (6.10)'s second-order estimate by
-    // terms of order a^2/omega^2 ~ 4e-5 relative; the envelope's sampling adds 1e-6: 1e-3.
-    CHECK(rate == Approx(expected).epsilon(1e-3));
+    // With constant coefficients the reduced (6.10 corrected) is exact for the unreduced system's
+    // pitching pair; what remains is the envelope's half-swing estimate of a decaying cosine,
+    // of order (zeta omega_n dt_half)^2 ~ 1e-5 (measured 1e-5): 1e-4.
+    CHECK(rate == Approx(expected).epsilon(1e-4));
   }
   CHECK(-0.5 * two_zeta_omega_n_per_s(v, lift_only, kMaxQ_Pa, kVMaxQ) > 0);  // grows
 }
@@ -253,14 +254,19 @@ TEST_CASE("pitch: attitude and rate feedback against (6.18)-(6.19)", "[pitch][co
     const auto ext = extrema(r.history);
     REQUIRE(ext.size() > 6);
     const ClosedLoop cl = closed_loop(w, z, K0 / v.Iy_kg_m2, K / v.Iy_kg_m2);
-    // Damped frequency omega sqrt(1 - zeta^2) from the period of the extrema; (6.18)-(6.19)
-    // neglect the a k3 and a^2 couplings, 1e-4 relative: tolerance 1e-3.
+    // Damped frequency omega sqrt(1 - zeta^2) from the period of the extrema. (6.18) leaves out
+    // the rate feedback's a K1/I_y in the stiffness (theta-dot = Delta alpha-dot + a Delta alpha):
+    // |a| K1/I_y / omega_n^2 = 1.2e-3 in omega^2, 6e-4 in omega (measured 6.1e-4 and 6.8e-4).
     const double wd = measured_frequency(ext)[1].amplitude_rad;
-    CHECK(wd == Approx(cl.omega_n_rad_s * std::sqrt(1 - cl.zeta * cl.zeta)).epsilon(1e-3));
-    // The decay between the second and sixth extrema: exp(-zeta omega_n dt).
+    const double stiffness_term = std::abs(pitch_coefficients(v, d, kMaxQ_Pa, kVMaxQ).a) * K / v.Iy_kg_m2 /
+                                  (cl.omega_n_rad_s * cl.omega_n_rad_s);
+    CHECK(wd == Approx(cl.omega_n_rad_s * std::sqrt(1 - cl.zeta * cl.zeta)).epsilon(0.5 * stiffness_term + 2e-4));
+    // The decay between the second and sixth extrema: exp(-zeta omega_n dt). (6.19) is the
+    // second-order pair of a third-order loop; with K0 > 0 the attitude loop's real pole takes
+    // part of the damping (measured 1.8e-3 relative; 2e-7 without K0): 4e-3.
     const double ratio = std::abs(ext[5].delta_alpha_rad / ext[1].delta_alpha_rad);
     const double decay = -std::log(ratio) / (ext[5].time_s - ext[1].time_s);
-    CHECK(decay == Approx(cl.zeta * cl.omega_n_rad_s).epsilon(1e-2));
+    CHECK(decay == Approx(cl.zeta * cl.omega_n_rad_s).epsilon(4e-3));
     CHECK(r.thruster_angular_impulse_Nms > 0);
   }
 }
@@ -281,8 +287,16 @@ TEST_CASE("pitch: the rate deadband leaves a residual rate near the deadband", "
     const double slack = 2 * c.torque_Nm / v.Iy_kg_m2 * c.period_s;
     CHECK(peak <= c.deadband_rad_s + slack);
     CHECK(peak >= c.deadband_rad_s - slack);
+    // The on-time counted a second way: the history's samples (every 0.02 s) with the thrusters
+    // on, times the interval; each pulse edge can be off by one interval.
+    std::size_t on = 0, edges = 0;
+    for (std::size_t i = 0; i < r.history.size(); ++i) {
+      on += r.history[i].control_torque_Nm != 0;
+      if (i > 0) edges += (r.history[i].control_torque_Nm != 0) != (r.history[i - 1].control_torque_Nm != 0);
+    }
+    const double dt = PitchOptions{}.output_interval_s;
     CHECK(r.thruster_on_time_s > 0);
-    CHECK(r.thruster_angular_impulse_Nms == Approx(c.torque_Nm * r.thruster_on_time_s).epsilon(1e-9));
+    CHECK(r.thruster_on_time_s == Approx(on * dt).epsilon(0).margin((edges + 1) * dt));
   }
 }
 
@@ -361,7 +375,8 @@ TEST_CASE("pitch: linear and nonlinear models agree at small amplitude", "[pitch
   EntryOptions entry;
   entry.atmosphere = &atm;
   const PlanarState s0 = gemini_xii_entry_state();
-  BankProgram bank;  // lift up, rolling from 170 s
+  BankProgram bank;
+  bank.roll_start_s = 1e9;  // lift up to the end
   const double A = 0.5 * kDeg;
   PitchOptions o;
   o.output_interval_s = 0.01;
@@ -372,6 +387,8 @@ TEST_CASE("pitch: linear and nonlinear models agree at small amplitude", "[pitch
   REQUIRE(d);
   const PitchRun lin = simulate_linear_pitch(FlightPath::from_entry(path), v, constant(*d), A, ControlLaw{}, o);
   REQUIRE(nl.reached_end);
+  // Lift up throughout (no roll: the roll makes the gravity turn a forcing at the roll frequency
+  // that the linear model, which drops g cos(Gamma) Delta Gamma / V, does not have).
   // The trajectories: the nonlinear one flies the trim it oscillates about (0.5 deg swings
   // change C_L by 1.2 % and average out to second order, 1e-4): end time and max q within 0.1 %.
   CHECK(nl.final.time_s == Approx(lin.final.time_s).epsilon(1e-3));
@@ -385,13 +402,13 @@ TEST_CASE("pitch: linear and nonlinear models agree at small amplitude", "[pitch
   // model drops the gravity term g cos(Gamma) Delta Gamma / V of (6.7) and takes q(t) from the
   // trimmed path; g cos(Gamma)/V is below 3e-3 1/s against omega_n > 0.5 rad/s from 100 s, so
   // omega_n moves by less than 5e-4 relative and the envelope (the integral of the damping
-  // over the run) by less than 1 %.
+  // over the run) by less than 2e-3 (measured 4e-4).
   const auto fn = measured_frequency(extrema(nl.history)), fl = measured_frequency(extrema(lin.history));
   const auto en = amplitude_envelope(extrema(nl.history)), el = amplitude_envelope(extrema(lin.history));
   for (double t : {100.0, 150.0, 200.0, 250.0, 300.0}) {
     CAPTURE(t);
     CHECK(amplitude_at(fn, t, 0, 0) == Approx(amplitude_at(fl, t, 0, 0)).epsilon(5e-4));
-    CHECK(amplitude_at(en, t, 0, A) == Approx(amplitude_at(el, t, 0, A)).epsilon(1e-2));
+    CHECK(amplitude_at(en, t, 0, A) == Approx(amplitude_at(el, t, 0, A)).epsilon(2e-3));
   }
 }
 
@@ -493,4 +510,31 @@ TEST_CASE("pitch: bad input is refused with the flag named", "[pitch][input]") {
   const PitchVehicle neg{2178, -2845, 4.1043, 1.143};
   CHECK_THROWS_WITH(simulate_linear_pitch(constant_path(1e4, 3000, 10), neg, constant(undamped()), 0.1, ControlLaw{}),
                     Catch::Contains("--Iy"));
+}
+
+TEST_CASE("pitch: in circular flight the nonlinear model's nose turns with the horizon", "[pitch][nonlinear]") {
+  // No air to speak of (the exponential law at 1e-30 kg/m^3): released at trim with alpha-dot = 0
+  // the capsule keeps its angle to the velocity, which in a circular orbit turns with the local
+  // horizontal at the orbital rate V/r about the orbit normal. In lift-up flight +y_B is that
+  // normal (z_B up, x_B forward), so the gyro reads +V/r. Closed form; the integration holds it to
+  // its tolerance.
+  const Synthetic s;
+  const PitchTables tables(s.statics, s.damping);
+  const ExponentialAtmosphere vacuum(1e-30);
+  EntryOptions entry;
+  entry.atmosphere = &vacuum;
+  entry.rotating_atmosphere = false;
+  const double r = kReportEarth.radius_m + 400e3, V = std::sqrt(kReportEarth.mu_m3_s2 / r);
+  const PlanarState s0 = planar_state_from(400e3, V, 0.0);
+  BankProgram bank;
+  bank.roll_start_s = 1e9;
+  PitchOptions o;
+  o.max_time_s = 100.0;
+  o.output_interval_s = 1.0;
+  const PitchRun run = simulate_nonlinear_pitch(s0, PitchVehicle{}, tables, bank, 0.0, ControlLaw{}, entry, o);
+  CHECK_FALSE(run.reached_end);
+  for (const PitchSample& p : run.history) {
+    CHECK(p.pitch_rate_rad_s == Approx(V / r).epsilon(1e-7));
+    CHECK(p.alpha_rad == Approx(Synthetic::kTrim).epsilon(0).margin(1e-9));
+  }
 }

@@ -151,7 +151,9 @@ struct FlightPath {
 /// C_A, C_N, C_m of the whole capsule over (Mach, alpha) at beta = 0, from an aero table
 /// (its own grid; beta = 0 interpolated if it is not a node), and C_m_q + C_m_alphadot (c/V)
 /// over Mach from a damping table. Multilinear interpolation, clamped outside the grid; the
-/// clamped ranges are recorded (PitchRun::clamped) rather than warned about per call.
+/// clamped ranges are recorded (PitchRun::clamped_*) rather than warned about per call. A damping
+/// table that carries a reference must share the aero table's S, c and CG (InputError naming
+/// --tables otherwise).
 class PitchTables {
  public:
   PitchTables(const aero::AeroTable& statics, aero::DampingTable damping);
@@ -160,12 +162,14 @@ class PitchTables {
     double CA = 0, CN = 0, Cm = 0, CL = 0, CD = 0;
     double Cmq_plus_Cmalphadot_cV = 0;
   };
-  /// `clamped_mach` / `clamped_alpha` are set true when that coordinate was clamped.
-  Sample at(double mach, double alpha_rad, bool* clamped_mach = nullptr, bool* clamped_alpha = nullptr) const;
+  /// `clamped_mach` / `clamped_alpha` / `clamped_damping_mach` are set true when that coordinate
+  /// was clamped (the damping table has its own Mach range).
+  Sample at(double mach, double alpha_rad, bool* clamped_mach = nullptr, bool* clamped_alpha = nullptr,
+            bool* clamped_damping_mach = nullptr) const;
 
   /// The local derivatives at a Mach: the stable trim nearest alpha = 0 of the interpolated C_m
-  /// (root of the piecewise-linear interpolant), C_m_alpha and C_L_alpha as the secant over
-  /// +-1 alpha cell around it, the damping at that Mach (all in Cmq_cV). Empty without a trim.
+  /// (root of the piecewise-linear interpolant), C_m_alpha and C_L_alpha as the secant over the
+  /// alpha cell that holds it, the damping at that Mach (all in Cmq_cV). Empty without a trim.
   std::optional<PitchDerivatives> derivatives(double mach) const;
 
   const std::vector<double>& mach() const { return mach_; }
@@ -235,7 +239,8 @@ struct PitchRun {
   double thruster_on_time_s = 0.0;
   double thruster_angular_impulse_Nms = 0.0;  ///< integral of |M_c| dt
   std::optional<double> propellant_kg;        ///< impulse / (arm Isp g0), with arm and Isp given
-  ClampedRange clamped_mach, clamped_alpha_rad;  ///< nonlinear: table coordinates clamped
+  ClampedRange clamped_mach, clamped_alpha_rad;  ///< nonlinear: aero table coordinates clamped
+  ClampedRange clamped_damping_mach;             ///< nonlinear: damping table's Mach clamped
   std::size_t steps = 0;
 };
 
@@ -251,7 +256,8 @@ PitchRun simulate_linear_pitch(const FlightPath& path, const PitchVehicle& vehic
 /// `end_altitude_m`. Released at alpha = local trim + `delta_alpha0_rad` with alpha-dot = 0.
 /// The entry options give the atmosphere, planet, inclination and rotation (their bank
 /// function and tolerances are not used). Throws capsule::InputError as above and when the
-/// tables give no trim at the initial Mach.
+/// tables give no trim at the initial Mach. PitchRun::reached_end is false when the capsule does
+/// not come down to the end altitude within options.max_time_s.
 PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle& vehicle, const PitchTables& tables,
                                   const BankProgram& bank, double delta_alpha0_rad, const ControlLaw& control,
                                   const EntryOptions& entry, const PitchOptions& options = {});
