@@ -30,6 +30,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 2 REQUIRED CONFIG)
+find_package(pugixml REQUIRED)
 # Boost.Odeint and Boost.Math: header-only (Debian libboost-dev).
 find_package(Boost 1.74 REQUIRED)
 
@@ -39,6 +40,7 @@ add_subdirectory(geometry)
 add_subdirectory(aero)
 add_subdirectory(dynamics)
 add_subdirectory(windtunnel)
+add_subdirectory(studies)
 add_subdirectory(apps)
 
 if(CAPSULE_BUILD_TESTS AND BUILD_TESTING)

@@ -14,9 +14,11 @@ add_library(capsule_aero
   src/afterbody.cpp
   src/calibration.cpp
   src/damping.cpp
+  src/database.cpp
+  src/daveml.cpp
 )
 add_library(capsule::aero ALIAS capsule_aero)
 target_include_directories(capsule_aero PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(capsule_aero
   PUBLIC capsule::geometry TBB::tbb
-  PRIVATE capsule_warnings opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE capsule_warnings fmt::fmt pugixml::pugixml opencv_core opencv_imgproc opencv_imgcodecs)

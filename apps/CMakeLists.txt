@@ -9,10 +9,13 @@ add_executable(capsule
   stability_commands.cpp
   tunnel_command.cpp
   pitch_command.cpp
+  database_command.cpp
+  whatif_command.cpp
+  report_command.cpp
   plot.cpp
 )
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # assimp for its version functions; `capsule version` reads the CGAL and Embree versions from
 # their headers only.
-target_link_libraries(capsule PRIVATE capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(capsule PRIVATE capsule::studies capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       assimp::assimp capsule_warnings)

@@ -14,5 +14,8 @@ void add_flight_commands(CLI::App& app);
 void add_stability_commands(CLI::App& app);
 void add_tunnel_command(CLI::App& app);
 void add_pitch_command(CLI::App& app);
+void add_database_command(CLI::App& app);
+void add_whatif_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace capsule::cli

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   add_stability_commands(app);
   add_tunnel_command(app);
   add_pitch_command(app);
+  add_database_command(app);
+  add_whatif_command(app);
+  add_report_command(app);
   add_version_command(app);
   try {
     app.parse(argc, argv);

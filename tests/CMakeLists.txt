@@ -25,7 +25,7 @@ catch_discover_tests(test_geometry ${CAPSULE_CATCH_PROPERTIES})
 # The program's command-line contract, run against the real executable.
 add_executable(test_cli apps/test_cli.cpp)
 # capsule::aero only to read back the files the program writes (DampingTable::read).
-target_link_libraries(test_cli PRIVATE capsule::aero capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
+target_link_libraries(test_cli PRIVATE capsule::aero pugixml::pugixml capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
 target_compile_definitions(test_cli PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
 add_dependencies(test_cli capsule)
 catch_discover_tests(test_cli ${CAPSULE_CATCH_PROPERTIES})
@@ -41,8 +41,10 @@ add_executable(test_aero
   aero/test_dynamic_derivatives.cpp
   aero/test_afterbody.cpp
   aero/test_damping.cpp
+  aero/test_database.cpp
+  aero/test_daveml.cpp
 )
-target_link_libraries(test_aero PRIVATE capsule::aero capsule_catch_main capsule_warnings)
+target_link_libraries(test_aero PRIVATE capsule::aero pugixml::pugixml capsule_catch_main capsule_warnings)
 catch_discover_tests(test_aero ${CAPSULE_CATCH_PROPERTIES})
 
 add_executable(test_dynamics
@@ -66,3 +68,12 @@ add_executable(test_windtunnel
 )
 target_link_libraries(test_windtunnel PRIVATE capsule::windtunnel capsule_catch_main capsule_warnings)
 catch_discover_tests(test_windtunnel ${CAPSULE_CATCH_PROPERTIES})
+
+add_executable(test_studies
+  studies/test_whatif.cpp
+  studies/test_report.cpp
+)
+target_link_libraries(test_studies PRIVATE capsule::studies capsule_catch_main capsule_warnings)
+target_compile_definitions(test_studies PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
+add_dependencies(test_studies capsule)
+catch_discover_tests(test_studies ${CAPSULE_CATCH_PROPERTIES})

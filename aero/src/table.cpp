@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "capsule/aero/daveml.hpp"
 #include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
 
@@ -179,6 +180,7 @@ void AeroTable::write(const std::filesystem::path& path) const {
 }
 
 AeroTable AeroTable::read(const std::filesystem::path& path) {
+  if (is_daveml_file(path)) return DaveMLModel::read(path).to_aero_table();
   std::ifstream in(path);
   if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
   const std::string where = "aero table '" + path.string() + "'";

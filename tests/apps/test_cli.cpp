@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -15,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "capsule/aero/damping.hpp"
+#include "capsule/aero/daveml.hpp"
+#include <pugixml.hpp>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -753,4 +756,159 @@ TEST_CASE("cli: pitch with given derivatives and with the tables' own", "[cli][p
   CHECK(run("pitch --derivatives computed --cl-alpha -1").code == 2);
   CHECK(run("pitch --damping-bracket -1 --cmq-plus-cmalphadot -1").code == 2);
   expect_invalid_input({{"pitch --alpha-trim-deg 70", "--alpha-trim-deg"}, {"pitch --cm-alpha nan", "--cm-alpha"}});
+}
+
+// ---- aerodynamic databases (issue 8) ---------------------------------------------------------
+
+namespace {
+
+// A small Gemini database: 2 Mach x 3 alpha x 2 beta x 2 CG, 3 chunks of 2 attitudes, damping.
+fs::path database_case(const std::string& name, const std::string& extra = "") {
+  return write_file(name, R"(name = "test"
+[body]
+shape = "gemini"
+segments = 72
+[reference]
+case = "gemini"
+cg_m = [[-1.145, 0.0, 0.038], [-1.145, 0.0, 0.028]]
+[flow]
+mach = [5, 20]
+alpha_deg = "0:20:10"
+beta_deg = [0, 5]
+[outputs]
+chunk_attitudes = 2
+)" + extra);
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string x;
+    while (std::getline(ls, x, ',')) f.push_back(x);
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("cli: a database's rows are single aero runs, its DAVE-ML and JSBSim files read back", "[cli][database]") {
+  const fs::path dir = scratch_dir() / "db_single";
+  const auto j = json_of("database " + database_case("db.toml").string() + " -o " + dir.string() + " --json");
+  REQUIRE(j["complete"].get<bool>());
+  CHECK(j["rows"] == 2 * 3 * 2 * 2);
+  const auto rows = csv_rows(slurp(dir / "database.csv"));
+  REQUIRE(rows.size() == 1 + 24);
+  const auto& h = rows[0];
+  auto col = [&](const std::string& name) { return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin()); };
+  // Every row against `capsule aero` at its point (the second path: its own solver and evaluation).
+  for (std::size_t r = 1; r < rows.size(); r += 5) {
+    const auto& row = rows[r];
+    const std::string cg = row[0] == "0" ? "-1.145,0,0.038" : "-1.145,0,0.028";
+    const auto a = json_of("aero --shape gemini --segments 72 --case gemini --mach " + row[1] + " --alpha-deg " + row[2] +
+                           " --beta-deg " + row[3] + " --cg " + cg + " --json")["cases"][0];
+    for (const char* k : {"CA", "CY", "CN", "Cl", "Cm", "Cn", "CL", "CD", "CC"}) {
+      CAPTURE(r, k);
+      // Both print round-trip digits of the same evaluation: equal to 1e-12 (bitwise in practice).
+      CHECK(std::stod(row[col(k)]) == within(a[k].get<double>(), 1e-12));
+    }
+  }
+  // The sidecar names the conventions, the mesh and the program.
+  const auto side = nlohmann::json::parse(slurp(dir / "database.json"));
+  for (const char* k : {"reference", "conventions", "laws", "mesh", "version", "command", "files"}) CHECK(side.contains(k));
+  CHECK(side["mesh"]["triangles"].get<int>() > 1000);
+  CHECK(side["mesh"]["fingerprint"].get<std::string>().rfind("fnv1a64:", 0) == 0);
+  // DAVE-ML: the checkData reproduce through the library's reader, and a grid point equals the CSV.
+  const auto dave = capsule::aero::DaveMLModel::read(dir / "database_cg1.dml");
+  CHECK(dave.check_shots().size() >= 3);
+  CHECK(dave.max_check_error() < 1e-12);
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    if (rows[r][0] == "1")
+      CHECK(dave.evaluate("Cm", std::stod(rows[r][1]), std::stod(rows[r][2]), std::stod(rows[r][3])) ==
+            within(std::stod(rows[r][col("Cm")]), 1e-14));
+  // JSBSim: XML with six axes and the grid's Mach breakpoints.
+  pugi::xml_document doc;
+  REQUIRE(doc.load_file((dir / "jsbsim_aerodynamics_cg0.xml").c_str()));
+  const auto aeroel = doc.child("aerodynamics");
+  REQUIRE(aeroel);
+  std::set<std::string> axes;
+  for (auto ax : aeroel.children("axis")) axes.insert(ax.attribute("name").value());
+  CHECK(axes == std::set<std::string>{"DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW"});
+  // The per-Mach summary: trims near the Newtonian 16.36 deg at CG 0 (the grid is 10 deg coarse:
+  // the secant root sits within a degree), and the damping column filled.
+  const auto pm = csv_rows(slurp(dir / "per_mach.csv"));
+  REQUIRE(pm.size() == 1 + 2 * 2);
+  CHECK(std::stod(pm[1][5]) == within(16.36, 1.0));
+  CHECK(std::stod(pm[1][14]) < 0);
+  // The aero table the flight modules read comes back through AeroTable::read.
+  const auto t = capsule::aero::AeroTable::read(dir / "aero_table_cg0.csv");
+  CHECK(t.mach().size() == 2);
+}
+
+TEST_CASE("cli: a database run stopped and resumed, and shards merged, equal the single run", "[cli][database]") {
+  const fs::path c = database_case("db_resume.toml");
+  const fs::path single = scratch_dir() / "db_ref", part = scratch_dir() / "db_part";
+  REQUIRE(run("database " + c.string() + " -o " + single.string()).code == 0);
+  const std::string reference = slurp(single / "database.csv"), ref_pm = slurp(single / "per_mach.csv");
+  // Stopped after two of the five tasks (3 attitude chunks + 2 damping), then resumed.
+  const auto j1 = json_of("database " + c.string() + " -o " + part.string() + " --max-chunks 2 --json");
+  CHECK_FALSE(j1["complete"].get<bool>());
+  CHECK(j1["tasks_done"] == 2);
+  CHECK_FALSE(fs::exists(part / "database.csv"));
+  const auto j2 = json_of("database " + c.string() + " -o " + part.string() + " --resume --json");
+  CHECK(j2["complete"].get<bool>());
+  CHECK(j2["tasks_computed_now"] == 3);
+  CHECK(slurp(part / "database.csv") == reference);
+  CHECK(slurp(part / "per_mach.csv") == ref_pm);
+  // Killed (SIGKILL) at whatever point it has reached, then resumed: the same bytes, no temporaries.
+  const fs::path killed = scratch_dir() / "db_killed";
+  const std::string cmd = std::string(CAPSULE_EXE) + " database " + c.string() + " -o " + killed.string() +
+                          " >/dev/null 2>&1 & pid=$!; sleep 0.4; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null; true";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  REQUIRE(run("database " + c.string() + " -o " + killed.string() + " --resume").code == 0);
+  CHECK(slurp(killed / "database.csv") == reference);
+  for (const auto& e : fs::directory_iterator(killed / "chunks")) CHECK(e.path().filename().string()[0] != '.');
+  // Resuming another case's folder is refused.
+  const fs::path other = database_case("db_other.toml", "[laws]\nleeward = \"vacuum\"\n");
+  expect_invalid_input({{"database " + other.string() + " -o " + part.string() + " --resume", "--resume"}});
+  // Three shards, merged.
+  std::string dirs;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path s = scratch_dir() / ("db_shard" + std::to_string(i));
+    const auto js = json_of("database " + c.string() + " -o " + s.string() + " --shard " + std::to_string(i) + "/3 --json");
+    CHECK_FALSE(js["complete"].get<bool>());
+    dirs += " " + s.string();
+  }
+  const fs::path merged = scratch_dir() / "db_merged";
+  REQUIRE(run("database merge -o " + merged.string() + dirs).code == 0);
+  CHECK(slurp(merged / "database.csv") == reference);
+  CHECK(slurp(merged / "per_mach.csv") == ref_pm);
+  CHECK(slurp(merged / "aero_table_cg1.csv") == slurp(single / "aero_table_cg1.csv"));
+  // A missing shard is named.
+  const std::string two = (scratch_dir() / "db_shard0").string() + " " + (scratch_dir() / "db_shard1").string();
+  expect_invalid_input({{"database merge -o " + (scratch_dir() / "db_merged2").string() + " " + two, "merge"}});
+}
+
+TEST_CASE("cli: bad database cases exit 3 naming the file, key and line", "[cli][database]") {
+  const fs::path unknown = write_file("db_unknown.toml", "[body]\nshape = \"gemini\"\n[flow]\nmach = [5]\nalpha_degs = \"0:10:5\"\n");
+  const Run r = run("database " + unknown.string() + " -o " + (scratch_dir() / "db_x").string());
+  CHECK(r.code == 3);
+  CHECK_THAT(r.err, Contains("db_unknown.toml:5") && Contains("alpha_degs"));
+  const fs::path regular = write_file("not_a_folder", "x");
+  expect_invalid_input({
+      {"database " + write_file("db_mesh.toml", "[body]\nmesh = \"nope.glb\"\n[flow]\nmach = [5]\n").string(), "nope.glb"},
+      {"database " + write_file("db_empty.toml", "[body]\nshape = \"gemini\"\n[reference]\ncase = \"gemini\"\n[flow]\nmach = []\n").string(),
+       "flow.mach"},
+      {"database " + write_file("db_shape.toml", "[body]\nshape = \"teapot\"\n[flow]\nmach = [5]\n").string(), "teapot"},
+      {"database " + write_file("db_param.toml", "[body]\nshape = \"gemini\"\n[body.parameters]\nwing-span = 3\n[flow]\nmach = [5]\n").string(),
+       "wing-span"},
+      {"database " + write_file("db_syntax.toml", "[body\nshape = 1\n").string(), "db_syntax.toml:1"},
+      {"database " + database_case("db_out.toml").string() + " -o " + (regular / "sub").string(), "-o"},
+      {"database " + database_case("db_shardbad.toml").string() + " --shard 3/3", "--shard"},
+      {"database no_such_case.toml", "no_such_case.toml"},
+  });
 }

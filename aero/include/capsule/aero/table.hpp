@@ -63,6 +63,9 @@ class AeroTable {
   /// Writes the documented CSV (temporary file, then rename). Throws capsule::InputError.
   void write(const std::filesystem::path& path) const;
   /// Reads it back. Throws capsule::InputError naming the file and line for a bad file.
+  /// A DAVE-ML file (extension ".dml", or text beginning with "<?xml" or "<DAVEfunc"; see
+  /// capsule/aero/daveml.hpp) is read as DaveMLModel::read(path).to_aero_table() instead, so
+  /// every reader of aero tables (entry --aero-table, pitch --tables, the tunnel) reads DAVE-ML.
   static AeroTable read(const std::filesystem::path& path);
 
  private:

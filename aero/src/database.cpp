@@ -1,0 +1,244 @@
+#include "capsule/aero/database.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "capsule/geometry/error.hpp"
+
+namespace capsule::aero {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+void check_axis(const std::vector<double>& axis, const char* key) {
+  if (axis.empty()) throw InputError(fmt::format("{}: the range is empty", key));
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (!std::isfinite(axis[i])) throw InputError(fmt::format("{}: {} is not finite", key, axis[i]));
+    if (i > 0 && !(axis[i] > axis[i - 1])) throw InputError(fmt::format("{}: values must ascend strictly", key));
+  }
+}
+
+void append_number(std::string& out, double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+// The total's columns after the coordinates; the parts' after them.
+constexpr std::array<const char*, 11> kTotalColumns = {"CA", "CY", "CN", "Cl", "Cm", "Cn",
+                                                       "CL", "CD", "CC", "L_over_D", "x_cp_m"};
+
+std::size_t nearest_index(const std::vector<double>& axis, double v) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < axis.size(); ++i)
+    if (std::abs(axis[i] - v) < std::abs(axis[best] - v)) best = i;
+  return best;
+}
+
+}  // namespace
+
+void DatabaseGrid::validate() const {
+  check_axis(mach, "mach");
+  check_axis(alpha_rad, "alpha_deg");
+  check_axis(beta_rad, "beta_deg");
+  if (refs.empty()) throw InputError("cg_m: at least one CG is needed");
+  for (const Reference& r : refs) {
+    r.validate();
+    if (r.area_m2 != refs[0].area_m2 || r.length_m != refs[0].length_m)
+      throw InputError("cg_m: every CG shares the reference area and length");
+  }
+  for (double m : mach) {
+    FlowCondition f = flow;
+    f.mach = m;
+    try {
+      f.validate();
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("mach: {} ({})", m, e.what()));
+    }
+  }
+  if (chunk_attitudes == 0) throw InputError("chunk_attitudes: must be at least 1");
+}
+
+std::vector<std::size_t> shard_chunks(std::size_t n_chunks, std::size_t index, std::size_t count) {
+  if (count == 0 || index >= count)
+    throw InputError(fmt::format("--shard: expected I/N with 0 <= I < N, got {}/{}", index, count));
+  std::vector<std::size_t> out;
+  for (std::size_t k = index; k < n_chunks; k += count) out.push_back(k);
+  return out;
+}
+
+std::array<bool, kNumParts> parts_present(const NewtonianSolver& solver) {
+  std::array<bool, kNumParts> present{};
+  const Panels& P = solver.panels();
+  for (std::size_t k = 0; k < kNumParts; ++k) present[k] = P.part_begin[k + 1] > P.part_begin[k];
+  return present;
+}
+
+std::string database_csv_header(const std::array<bool, kNumParts>& present) {
+  std::string h = "cg_index,mach,alpha_deg,beta_deg";
+  for (const char* c : kTotalColumns) (h += ',') += c;
+  for (std::size_t k = 0; k < kNumParts; ++k)
+    if (present[k])
+      for (const char* c : kCoefNames) {
+        h += ',';
+        h += geometry::to_string(geometry::kAllParts[k]);
+        (h += '_') += c;
+      }
+  return h + '\n';
+}
+
+std::string database_chunk_csv(const NewtonianSolver& solver, const DatabaseGrid& grid, std::size_t chunk) {
+  if (chunk >= grid.chunk_count()) throw InputError(fmt::format("database: no chunk {}", chunk));
+  const std::size_t nb = grid.beta_rad.size();
+  const std::size_t first = chunk * grid.chunk_attitudes;
+  const std::size_t last = std::min(first + grid.chunk_attitudes, grid.attitude_count());
+  std::vector<Attitude> atts;
+  for (std::size_t i = first; i < last; ++i) atts.push_back({grid.alpha_rad[i / nb], grid.beta_rad[i % nb]});
+  std::vector<FlowCondition> flows;
+  for (double m : grid.mach) {
+    FlowCondition f = grid.flow;
+    f.mach = m;
+    flows.push_back(f);
+  }
+  const auto present = parts_present(solver);
+  const std::vector<AeroResult> res = sweep(solver, atts, flows, grid.model, grid.refs);
+  std::string out;
+  out.reserve(res.size() * 600);
+  std::size_t n = 0;
+  for (std::size_t ia = 0; ia < atts.size(); ++ia)
+    for (std::size_t im = 0; im < flows.size(); ++im)
+      for (std::size_t ic = 0; ic < grid.refs.size(); ++ic) {
+        const AeroResult& r = res[n++];
+        out += std::to_string(ic);
+        for (double x : {grid.mach[im], atts[ia].alpha_rad / kDeg, atts[ia].beta_rad / kDeg}) {
+          out += ',';
+          append_number(out, x);
+        }
+        const Coefficients& t = r.total;
+        for (double x : {t.CA, t.CY, t.CN, t.Cl, t.Cm, t.Cn, t.CL, t.CD, t.CC, t.L_over_D, t.x_cp_m}) {
+          out += ',';
+          append_number(out, x);
+        }
+        for (std::size_t k = 0; k < kNumParts; ++k) {
+          if (!present[k]) continue;
+          const Coefficients p = r.parts[k] ? *r.parts[k] : Coefficients{};
+          for (double x : {p.CA, p.CY, p.CN, p.Cl, p.Cm, p.Cn, p.CL, p.CD, p.CC}) {
+            out += ',';
+            append_number(out, x);
+          }
+        }
+        out += '\n';
+      }
+  return out;
+}
+
+std::vector<AeroTable> database_tables(const std::string& rows, const DatabaseGrid& grid,
+                                       const std::array<bool, kNumParts>& present, const std::string& what) {
+  std::vector<AeroTable> tables;
+  for (const Reference& r : grid.refs) tables.emplace_back(grid.mach, grid.alpha_rad, grid.beta_rad, r, present);
+  std::size_t nparts = 0;
+  for (bool p : present) nparts += p;
+  const std::size_t ncol = 4 + kTotalColumns.size() + nparts * kNumCoefs;
+  std::vector<char> seen(grid.refs.size() * grid.mach.size() * grid.attitude_count(), 0);
+  std::istringstream in(rows);
+  std::string line;
+  std::size_t lineno = 0;
+  std::vector<double> v(ncol);
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    const char* p = line.data();
+    const char* end = p + line.size();
+    std::size_t c = 0;
+    for (; c < ncol && p <= end; ++c) {
+      const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+      const char* stop = comma ? comma : end;
+      const auto r = std::from_chars(p, stop, v[c]);
+      if (r.ec != std::errc() || r.ptr != stop)
+        throw InputError(fmt::format("{}: row {}: field {} is not a number", what, lineno, c + 1));
+      p = stop + 1;
+      if (!comma) {
+        ++c;
+        break;
+      }
+    }
+    if (c != ncol || p <= end) throw InputError(fmt::format("{}: row {}: expected {} fields", what, lineno, ncol));
+    const auto ic = static_cast<std::size_t>(v[0]);
+    if (v[0] != static_cast<double>(ic) || ic >= grid.refs.size())
+      throw InputError(fmt::format("{}: row {}: no CG {}", what, lineno, v[0]));
+    const std::size_t im = nearest_index(grid.mach, v[1]);
+    const std::size_t ia = nearest_index(grid.alpha_rad, v[2] * kDeg);
+    const std::size_t ib = nearest_index(grid.beta_rad, v[3] * kDeg);
+    auto off = [](double x, double y) { return std::abs(x - y) > 1e-9 * (1 + std::abs(y)); };
+    if (off(v[1], grid.mach[im]) || off(v[2] * kDeg, grid.alpha_rad[ia]) || off(v[3] * kDeg, grid.beta_rad[ib]))
+      throw InputError(fmt::format("{}: row {}: (M {}, alpha {} deg, beta {} deg) is not a grid point", what, lineno,
+                                   v[1], v[2], v[3]));
+    seen[(ic * grid.mach.size() + im) * grid.attitude_count() + ia * grid.beta_rad.size() + ib] = 1;
+    AeroTable& t = tables[ic];
+    for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, 0, static_cast<Coef>(j)) = v[4 + j];
+    std::size_t col = 4 + kTotalColumns.size();
+    for (std::size_t k = 0; k < kNumParts; ++k) {
+      if (!present[k]) continue;
+      for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, 1 + static_cast<int>(k), static_cast<Coef>(j)) = v[col + j];
+      col += kNumCoefs;
+    }
+  }
+  if (std::find(seen.begin(), seen.end(), 0) != seen.end())
+    throw InputError(fmt::format("{}: {} grid points have no row", what, std::count(seen.begin(), seen.end(), 0)));
+  return tables;
+}
+
+std::vector<TableTrim> table_trims(const AeroTable& t) {
+  std::vector<TableTrim> out;
+  const auto& alpha = t.alpha_rad();
+  for (double m : t.mach()) {
+    TableTrim tr;
+    tr.mach = m;
+    std::vector<TableSample> s;
+    for (double a : alpha) s.push_back(t.lookup(m, a, 0.0));
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i + 1 < alpha.size(); ++i) {
+      const double c0 = s[i].get(Coef::Cm), c1 = s[i + 1].get(Coef::Cm);
+      if (c0 >= 0 && c1 < 0 && (!best || std::abs(alpha[i]) < std::abs(alpha[*best]))) best = i;
+    }
+    if (best) {
+      const std::size_t i = *best;
+      const double c0 = s[i].get(Coef::Cm), c1 = s[i + 1].get(Coef::Cm), da = alpha[i + 1] - alpha[i];
+      tr.found = true;
+      tr.alpha_rad = alpha[i] + c0 / (c0 - c1) * da;
+      const TableSample at = t.lookup(m, tr.alpha_rad, 0.0);
+      tr.CL = at.get(Coef::CL);
+      tr.CD = at.get(Coef::CD);
+      tr.L_over_D = tr.CD != 0 ? tr.CL / tr.CD : std::nan("");
+      tr.Cm_alpha = (c1 - c0) / da;
+      tr.CL_alpha = (s[i + 1].get(Coef::CL) - s[i].get(Coef::CL)) / da;
+    }
+    out.push_back(tr);
+  }
+  return out;
+}
+
+std::string mesh_fingerprint(const geometry::Mesh& mesh) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto eat = [&h](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ull;
+    }
+  };
+  for (const auto& v : mesh.vertices_B) eat(v.data(), 3 * sizeof(double));
+  for (const auto& t : mesh.triangles) eat(t.data(), sizeof(t));
+  for (const auto& p : mesh.parts) eat(&p, sizeof(p));
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
+}  // namespace capsule::aero

@@ -1,0 +1,108 @@
+// capsule report: the HTML page of a results folder (capsule/studies/report.hpp). The
+// library scans and writes the page; this command draws the coefficient curves with gnuplot
+// (the library cannot depend on the program's plotting) and prints the summary.
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "capsule/geometry/error.hpp"
+#include "capsule/studies/report.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+
+namespace capsule::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace st = capsule::studies;
+
+struct ReportArgs {
+  std::string dir;
+  std::string output;
+  std::string title;
+  bool json = false;
+};
+
+// A Mach label from a CSV cell, safe inside a gnuplot single-quoted string.
+std::string plot_label(const std::string& mach) {
+  std::string s;
+  for (char c : mach)
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+') s += c;
+  return "M " + (s.empty() ? std::string("?") : s);
+}
+
+// C_L, C_D, C_m and L/D over alpha, one line per Mach number, 2 x 2 panels.
+void draw_coefficients(const st::CoefficientCurves& curves, const fs::path& png) {
+  std::vector<PlotData> data;
+  std::string plots[4];
+  const char* const ylabels[4] = {"C_L", "C_D", "C_m", "L/D"};
+  for (std::size_t k = 0; k < curves.series.size(); ++k) {
+    const st::CoefficientSeries& s = curves.series[k];
+    PlotData d{fmt::format("m{}", k), {}};
+    for (std::size_t i = 0; i < s.alpha_deg.size(); ++i)
+      d.rows.push_back({s.alpha_deg[i], s.CL[i], s.CD[i], s.Cm[i], s.L_over_D[i]});
+    data.push_back(std::move(d));
+    for (int p = 0; p < 4; ++p)
+      plots[p] += fmt::format("{}$m{} using 1:{} with linespoints lw 2 pt 7 ps 0.6 title '{}'", k ? ", " : "", k, p + 2,
+                              plot_label(s.mach));
+  }
+  std::string script = "set multiplot layout 2,2 title 'aero.csv: the whole body at beta = 0'\nset grid\n"
+                       "set key left top\nset xlabel 'alpha (deg)'\n";
+  for (int p = 0; p < 4; ++p) script += fmt::format("set ylabel '{}'\nplot {}\n", ylabels[p], plots[p]);
+  script += "unset multiplot";
+  render_gnuplot_png(png, data, script, 1200, 900, "report");
+}
+
+void run_report(const ReportArgs& a) {
+  const fs::path dir = a.dir;
+  const fs::path index = a.output.empty() ? dir / "index.html" : fs::path(a.output);
+  if (index.extension() != ".html" && index.extension() != ".htm")
+    throw InputError("-o: '" + index.string() + "' must end in .html");
+  const st::ResultsFolder folder = st::scan_results_folder(dir, index);
+
+  st::ReportOptions o;
+  o.index = index;
+  o.title = a.title;
+  if (const auto curves = st::read_coefficient_curves(folder)) {
+    const fs::path png = (index.has_parent_path() ? index.parent_path() : fs::path(".")) / st::kCoefficientFigure;
+    try {
+      draw_coefficients(*curves, png);
+      o.coefficient_figure = png;
+    } catch (const InputError& e) {
+      // No plotter: the page still has the table; it says why the figure is missing.
+      o.coefficient_figure_note = e.what();
+    }
+  }
+  const st::ReportSummary s = st::write_report(folder, o);
+  if (a.json) {
+    const nlohmann::json j = {{"index", s.index.string()}, {"sections", s.sections}, {"images", s.images}, {"tables", s.tables}};
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+    return;
+  }
+  std::string sections;
+  for (const std::string& id : s.sections) sections += (sections.empty() ? "" : ", ") + id;
+  fmt::print("{}: {} pictures, {} tables; sections {}\n", s.index.string(), s.images, s.tables, sections);
+  if (!o.coefficient_figure_note.empty()) fmt::print("  no coefficient figure: {}\n", o.coefficient_figure_note);
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto ra = std::make_shared<ReportArgs>();
+  CLI::App* r = app.add_subcommand(
+      "report", "an HTML page (index.html) of a results folder: the case, pictures, coefficients, trim, derivatives, "
+                "trajectory, pitch motion and tunnel runs, each number with its unit and source");
+  r->add_option("RESULTS_DIR", ra->dir, "the folder the other commands wrote their JSON, CSV and PNG files into")->required();
+  r->add_option("-o,--output", ra->output, "the page (default RESULTS_DIR/index.html); links stay relative to it");
+  r->add_option("--title", ra->title, "the page's title (default: capsule results: FOLDER)");
+  r->add_flag("--json", ra->json, "one JSON object on stdout: index, sections, images, tables");
+  r->callback([ra] { run_report(*ra); });
+}
+
+}  // namespace capsule::cli
