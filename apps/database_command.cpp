@@ -5,9 +5,12 @@
 // file under DIR/chunks, written whole. A run resumes where it stopped, shards split the chunks by
 // k mod N, and merge joins shard folders; the outputs are assembled from the chunks in order, so
 // they are byte-identical however the chunks were computed.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -157,7 +160,14 @@ DatabaseCase read_case(const std::string& file) {
       throw InputError(fmt::format("{}: body.mesh: no such file '{}'", where(file, *body["mesh"].node()), p.string()));
     c.in.mesh_file = p.string();
     if (auto u = str(body["units"], "body.units")) c.in.units = *u;
+    for (const char* k : {"segments", "max_edge_m", "parameters"})
+      if (body[k])
+        throw InputError(fmt::format("{}: body.{} applies to a shape, not to a mesh file", where(file, *body[k].node()), k));
   } else {
+    if (body["units"])
+      throw InputError(fmt::format("{}: body.units applies to a mesh file, not to a shape", where(file, *body["units"].node())));
+    if (body["parameters"] && !body["parameters"].is_table())
+      throw InputError(fmt::format("{}: body.parameters must be a table ([body.parameters])", where(file, *body["parameters"].node())));
     c.in.shape = *shape;
     const geometry::ShapePreset* preset = nullptr;
     try {
@@ -215,18 +225,19 @@ DatabaseCase read_case(const std::string& file) {
   c.grid.mach = ascending(number_list(*flow["mach"].node(), "flow.mach", file, "Mach numbers"),
                           where(file, *flow["mach"].node()) + ": flow.mach");
   c.in.mach = c.grid.mach.front();
+  // The angles in degrees as given (the files' labels), and in radians.
   auto angles = [&](const char* key, double dflt_deg) {
     const auto n = flow[key];
-    if (!n) return std::vector<double>{dflt_deg * kDeg};
+    if (!n) return std::vector<double>{dflt_deg};
     std::vector<double> deg = number_list(*n.node(), std::string("flow.") + key, file, "deg");
-    for (double& d : deg) {
+    for (double d : deg)
       if (!(std::abs(d) <= 180)) throw InputError(fmt::format("{}: flow.{}: {} deg is outside [-180, 180]", where(file, *n.node()), key, d));
-      d *= kDeg;
-    }
     return ascending(deg, where(file, *n.node()) + ": flow." + key);
   };
-  c.grid.alpha_rad = angles("alpha_deg", 0.0);
-  c.grid.beta_rad = angles("beta_deg", 0.0);
+  c.grid.alpha_deg = angles("alpha_deg", 0.0);
+  c.grid.beta_deg = angles("beta_deg", 0.0);
+  for (double d : c.grid.alpha_deg) c.grid.alpha_rad.push_back(d * kDeg);
+  for (double d : c.grid.beta_deg) c.grid.beta_rad.push_back(d * kDeg);
   c.in.gamma = num(flow["gamma"], "flow.gamma");
   if (flow["cp_max"]) {
     if (auto s = flow["cp_max"].value<std::string>()) c.in.cp_max = *s;
@@ -250,12 +261,16 @@ DatabaseCase read_case(const std::string& file) {
   }
 
   // The case's own checks name its keys: turn the flags' names into the file's.
+  if (cgs.empty() && c.in.case_name.empty())
+    throw InputError(file + ": reference.cg_m is required without reference.case (moments are never taken about a guessed point)");
   aero::AeroCase ac;
   try {
     if (!cgs.empty()) c.in.cg = fmt::format("{},{},{}", cgs[0].x(), cgs[0].y(), cgs[0].z());
     ac = c.in.aero_case();
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
+    (void)c.in.shadow_options();
+  } catch (const std::exception& e) {
+    throw InputError(file + ": " + e.what() + " (set it in the case file: reference.area_m2, reference.length_m, "
+                     "reference.cg_m, flow.*, laws.*)");
   }
   if (cgs.empty()) cgs.push_back(ac.ref.point_B);
   for (const auto& p : cgs) {
@@ -282,8 +297,8 @@ nlohmann::json grid_json(const aero::DatabaseGrid& g, const std::array<bool, aer
   nlohmann::json parts = nlohmann::json::array();
   for (std::size_t k = 0; k < aero::kNumParts; ++k)
     if (present[k]) parts.push_back(std::string(geometry::to_string(geometry::kAllParts[k])));
-  return {{"mach", g.mach}, {"alpha_rad", g.alpha_rad}, {"beta_rad", g.beta_rad}, {"refs", refs},
-          {"chunk_attitudes", g.chunk_attitudes}, {"parts", parts}};
+  return {{"mach", g.mach}, {"alpha_rad", g.alpha_rad}, {"beta_rad", g.beta_rad}, {"alpha_deg", g.alpha_deg},
+          {"beta_deg", g.beta_deg}, {"refs", refs}, {"chunk_attitudes", g.chunk_attitudes}, {"parts", parts}};
 }
 
 std::pair<aero::DatabaseGrid, std::array<bool, aero::kNumParts>> grid_from_json(const nlohmann::json& j) {
@@ -291,6 +306,8 @@ std::pair<aero::DatabaseGrid, std::array<bool, aero::kNumParts>> grid_from_json(
   g.mach = j.at("mach").get<std::vector<double>>();
   g.alpha_rad = j.at("alpha_rad").get<std::vector<double>>();
   g.beta_rad = j.at("beta_rad").get<std::vector<double>>();
+  g.alpha_deg = j.at("alpha_deg").get<std::vector<double>>();
+  g.beta_deg = j.at("beta_deg").get<std::vector<double>>();
   for (const auto& r : j.at("refs")) {
     aero::Reference ref;
     ref.area_m2 = r.at("area_m2");
@@ -307,14 +324,17 @@ std::pair<aero::DatabaseGrid, std::array<bool, aero::kNumParts>> grid_from_json(
 }
 
 struct Manifest {
-  nlohmann::json spec;  // grid, laws, mesh: everything the chunks depend on
+  nlohmann::json spec;  // grid, laws, mesh, program version: everything the chunks depend on
   std::string spec_hash;
+  std::string created;     // UTC date of the first run (the DAVE-ML files' creationDate)
+  nlohmann::json outputs;  // which files finalize writes (not in the hash: they do not change the chunks)
   std::size_t attitude_chunks = 0, damping_tasks = 0;
   nlohmann::json sidecar;  // what the outputs' JSON carries besides
   std::size_t tasks() const { return attitude_chunks + damping_tasks; }
   nlohmann::json json() const {
-    return {{"format", "capsule database manifest 1"}, {"spec", spec}, {"spec_hash", spec_hash},
-            {"attitude_chunks", attitude_chunks}, {"damping_tasks", damping_tasks}, {"sidecar", sidecar}};
+    return {{"format", "capsule database manifest 1"}, {"spec", spec}, {"spec_hash", spec_hash}, {"created", created},
+            {"outputs", outputs}, {"attitude_chunks", attitude_chunks}, {"damping_tasks", damping_tasks},
+            {"sidecar", sidecar}};
   }
   static Manifest read(const fs::path& dir) {
     const fs::path p = dir / "manifest.json";
@@ -329,6 +349,14 @@ struct Manifest {
       m.attitude_chunks = j.at("attitude_chunks");
       m.damping_tasks = j.at("damping_tasks");
       m.sidecar = j.at("sidecar");
+      m.created = j.at("created");
+      m.outputs = j.at("outputs");
+      for (const char* k : {"csv", "daveml", "jsbsim", "tables"}) (void)m.outputs.at(k).get<bool>();
+      const auto g = grid_from_json(m.spec.at("grid")).first;
+      if (g.chunk_attitudes == 0 || g.refs.empty() || g.mach.empty() || g.alpha_rad.empty() || g.beta_rad.empty())
+        throw InputError("its grid is empty");
+      if (g.chunk_count() != m.attitude_chunks || (m.damping_tasks != 0 && m.damping_tasks != g.refs.size()))
+        throw InputError("its task counts do not match its grid");
     } catch (const std::exception& e) {
       throw InputError("'" + p.string() + "': not a database manifest (" + e.what() + ")");
     }
@@ -347,21 +375,64 @@ bool task_done(const fs::path& dir, const Manifest& m, std::size_t k) {
 
 // ---- assembling the outputs ------------------------------------------------------------------
 
+// Removes a finished database's outputs: database.json (the marker of a finished database) first.
+void clear_outputs(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / "database.json", ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    const std::string n = e.path().filename().string();
+    auto is = [&](const char* prefix, const char* suffix) { return n.starts_with(prefix) && n.ends_with(suffix); };
+    if (n == "database.csv" || n == "per_mach.csv" || is("aero_table_cg", ".csv") || is("damping_table_cg", ".csv") ||
+        is("database_cg", ".dml") || is("jsbsim_aerodynamics_cg", ".xml") || (n.starts_with(".") && n.find(".tmp-") != std::string::npos))
+      fs::remove(e.path(), ec);
+  }
+}
+
+// One run at a time per folder: an exclusive advisory lock on DIR/.lock, held until exit.
+void lock_folder(const fs::path& dir, const char* flag) {
+  const fs::path p = dir / ".lock";
+  const int fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot open '{}'", flag, p.string()));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+    throw InputError(fmt::format("{}: the folder '{}' is in use by another database run", flag, dir.string()));
+  // The descriptor stays open (and locked) for the life of the process.
+}
+
+constexpr std::string_view kNoDamping = "# no damping: ";
+
 nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
   const auto [grid, present] = grid_from_json(m.spec.at("grid"));
   const fs::path chunks = dir / "chunks";
+  clear_outputs(dir);
   std::string rows;
-  for (std::size_t k = 0; k < m.attitude_chunks; ++k) rows += slurp(chunks / task_file(m, k));
-  const nlohmann::json& out = m.spec.at("outputs");
+  std::vector<std::pair<std::string, std::string>> parts;
+  for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
+    const fs::path f = chunks / task_file(m, k);
+    parts.emplace_back(f.string(), slurp(f));
+    rows += parts.back().second;
+  }
+  const nlohmann::json& out = m.outputs;
   std::vector<std::string> files;
   auto put = [&](const std::string& name, const std::string& bytes) {
     geometry::write_file_atomically(dir / name, bytes);
     files.push_back(name);
   };
-  const std::vector<aero::AeroTable> tables = aero::database_tables(rows, grid, present, (chunks / "a_*.csv").string());
+  const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
   if (out.at("csv")) put("database.csv", aero::database_csv_header(present) + rows);
   std::vector<std::optional<aero::DampingTable>> damping(grid.refs.size());
-  for (std::size_t i = 0; i < m.damping_tasks; ++i) damping[i] = aero::DampingTable::read(chunks / task_file(m, m.attitude_chunks + i));
+  nlohmann::json missing = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.damping_tasks; ++i) {
+    const fs::path f = chunks / task_file(m, m.attitude_chunks + i);
+    const std::string text = slurp(f);
+    if (text.starts_with(kNoDamping)) {
+      std::string why = text.substr(kNoDamping.size());
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      missing.push_back({{"cg_index", i}, {"reason", why}});
+    } else {
+      damping[i] = aero::DampingTable::read(f);
+    }
+  }
 
   // Per Mach and CG: the trim on the table, its slopes, and the dynamic derivatives.
   std::string per_mach =
@@ -395,6 +466,7 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
     }
     if (out.at("daveml")) {
       aero::DaveMLOptions o;
+      o.creation_date = m.created;
       o.name = fmt::format("{} (CG {} of {}: {} {} {} m)", m.sidecar.value("name", std::string("capsule database")), i + 1,
                            tables.size(), cg.x(), cg.y(), cg.z());
       o.description = m.sidecar.value("description", std::string());
@@ -426,6 +498,9 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
   side["rows"] = grid.attitude_count() * grid.mach.size() * grid.refs.size();
   side["chunks"] = m.attitude_chunks;
   side["spec_hash"] = m.spec_hash;
+  side["created"] = m.created;
+  side["outputs"] = m.outputs;
+  side["damping_missing"] = missing;
   files.push_back("database.json");
   side["files"] = files;
   geometry::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
@@ -439,7 +514,7 @@ struct DatabaseArgs {
   std::string out_dir;
   bool resume = false;
   std::string shard;
-  std::optional<std::size_t> max_chunks;
+  std::optional<long long> max_chunks;
   bool json = false;
 };
 
@@ -466,9 +541,12 @@ void prepare_folder(const fs::path& dir, const char* flag) {
   std::ofstream(probe) << "x";
   if (!fs::exists(probe, ec)) throw InputError(fmt::format("{}: the folder '{}' is not writable", flag, dir.string()));
   fs::remove(probe, ec);
-  // Temporaries of a write that was killed (a chunk is either whole or absent).
-  for (const auto& e : fs::directory_iterator(dir / "chunks", ec))
-    if (e.path().filename().string().starts_with(".")) fs::remove(e.path(), ec);
+  // Temporaries of a write that was killed (a chunk or an output is either whole or absent).
+  for (const fs::path& d : {dir / "chunks", dir})
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string n = e.path().filename().string();
+      if (e.is_regular_file() && n.starts_with(".") && n.find(".tmp-") != std::string::npos) fs::remove(e.path(), ec);
+    }
 }
 
 class Progress {
@@ -504,25 +582,51 @@ void run_database(const DatabaseArgs& a) {
     shard_i = i;
     shard_n = n;
   }
+  if (a.max_chunks && *a.max_chunks < 1) throw InputError(fmt::format("--max-chunks: must be at least 1, got {}", *a.max_chunks));
   std::error_code ec;
   if (!fs::is_regular_file(a.case_file, ec)) throw InputError("'" + a.case_file + "': no such case file");
   const DatabaseCase c = read_case(a.case_file);
-  const fs::path dir = a.out_dir.empty() ? fs::path(a.case_file).replace_extension("") : fs::path(a.out_dir);
+  fs::path dir(a.out_dir);
+  if (a.out_dir.empty()) {
+    dir = a.case_file;
+    dir = dir.extension() == ".toml" ? dir.replace_extension("") : fs::path(a.case_file + ".database");
+  }
 
-  const geometry::Mesh mesh = c.in.mesh();
-  const aero::NewtonianSolver solver(mesh, c.in.shadow_options());
+  std::optional<geometry::Mesh> mesh_;
+  std::optional<aero::NewtonianSolver> solver_;
+  try {
+    mesh_.emplace(c.in.mesh());
+    solver_.emplace(*mesh_, c.in.shadow_options());
+  } catch (const std::exception& e) {
+    throw InputError(a.case_file + ": [body]: " + e.what());
+  }
+  const geometry::Mesh& mesh = *mesh_;
+  const aero::NewtonianSolver& solver = *solver_;
   const auto present = aero::parts_present(solver);
 
   Manifest m;
   m.attitude_chunks = c.grid.chunk_count();
   m.damping_tasks = c.damping ? c.grid.refs.size() : 0;
-  nlohmann::json model_json = nlohmann::json::object();
+  // An afterbody table's contents matter, not only its name.
+  std::string afterbody_hash;
+  if (c.afterbody.starts_with("table:")) afterbody_hash = fnv(slurp(c.afterbody.substr(6)));
   m.spec = {{"grid", grid_json(c.grid, present)},
             {"flow", {{"gamma", c.grid.flow.gamma}, {"cp_max", c.in.cp_max.value_or("modified")}}},
-            {"laws", {{"shadow", c.in.shadow}, {"leeward", c.in.leeward}, {"afterbody", c.afterbody}, {"damping", c.damping}}},
+            {"laws",
+             {{"shadow", c.in.shadow}, {"leeward", c.in.leeward}, {"afterbody", c.afterbody},
+              {"afterbody_table_fnv1a64", afterbody_hash}, {"damping", c.damping}}},
             {"mesh", {{"fingerprint", aero::mesh_fingerprint(mesh)}, {"triangles", mesh.num_triangles()}}},
-            {"outputs", {{"csv", c.csv}, {"daveml", c.daveml}, {"jsbsim", c.jsbsim}, {"tables", c.tables}}}};
+            {"program_version", kVersion}};
   m.spec_hash = fnv(m.spec.dump());
+  m.outputs = {{"csv", c.csv}, {"daveml", c.daveml}, {"jsbsim", c.jsbsim}, {"tables", c.tables}};
+  {
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    char buf[16];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", &utc);
+    m.created = buf;
+  }
   m.sidecar = {{"name", c.name},
                {"description", c.description},
                {"program", "capsule"},
@@ -546,15 +650,19 @@ void run_database(const DatabaseArgs& a) {
                  {"rates", "C_mq + C_malphadot non-dimensional with c/V (TR-651), moments with S c"}}}};
 
   prepare_folder(dir, "-o");
+  lock_folder(dir, "-o");
   const fs::path mpath = dir / "manifest.json";
-  if (fs::exists(mpath, ec)) {
+  if (a.resume && fs::exists(mpath, ec)) {
     const Manifest old = Manifest::read(dir);
-    if (a.resume && old.spec_hash != m.spec_hash)
-      throw InputError("--resume: '" + dir.string() + "' holds a run of a different case (grid, laws or mesh differ)");
-    if (!a.resume) {
-      fs::remove_all(dir / "chunks", ec);
-      fs::create_directories(dir / "chunks", ec);
-    }
+    if (old.spec_hash != m.spec_hash)
+      throw InputError("--resume: '" + dir.string() + "' holds a run of a different case (grid, laws, mesh or program "
+                       "version differ)");
+    m.created = old.created;
+  } else {
+    // A fresh start: no chunk and no output of an earlier run survives.
+    clear_outputs(dir);
+    fs::remove_all(dir / "chunks", ec);
+    fs::create_directories(dir / "chunks", ec);
   }
   nlohmann::json mj = m.json();
   mj["shard"] = fmt::format("{}/{}", shard_i, shard_n);
@@ -571,7 +679,7 @@ void run_database(const DatabaseArgs& a) {
   Progress progress(mine.size(), done_before);
   std::size_t computed = 0;
   for (std::size_t k : todo) {
-    if (a.max_chunks && computed >= *a.max_chunks) break;
+    if (a.max_chunks && static_cast<long long>(computed) >= *a.max_chunks) break;
     std::string bytes;
     if (k < m.attitude_chunks) {
       bytes = aero::database_chunk_csv(solver, c.grid, k);
@@ -580,12 +688,22 @@ void run_database(const DatabaseArgs& a) {
       const std::size_t i = k - m.attitude_chunks;
       aero::AeroCase ac{c.grid.flow, c.grid.model, c.grid.refs[i]};
       const aero::SplitBody body(mesh, c.grid.refs[i].point_B, c.in.shadow_options());
-      const aero::DampingTable t = aero::build_damping_table(body, ac, aero::parse_afterbody_model(c.afterbody), c.grid.mach);
-      t.write(dir / "chunks" / task_file(m, k));
+      try {
+        const aero::DampingTable t = aero::build_damping_table(body, ac, aero::parse_afterbody_model(c.afterbody), c.grid.mach);
+        t.write(dir / "chunks" / task_file(m, k));
+      } catch (const InputError& e) {
+        // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot
+        // take: the database is still whole; its damping column for this CG is empty.
+        const Eigen::Vector3d& p = c.grid.refs[i].point_B;
+        const std::string why = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
+        fmt::print(stderr, "warning: laws.damping: no damping table for {}\n", why);
+        geometry::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + why + "\n");
+      }
     }
     ++computed;
     progress.step();
   }
+  if (isatty(2) && computed < todo.size()) fmt::print(stderr, "\n");
   std::size_t have = 0;
   for (std::size_t k = 0; k < m.tasks(); ++k) have += task_done(dir, m, k);
   const bool complete = have == m.tasks();
@@ -628,7 +746,20 @@ void run_merge(const MergeArgs& a) {
   }
   const fs::path out(a.out_dir);
   prepare_folder(out, "-o");
+  lock_folder(out, "-o");
   std::error_code ec;
+  // Chunks already in the output folder count only if they belong to the same case.
+  bool same = false;
+  try {
+    same = fs::exists(out / "manifest.json", ec) && Manifest::read(out).spec_hash == first->spec_hash;
+  } catch (const InputError&) {
+    same = false;
+  }
+  if (!same) {
+    clear_outputs(out);
+    fs::remove_all(out / "chunks", ec);
+    fs::create_directories(out / "chunks", ec);
+  }
   std::size_t copied = 0;
   for (std::size_t k = 0; k < first->tasks(); ++k) {
     const std::string name = task_file(*first, k);

@@ -28,7 +28,7 @@ void check_axis(const std::vector<double>& axis, const char* key) {
 
 void append_number(std::string& out, double x) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest round-trip form
   out.append(buf, r.ptr);
 }
 
@@ -46,14 +46,14 @@ std::size_t nearest_index(const std::vector<double>& axis, double v) {
 }  // namespace
 
 void DatabaseGrid::validate() const {
-  check_axis(mach, "mach");
-  check_axis(alpha_rad, "alpha_deg");
-  check_axis(beta_rad, "beta_deg");
-  if (refs.empty()) throw InputError("cg_m: at least one CG is needed");
+  check_axis(mach, "flow.mach");
+  check_axis(alpha_rad, "flow.alpha_deg");
+  check_axis(beta_rad, "flow.beta_deg");
+  if (refs.empty()) throw InputError("reference.cg_m: at least one CG is needed");
   for (const Reference& r : refs) {
     r.validate();
     if (r.area_m2 != refs[0].area_m2 || r.length_m != refs[0].length_m)
-      throw InputError("cg_m: every CG shares the reference area and length");
+      throw InputError("reference.cg_m: every CG shares the reference area and length");
   }
   for (double m : mach) {
     FlowCondition f = flow;
@@ -61,10 +61,10 @@ void DatabaseGrid::validate() const {
     try {
       f.validate();
     } catch (const InputError& e) {
-      throw InputError(fmt::format("mach: {} ({})", m, e.what()));
+      throw InputError(fmt::format("flow.mach: {} ({})", m, e.what()));
     }
   }
-  if (chunk_attitudes == 0) throw InputError("chunk_attitudes: must be at least 1");
+  if (chunk_attitudes == 0) throw InputError("outputs.chunk_attitudes: must be at least 1");
 }
 
 std::vector<std::size_t> shard_chunks(std::size_t n_chunks, std::size_t index, std::size_t count) {
@@ -110,6 +110,12 @@ std::string database_chunk_csv(const NewtonianSolver& solver, const DatabaseGrid
   }
   const auto present = parts_present(solver);
   const std::vector<AeroResult> res = sweep(solver, atts, flows, grid.model, grid.refs);
+  auto label = [&](const std::vector<double>& deg, const std::vector<double>& rad, double x_rad) {
+    if (deg.size() == rad.size())
+      for (std::size_t i = 0; i < rad.size(); ++i)
+        if (rad[i] == x_rad) return deg[i];
+    return x_rad / kDeg;
+  };
   std::string out;
   out.reserve(res.size() * 600);
   std::size_t n = 0;
@@ -118,7 +124,8 @@ std::string database_chunk_csv(const NewtonianSolver& solver, const DatabaseGrid
       for (std::size_t ic = 0; ic < grid.refs.size(); ++ic) {
         const AeroResult& r = res[n++];
         out += std::to_string(ic);
-        for (double x : {grid.mach[im], atts[ia].alpha_rad / kDeg, atts[ia].beta_rad / kDeg}) {
+        for (double x : {grid.mach[im], label(grid.alpha_deg, grid.alpha_rad, atts[ia].alpha_rad),
+                         label(grid.beta_deg, grid.beta_rad, atts[ia].beta_rad)}) {
           out += ',';
           append_number(out, x);
         }
@@ -140,68 +147,80 @@ std::string database_chunk_csv(const NewtonianSolver& solver, const DatabaseGrid
   return out;
 }
 
-std::vector<AeroTable> database_tables(const std::string& rows, const DatabaseGrid& grid,
-                                       const std::array<bool, kNumParts>& present, const std::string& what) {
+std::vector<AeroTable> database_tables(const std::vector<std::pair<std::string, std::string>>& chunks,
+                                       const DatabaseGrid& grid, const std::array<bool, kNumParts>& present) {
   std::vector<AeroTable> tables;
   for (const Reference& r : grid.refs) tables.emplace_back(grid.mach, grid.alpha_rad, grid.beta_rad, r, present);
   std::size_t nparts = 0;
   for (bool p : present) nparts += p;
   const std::size_t ncol = 4 + kTotalColumns.size() + nparts * kNumCoefs;
   std::vector<char> seen(grid.refs.size() * grid.mach.size() * grid.attitude_count(), 0);
-  std::istringstream in(rows);
-  std::string line;
-  std::size_t lineno = 0;
   std::vector<double> v(ncol);
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    const char* p = line.data();
-    const char* end = p + line.size();
-    std::size_t c = 0;
-    for (; c < ncol && p <= end; ++c) {
-      const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-      const char* stop = comma ? comma : end;
-      const auto r = std::from_chars(p, stop, v[c]);
-      if (r.ec != std::errc() || r.ptr != stop)
-        throw InputError(fmt::format("{}: row {}: field {} is not a number", what, lineno, c + 1));
-      p = stop + 1;
-      if (!comma) {
-        ++c;
-        break;
+  for (const auto& [what, rows] : chunks) {
+    std::istringstream in(rows);
+    std::string line;
+    std::size_t lineno = 0;
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty()) continue;
+      const char* p = line.data();
+      const char* end = p + line.size();
+      std::size_t c = 0;
+      bool last = false;
+      for (; c < ncol && !last; ++c) {
+        const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+        const char* stop = comma ? comma : end;
+        const auto r = std::from_chars(p, stop, v[c]);
+        if (r.ec != std::errc() || r.ptr != stop)
+          throw InputError(fmt::format("{}:{}: field {} is not a number (a damaged chunk: delete it and --resume)", what,
+                                       lineno, c + 1));
+        last = comma == nullptr;
+        p = stop + 1;
       }
-    }
-    if (c != ncol || p <= end) throw InputError(fmt::format("{}: row {}: expected {} fields", what, lineno, ncol));
-    const auto ic = static_cast<std::size_t>(v[0]);
-    if (v[0] != static_cast<double>(ic) || ic >= grid.refs.size())
-      throw InputError(fmt::format("{}: row {}: no CG {}", what, lineno, v[0]));
-    const std::size_t im = nearest_index(grid.mach, v[1]);
-    const std::size_t ia = nearest_index(grid.alpha_rad, v[2] * kDeg);
-    const std::size_t ib = nearest_index(grid.beta_rad, v[3] * kDeg);
-    auto off = [](double x, double y) { return std::abs(x - y) > 1e-9 * (1 + std::abs(y)); };
-    if (off(v[1], grid.mach[im]) || off(v[2] * kDeg, grid.alpha_rad[ia]) || off(v[3] * kDeg, grid.beta_rad[ib]))
-      throw InputError(fmt::format("{}: row {}: (M {}, alpha {} deg, beta {} deg) is not a grid point", what, lineno,
-                                   v[1], v[2], v[3]));
-    seen[(ic * grid.mach.size() + im) * grid.attitude_count() + ia * grid.beta_rad.size() + ib] = 1;
-    AeroTable& t = tables[ic];
-    for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, 0, static_cast<Coef>(j)) = v[4 + j];
-    std::size_t col = 4 + kTotalColumns.size();
-    for (std::size_t k = 0; k < kNumParts; ++k) {
-      if (!present[k]) continue;
-      for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, 1 + static_cast<int>(k), static_cast<Coef>(j)) = v[col + j];
-      col += kNumCoefs;
+      if (c != ncol || !last)
+        throw InputError(fmt::format("{}:{}: expected {} fields (a damaged chunk: delete it and --resume)", what, lineno, ncol));
+      if (!(v[0] >= 0 && v[0] < static_cast<double>(grid.refs.size()) && v[0] == std::floor(v[0])))
+        throw InputError(fmt::format("{}:{}: no CG {}", what, lineno, v[0]));
+      const auto ic = static_cast<std::size_t>(v[0]);
+      const std::size_t im = nearest_index(grid.mach, v[1]);
+      const std::size_t ia = nearest_index(grid.alpha_rad, v[2] * kDeg);
+      const std::size_t ib = nearest_index(grid.beta_rad, v[3] * kDeg);
+      auto off = [](double x, double y) { return !(std::abs(x - y) <= 1e-9 * (1 + std::abs(y))); };
+      if (off(v[1], grid.mach[im]) || off(v[2] * kDeg, grid.alpha_rad[ia]) || off(v[3] * kDeg, grid.beta_rad[ib]))
+        throw InputError(fmt::format("{}:{}: (M {}, alpha {} deg, beta {} deg) is not a grid point", what, lineno, v[1],
+                                     v[2], v[3]));
+      char& mark = seen[(ic * grid.mach.size() + im) * grid.attitude_count() + ia * grid.beta_rad.size() + ib];
+      if (mark)
+        throw InputError(fmt::format("{}:{}: (CG {}, M {}, alpha {} deg, beta {} deg) appears twice", what, lineno, ic,
+                                     v[1], v[2], v[3]));
+      mark = 1;
+      AeroTable& t = tables[ic];
+      for (std::size_t j = 0; j < kNumCoefs; ++j) t.at(im, ia, ib, 0, static_cast<Coef>(j)) = v[4 + j];
+      std::size_t col = 4 + kTotalColumns.size();
+      for (std::size_t k = 0; k < kNumParts; ++k) {
+        if (!present[k]) continue;
+        for (std::size_t j = 0; j < kNumCoefs; ++j)
+          t.at(im, ia, ib, 1 + static_cast<int>(k), static_cast<Coef>(j)) = v[col + j];
+        col += kNumCoefs;
+      }
     }
   }
   if (std::find(seen.begin(), seen.end(), 0) != seen.end())
-    throw InputError(fmt::format("{}: {} grid points have no row", what, std::count(seen.begin(), seen.end(), 0)));
+    throw InputError(fmt::format("database: {} grid points have no row in the chunks", std::count(seen.begin(), seen.end(), 0)));
   return tables;
 }
 
 std::vector<TableTrim> table_trims(const AeroTable& t) {
   std::vector<TableTrim> out;
   const auto& alpha = t.alpha_rad();
+  const bool has_zero_beta = t.beta_rad().front() <= 0.0 && t.beta_rad().back() >= 0.0;
   for (double m : t.mach()) {
     TableTrim tr;
     tr.mach = m;
+    if (!has_zero_beta) {
+      out.push_back(tr);
+      continue;
+    }
     std::vector<TableSample> s;
     for (double a : alpha) s.push_back(t.lookup(m, a, 0.0));
     std::optional<std::size_t> best;

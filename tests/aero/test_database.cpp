@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/database.hpp"
@@ -59,14 +60,31 @@ TEST_CASE("database: chunk rows read back as build_table's tables at each CG", "
   const DatabaseGrid g = small_grid();
   g.validate();
   REQUIRE(g.chunk_count() == 6);
-  std::string rows;
-  for (std::size_t k = 0; k < g.chunk_count(); ++k) rows += database_chunk_csv(solver, g, k);
+  std::vector<std::pair<std::string, std::string>> chunks;
+  for (std::size_t k = 0; k < g.chunk_count(); ++k) chunks.emplace_back("chunk" + std::to_string(k), database_chunk_csv(solver, g, k));
   const auto present = parts_present(solver);
-  const std::vector<AeroTable> t = database_tables(rows, g, present, "rows");
+  const std::vector<AeroTable> t = database_tables(chunks, g, present);
+  // The documented row order: attitude outermost (alpha before beta), then Mach, then CG.
+  {
+    std::istringstream in(chunks[0].second);
+    std::string line;
+    std::vector<std::string> keys;
+    while (std::getline(in, line)) {
+      std::size_t pos = 0;
+      for (int f = 0; f < 4; ++f) pos = line.find(',', pos) + 1;
+      keys.push_back(line.substr(0, pos));
+    }
+    REQUIRE(keys.size() >= 7);
+    CHECK(keys[0] == "0,3,0,-4,");
+    CHECK(keys[1] == "1,3,0,-4,");
+    CHECK(keys[2] == "0,10,0,-4,");
+    CHECK(keys[6] == "0,3,0,0,");
+  }
   REQUIRE(t.size() == 2);
   for (std::size_t ic = 0; ic < 2; ++ic) {
     AeroCase c{g.flow, g.model, g.refs[ic]};
-    // The second path: a table built directly (its own geometry pass, its own evaluation).
+    // A table built directly by build_table (the same solver and evaluation, not through the
+    // chunks): what this checks is the chunking, the CSV and its parsing back.
     const AeroTable direct = build_table(solver, g.mach, g.alpha_rad, g.beta_rad, c);
     for (std::size_t im = 0; im < g.mach.size(); ++im)
       for (std::size_t ia = 0; ia < g.alpha_rad.size(); ++ia)
@@ -89,10 +107,17 @@ TEST_CASE("database: chunk rows read back as build_table's tables at each CG", "
     CHECK(t[1].at(1, ia, 1, 0, Coef::Cm) == Approx(Cm0 + dz * CA / c).epsilon(0).margin(1e-13));
     CHECK(t[1].at(1, ia, 1, 0, Coef::CN) == t[0].at(1, ia, 1, 0, Coef::CN));
   }
-  // A missing row is reported.
-  const std::string first_chunk = database_chunk_csv(solver, g, 0);
-  CHECK_THROWS_WITH(database_tables(first_chunk, g, present, "partial"), Catch::Contains("have no row"));
-  CHECK_THROWS_WITH(database_tables("0,3,7,0" + std::string(",1", 1) + "\n", g, present, "bad"), Catch::Contains("bad"));
+  // A missing chunk, a repeated one and a damaged row are reported, the last two by chunk and line.
+  CHECK_THROWS_WITH(database_tables({chunks[0]}, g, present), Catch::Contains("have no row"));
+  auto twice = chunks;
+  twice.push_back({"again", chunks[2].second});
+  CHECK_THROWS_WITH(database_tables(twice, g, present), Catch::Contains("again:1") && Catch::Contains("appears twice"));
+  auto damaged = chunks;
+  std::size_t third = 0;
+  for (int i = 0; i < 2; ++i) third = damaged[1].second.find('\n', third) + 1;
+  damaged[1].second[third + 12] = 'x';  // a digit of the third row's alpha or beyond
+  CHECK_THROWS_WITH(database_tables(damaged, g, present), Catch::Contains("chunk1:3"));
+  CHECK_THROWS_WITH(database_tables({{"neg", "-1,3,0,-4\n"}}, g, present), Catch::Contains("neg:1"));
 }
 
 TEST_CASE("database: a table's trims and slopes are its interpolant's", "[database]") {

@@ -864,14 +864,28 @@ TEST_CASE("cli: a database run stopped and resumed, and shards merged, equal the
   CHECK(j2["tasks_computed_now"] == 3);
   CHECK(slurp(part / "database.csv") == reference);
   CHECK(slurp(part / "per_mach.csv") == ref_pm);
-  // Killed (SIGKILL) at whatever point it has reached, then resumed: the same bytes, no temporaries.
-  const fs::path killed = scratch_dir() / "db_killed";
-  const std::string cmd = std::string(CAPSULE_EXE) + " database " + c.string() + " -o " + killed.string() +
-                          " >/dev/null 2>&1 & pid=$!; sleep 0.4; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null; true";
+  // Killed (SIGKILL) as soon as its first chunk is on disk, then resumed: the same bytes as the run
+  // of the same case without interruption, no temporaries. The case has 11 attitude chunks and two
+  // damping tasks after them (each a split-model build), so the kill lands well before the end.
+  const fs::path slow = database_case("db_slow.toml", "");
+  {
+    std::string text = slurp(slow);
+    text.replace(text.find("alpha_deg = \"0:20:10\""), 21, "alpha_deg = \"0:20:2\" ");
+    write_file("db_slow.toml", text);
+  }
+  const fs::path slow_ref = scratch_dir() / "db_slow_ref", killed = scratch_dir() / "db_killed";
+  REQUIRE(run("database " + slow.string() + " -o " + slow_ref.string()).code == 0);
+  const std::string cmd = std::string(CAPSULE_EXE) + " database " + slow.string() + " -o " + killed.string() +
+                          " >/dev/null 2>&1 & pid=$!; for i in $(seq 6000); do [ -e " + (killed / "chunks" / "a_000000.csv").string() +
+                          " ] && break; sleep 0.01; done; kill -9 $pid; wait $pid 2>/dev/null; true";
   REQUIRE(std::system(cmd.c_str()) == 0);
-  REQUIRE(run("database " + c.string() + " -o " + killed.string() + " --resume").code == 0);
-  CHECK(slurp(killed / "database.csv") == reference);
-  for (const auto& e : fs::directory_iterator(killed / "chunks")) CHECK(e.path().filename().string()[0] != '.');
+  REQUIRE(fs::exists(killed / "chunks" / "a_000000.csv"));
+  CHECK_FALSE(fs::exists(killed / "database.json"));  // killed before it finished
+  REQUIRE(run("database " + slow.string() + " -o " + killed.string() + " --resume").code == 0);
+  CHECK(slurp(killed / "database.csv") == slurp(slow_ref / "database.csv"));
+  CHECK(slurp(killed / "per_mach.csv") == slurp(slow_ref / "per_mach.csv"));
+  for (const fs::path& d : {killed, killed / "chunks"})
+    for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
   // Resuming another case's folder is refused.
   const fs::path other = database_case("db_other.toml", "[laws]\nleeward = \"vacuum\"\n");
   expect_invalid_input({{"database " + other.string() + " -o " + part.string() + " --resume", "--resume"}});
@@ -891,6 +905,22 @@ TEST_CASE("cli: a database run stopped and resumed, and shards merged, equal the
   // A missing shard is named.
   const std::string two = (scratch_dir() / "db_shard0").string() + " " + (scratch_dir() / "db_shard1").string();
   expect_invalid_input({{"database merge -o " + (scratch_dir() / "db_merged2").string() + " " + two, "merge"}});
+  // Merging another case's shards into the same folder does not reuse the first case's chunks.
+  const fs::path single_other = scratch_dir() / "db_other_ref", other_shard = scratch_dir() / "db_other_shard";
+  REQUIRE(run("database " + other.string() + " -o " + single_other.string()).code == 0);
+  REQUIRE(run("database " + other.string() + " -o " + other_shard.string() + " --shard 0/1").code == 0);
+  REQUIRE(run("database merge -o " + merged.string() + " " + other_shard.string()).code == 0);
+  CHECK(slurp(merged / "database.csv") == slurp(single_other / "database.csv"));
+  CHECK(slurp(merged / "database.csv") != reference);
+  // A fresh run into a folder of a larger case leaves none of its outputs behind.
+  std::string text = slurp(c);
+  const std::size_t at = text.find("cg_m");
+  text.replace(at, text.find('\n', at) - at, "cg_m = [[-1.145, 0.0, 0.038]]");
+  const fs::path one_cg = write_file("db_one_cg.toml", text);
+  REQUIRE(run("database " + one_cg.string() + " -o " + single.string()).code == 0);
+  CHECK(fs::exists(single / "aero_table_cg0.csv"));
+  CHECK_FALSE(fs::exists(single / "aero_table_cg1.csv"));
+  CHECK_FALSE(fs::exists(single / "database_cg1.dml"));
 }
 
 TEST_CASE("cli: bad database cases exit 3 naming the file, key and line", "[cli][database]") {
@@ -910,5 +940,25 @@ TEST_CASE("cli: bad database cases exit 3 naming the file, key and line", "[cli]
       {"database " + database_case("db_out.toml").string() + " -o " + (regular / "sub").string(), "-o"},
       {"database " + database_case("db_shardbad.toml").string() + " --shard 3/3", "--shard"},
       {"database no_such_case.toml", "no_such_case.toml"},
+      {"database " + write_file("db_inf.toml", "[body]\nshape = \"gemini\"\n[reference]\ncase = \"gemini\"\n[flow]\nmach = [5, inf]\n").string(),
+       "flow.mach"},
+      {"database " + write_file("db_nocg.toml", "[body]\nshape = \"gemini\"\n[reference]\narea_m2 = 4\nlength_m = 1\n[flow]\nmach = [5]\n").string(),
+       "reference.cg_m"},
+      {"database " + write_file("db_noref.toml", "[body]\nshape = \"gemini\"\n[reference]\ncg_m = [0, 0, 0]\n[flow]\nmach = [5]\n").string(),
+       "db_noref.toml"},
+      {"database " + write_file("db_units.toml", "[body]\nshape = \"gemini\"\nunits = \"mm\"\n[flow]\nmach = [5]\n").string(),
+       "body.units"},
+      {"database " + database_case("db_maxchunks.toml").string() + " --max-chunks 0", "--max-chunks"},
   });
+  // A CG with no stable trim (on the axis) still gives the database; its damping column is empty
+  // and a warning names the CG.
+  const fs::path axis = write_file("db_axis.toml", slurp(database_case("db_axis.toml")).replace(
+      slurp(database_case("db_axis.toml")).find("[-1.145, 0.0, 0.028]"), 20, "[-1.145, 0.0, 0.000]"));
+  const Run ra = run("database " + axis.string() + " -o " + (scratch_dir() / "db_axis").string());
+  CAPTURE(ra.err);
+  REQUIRE(ra.code == 0);
+  CHECK_THAT(ra.err, Contains("warning: laws.damping") && Contains("CG 1"));
+  const auto side = nlohmann::json::parse(slurp(scratch_dir() / "db_axis" / "database.json"));
+  CHECK(side["damping_missing"].size() == 1);
+  CHECK(fs::exists(scratch_dir() / "db_axis" / "damping_table_cg0.csv"));
 }

@@ -15,7 +15,7 @@
 // `CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m` and, per part present, `<part>_CA` ...
 // `<part>_Cn` (the part's force and moment coefficients on the whole capsule's reference).
 // Coefficients are non-dimensional (moments with S c about the CG), body axes of
-// docs/notation.md; 17 significant digits.
+// docs/notation.md; each number in the shortest form that reads back as the same double.
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -35,6 +35,9 @@ struct DatabaseGrid {
   FlowCondition flow;             ///< gamma and the Cp_max law; its Mach is replaced
   PressureModel model;
   std::size_t chunk_attitudes = 64;  ///< attitudes per chunk, >= 1
+  /// The angles as the case file gave them, deg, for the files' labels (so that 15 reads 15, not
+  /// the degree value of 15 deg in radians); empty = alpha_rad and beta_rad converted.
+  std::vector<double> alpha_deg, beta_deg;
   /// Throws capsule::InputError naming the case-file key for an empty or unsorted axis, a
   /// Mach the law cannot take, references that differ in S or c, a chunk size of 0.
   void validate() const;
@@ -55,14 +58,15 @@ std::array<bool, kNumParts> parts_present(const NewtonianSolver& solver);
 /// The rows of chunk k (0 <= k < chunk_count()), each ending in a newline.
 std::string database_chunk_csv(const NewtonianSolver& solver, const DatabaseGrid& grid, std::size_t chunk);
 
-/// Parses the rows of a whole database (the chunks' concatenation, without the header) back
-/// into one table per CG. Throws capsule::InputError naming `what` and the line for a row that
-/// does not belong to the grid or a grid point that has no row.
-std::vector<AeroTable> database_tables(const std::string& rows, const DatabaseGrid& grid,
-                                       const std::array<bool, kNumParts>& parts_present, const std::string& what);
+/// Parses chunks' rows back into one table per CG. `chunks` holds (name, rows) of each chunk file;
+/// InputError names the chunk and its line for a row that does not parse, does not belong to the
+/// grid, or repeats a grid point, and names the count of grid points that have no row.
+std::vector<AeroTable> database_tables(const std::vector<std::pair<std::string, std::string>>& chunks,
+                                       const DatabaseGrid& grid, const std::array<bool, kNumParts>& parts_present);
 
 /// Per Mach of a table: the stable trim at beta = 0 nearest alpha = 0 (C_m falling through zero
 /// on the table's interpolant), the coefficients there and the secant slopes over its alpha cell.
+/// None (found = false) when beta = 0 lies outside the table's beta range.
 struct TableTrim {
   double mach = 0.0;
   bool found = false;
