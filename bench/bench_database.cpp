@@ -23,6 +23,13 @@ const aero::NewtonianSolver& gemini_50k() {
   return solver;
 }
 
+// The concave gemini-stepped body, where the shadow pass needs rays (about 50k panels too).
+const aero::NewtonianSolver& stepped_50k() {
+  static const geometry::Mesh mesh = geometry::generate_shape("gemini-stepped", {}, geometry::Resolution{120, 0.0});
+  static const aero::NewtonianSolver solver(mesh);
+  return solver;
+}
+
 aero::DatabaseGrid grid(std::size_t n_mach, std::size_t n_cg) {
   const aero::AeroCase c = aero::case_preset("gemini");
   aero::DatabaseGrid g;
@@ -60,7 +67,7 @@ void BM_Database(benchmark::State& state) {
 // The same grid without the CSV: the shadow pass, the evaluation of every Mach and CG (aero::sweep),
 // to show what the extra Mach numbers and CGs cost in computation alone.
 void BM_DatabaseCompute(benchmark::State& state) {
-  const aero::NewtonianSolver& solver = gemini_50k();
+  const aero::NewtonianSolver& solver = state.range(2) ? stepped_50k() : gemini_50k();
   const aero::DatabaseGrid g = grid(static_cast<std::size_t>(state.range(0)), static_cast<std::size_t>(state.range(1)));
   std::vector<aero::Attitude> atts;
   for (double a : g.alpha_rad)
@@ -72,9 +79,14 @@ void BM_DatabaseCompute(benchmark::State& state) {
     flows.push_back(f);
   }
   for (auto _ : state) benchmark::DoNotOptimize(aero::sweep(solver, atts, flows, g.model, g.refs));
-  state.SetLabel(std::to_string(g.mach.size()) + " Mach x 91 alpha x 13 beta x " + std::to_string(g.refs.size()) + " CG");
+  state.SetLabel(std::string(state.range(2) ? "gemini-stepped " : "gemini ") + std::to_string(solver.panels().size()) +
+                 " panels, " + std::to_string(g.mach.size()) + " Mach x 91 alpha x 13 beta x " + std::to_string(g.refs.size()) +
+                 " CG");
 }
-BENCHMARK(BM_DatabaseCompute)->Args({1, 1})->Args({20, 1})->Args({20, 3})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DatabaseCompute)
+    ->Args({1, 1, 0})->Args({20, 1, 0})->Args({20, 3, 0})
+    ->Args({1, 1, 1})->Args({20, 1, 1})->Args({20, 3, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(BM_Database)->Args({20, 1})->Args({1, 1})->Args({5, 1})->Args({20, 3})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 }  // namespace
