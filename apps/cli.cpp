@@ -4,6 +4,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <fmt/core.h>
+
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 
@@ -180,6 +182,15 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   }
   if (values.empty()) throw InputError(flag + ": empty list");
   return values;
+}
+
+Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mesh& mesh) {
+  if (given_m) {
+    if (!(std::isfinite(*given_m) && *given_m > 0))
+      throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *given_m));
+    return {*given_m, "--diameter"};
+  }
+  return {geometry::max_diameter_normal_to_x_m(mesh), "mesh: twice the largest distance of a vertex from the x_B axis"};
 }
 
 std::vector<double> parse_angle_list_deg(const std::string& text, const std::string& flag, double limit_deg) {

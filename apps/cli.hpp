@@ -77,6 +77,15 @@ struct AeroOptions {
   bool moments_about_nose() const;
 };
 
+/// The D of NASA's rate convention (rates q D/(2V), moments with S D) and where it came from:
+/// --diameter when given (finite and positive, else InputError naming it), otherwise the mesh's
+/// maximum diameter normal to x_B (geometry::max_diameter_normal_to_x_m).
+struct Diameter {
+  double m = 0.0;
+  std::string source;
+};
+Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mesh& mesh);
+
 /// Parses "X,Y,Z" (three finite numbers); InputError naming `flag` otherwise.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag);
 /// Parses an angle list in degrees: comma-separated items, each a number or a range

@@ -30,7 +30,7 @@ struct DerivsArgs {
   bool at_trim = false;
   std::string afterbody = "newtonian";
   double vbar_ratio = 1.0;
-  double step_deg = 1.0;
+  double step_deg = aero::kDefaultSplitStepRad / kDeg;
   std::optional<double> diameter_m;
   std::string split_table;
   std::string split_range_deg = "-15:15:1";
@@ -85,9 +85,12 @@ void run_derivs(const DerivsArgs& a) {
   const aero::EricssonDerivatives& e = dd.ericsson;
   const double CLbar = dd.CLbar_alpha, Cmbar = dd.Cmbar_alpha, forebody_Cmq = dd.forebody_Cmq_cV;
   const double Cmq = dd.Cmq_cV, Cmad = dd.Cmalphadot_cV;
-  const double cref = c.ref.length_m, D = a.diameter_m ? *a.diameter_m : 2 * cref;
-  if (!(std::isfinite(D) && D > 0)) throw InputError("--diameter: must be a positive length in metres");
+  const double cref = c.ref.length_m;
+  const Diameter D = rate_diameter(a.diameter_m, mesh);
 
+  auto partial = [](const aero::SplitPartial& p) {
+    return nlohmann::json{{"value", p.value}, {"error", p.error}, {"forward", p.forward}, {"backward", p.backward}};
+  };
   nlohmann::json j = {{"body", a.in.body_name()},
                       {"afterbody", aero::to_string(model)},
                       {"mach", number_or_null(c.flow.mach)},
@@ -100,28 +103,49 @@ void run_derivs(const DerivsArgs& a) {
                       {"xi_N", s.xi_N},
                       {"xi_S", number_or_null(s.xi_S)},
                       {"CS", s.CS0},
-                      {"dCS_dalphaS_per_rad", s.dCS_dalphaS},
-                      {"dCS_dalphaN_per_rad", s.dCS_dalphaN},
-                      {"dCS_dalphaS_error_per_rad", s.dCS_dalphaS_error},
-                      {"dCS_dalphaN_error_per_rad", s.dCS_dalphaN_error},
+                      {"afterbody_CA", s.afterbody.CA},
+                      {"afterbody_Cm", s.afterbody.Cm},
+                      {"dCS_dalphaS_per_rad", s.CS_aS.value},
+                      {"dCS_dalphaN_per_rad", s.CS_aN.value},
+                      {"dCS_dalphaS_error_per_rad", s.CS_aS.error},
+                      {"dCS_dalphaN_error_per_rad", s.CS_aN.error},
+                      {"split_partials_per_rad",
+                       {{"CS_alphaS", partial(s.CS_aS)}, {"CS_alphaN", partial(s.CS_aN)},
+                        {"Cm_alphaS", partial(s.Cm_aS)}, {"Cm_alphaN", partial(s.Cm_aN)},
+                        {"CL_alphaS", partial(s.CL_aS)}, {"CL_alphaN", partial(s.CL_aN)},
+                        {"CA_alphaS", partial(s.CA_aS)}, {"CA_alphaN", partial(s.CA_aN)}}},
                       {"CS_alpha", e.CS_alpha},
                       {"CS_q_cV", e.CS_q_cV},
                       {"CS_alphadot_cV", e.CS_alphadot_cV},
                       {"lag_V_dt_over_c", e.lag_V_over_c},
                       {"CLbar_alpha_per_rad", CLbar},
                       {"Cmbar_alpha_per_rad", Cmbar},
-                      {"CL_alpha_per_rad", e.CL_alpha},
-                      {"Cm_alpha_per_rad", e.Cm_alpha},
-                      {"afterbody_Cmq_cV", e.Cmq_cV},
+                      {"CL_alpha_per_rad", dd.CL_alpha},
+                      {"Cm_alpha_per_rad", dd.Cm_alpha},
+                      {"afterbody_Cmq_cV", dd.afterbody_Cm.q_cV},
+                      {"afterbody_Cmalphadot_cV", dd.afterbody_Cm.alphadot_cV},
                       {"forebody_Cmq_cV", forebody_Cmq},
                       {"Cmq_cV", Cmq},
                       {"Cmalphadot_cV", Cmad},
                       {"Cmq_plus_Cmalphadot_cV", Cmq + Cmad},
-                      {"D_m", D},
-                      {"forebody_Cmq_2VD", aero::cmq_2VD_from_cV(forebody_Cmq, cref, D)},
-                      {"Cmq_2VD", aero::cmq_2VD_from_cV(Cmq, cref, D)},
-                      {"Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmad, cref, D)},
-                      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D)},
+                      {"ericsson_6_31",
+                       {{"CL_alpha_per_rad", e.CL_alpha},
+                        {"Cm_alpha_per_rad", e.Cm_alpha},
+                        {"afterbody_Cmq_cV", e.Cmq_cV},
+                        {"Cmalphadot_cV", e.Cmalphadot_cV},
+                        {"Cmq_plus_Cmalphadot_cV", e.Cmq_cV + forebody_Cmq + e.Cmalphadot_cV}}},
+                      {"dropped_by_6_31",
+                       {{"CL_alpha_per_rad", dd.dropped.CL_alpha},
+                        {"CL_alpha_CS0_sin_alpha0", dd.dropped.CL_alpha_CS0_sin_alpha0},
+                        {"Cm_alpha_per_rad", dd.dropped.Cm_alpha},
+                        {"Cmq_cV", dd.dropped.Cmq_cV},
+                        {"Cmalphadot_cV", dd.dropped.Cmalphadot_cV}}},
+                      {"D_m", D.m},
+                      {"D_source", D.source},
+                      {"forebody_Cmq_2VD", aero::cmq_2VD_from_cV(forebody_Cmq, cref, D.m)},
+                      {"Cmq_2VD", aero::cmq_2VD_from_cV(Cmq, cref, D.m)},
+                      {"Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmad, cref, D.m)},
+                      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D.m)},
                       {"conventions",
                        {{"cV", "rates non-dimensional with c/V, moments with S c (TR-651)"},
                         {"2VD", "rates with D/(2V), moments with S D (NASA capsule literature)"}}}};
@@ -130,7 +154,7 @@ void run_derivs(const DerivsArgs& a) {
   if (flight) {
     if (!(a.q_Pa && a.rho && a.mass && a.Iy)) throw UsageError("a flight condition needs all of --q-Pa, --rho, --mass, --Iy");
     aero::FlightCondition f{*a.q_Pa, *a.rho, std::sqrt(2 * *a.q_Pa / *a.rho), *a.mass, *a.Iy};
-    const aero::StabilityPicture p = aero::stability(f, c.ref.area_m2, cref, e.CL_alpha, e.Cm_alpha, Cmq, Cmad);
+    const aero::StabilityPicture p = aero::stability(f, c.ref.area_m2, cref, dd.CL_alpha, dd.Cm_alpha, Cmq, Cmad);
     j["stability"] = {{"V_mps", f.V_m_s},
                       {"omega_n_rad_s", number_or_null(p.omega_n_rad_s)},
                       {"zeta", number_or_null(p.zeta)},
@@ -140,6 +164,10 @@ void run_derivs(const DerivsArgs& a) {
   }
   if (!a.split_table.empty()) {
     std::vector<double> rel = parse_angle_list_deg(a.split_range_deg, "--split-range-deg", 30.0);
+    const auto [lo, hi] = std::minmax_element(rel.begin(), rel.end());
+    if (!(*lo < 0 && *hi > 0))
+      throw InputError(fmt::format("--split-range-deg: the offsets must straddle alpha0 (some below 0, some above), got "
+                                   "{:g} to {:g} deg", *lo / kDeg, *hi / kDeg));
     std::vector<double> grid;
     for (double r : rel) grid.push_back(a0 + r);
     aero::split_table(body, grid, grid, c.flow, model, c.ref).write(a.split_table);
@@ -160,14 +188,21 @@ void run_derivs(const DerivsArgs& a) {
              std::isinf(c.flow.mach) ? std::string("inf") : fmt::format("{:g}", c.flow.mach));
   fmt::print("  split model: C_S {:.5f}, x_S {:.4f} m (xi_S {:.4f}), x_N {:.4f} m (xi_N {:.4f})\n", s.CS0, s.xS_m, s.xi_S,
              s.x_N_m, s.xi_N);
-  fmt::print("  dC_S/dalpha_S {:.4f} +- {:.4f}, dC_S/dalpha_N {:.4f} +- {:.4f} /rad (step {} deg)\n", s.dCS_dalphaS,
-             s.dCS_dalphaS_error, s.dCS_dalphaN, s.dCS_dalphaN_error, a.step_deg);
+  fmt::print("  dC_S/dalpha_S {:.5f} +- {:.5f}, dC_S/dalpha_N {:.5f} +- {:.5f} /rad (step {} deg)\n", s.CS_aS.value,
+             s.CS_aS.error, s.CS_aN.value, s.CS_aN.error, a.step_deg);
+  fmt::print("  afterbody C_m about the CG {:.5f}: dC_m/dalpha_S {:.5f} +- {:.5f}, dC_m/dalpha_N {:.5f} +- {:.5f} /rad\n",
+             s.afterbody.Cm, s.Cm_aS.value, s.Cm_aS.error, s.Cm_aN.value, s.Cm_aN.error);
   fmt::print("  C_S_alpha {:.4f}, C_S_q {:.4f}, C_S_alphadot {:.4f} (c/V; V_bar/V {})\n", e.CS_alpha, e.CS_q_cV,
              e.CS_alphadot_cV, a.vbar_ratio);
-  fmt::print("  C_L_alpha {:.4f} /rad (front panel {:.4f}), C_m_alpha {:.4f} /rad (front panel {:.4f})\n", e.CL_alpha,
-             CLbar, e.Cm_alpha, Cmbar);
-  fmt::print("  C_mq {:.4f} (afterbody {:.4f} + forebody {:.4f}), C_malphadot {:.4f}; sum {:.4f} (c/V), {:.4f} (qD/2V)\n",
-             Cmq, e.Cmq_cV, forebody_Cmq, Cmad, Cmq + Cmad, aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D));
+  fmt::print("  C_L_alpha {:.4f} /rad (front panel {:.4f}), C_m_alpha {:.4f} /rad (front panel {:.4f})\n", dd.CL_alpha,
+             CLbar, dd.Cm_alpha, Cmbar);
+  fmt::print("  C_mq {:.4f} (afterbody {:.4f} + forebody {:.4f}), C_malphadot {:.4f}; sum {:.4f} (c/V), {:.4f} (qD/2V, D {:.4g} "
+             "m)\n",
+             Cmq, dd.afterbody_Cm.q_cV, forebody_Cmq, Cmad, Cmq + Cmad, aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D.m), D.m);
+  fmt::print("  (6.31) as printed: C_L_alpha {:.4f}, C_m_alpha {:.4f}, C_mq {:.4f}, C_malphadot {:.4f}; it drops {:+.2e}, "
+             "{:+.2e}, {:+.2e}, {:+.2e}\n",
+             e.CL_alpha, e.Cm_alpha, e.Cmq_cV + forebody_Cmq, e.Cmalphadot_cV, dd.dropped.CL_alpha, dd.dropped.Cm_alpha,
+             dd.dropped.Cmq_cV, dd.dropped.Cmalphadot_cV);
   if (flight)
     fmt::print("  at q {} Pa, rho {} kg/m^3: omega_n {:.4f} rad/s, zeta {:.5f}; {}, {}\n", *a.q_Pa, *a.rho,
                j["stability"]["omega_n_rad_s"].is_null() ? NAN : j["stability"]["omega_n_rad_s"].get<double>(),
@@ -244,8 +279,8 @@ void add_stability_commands(CLI::App& app) {
   d->add_option("--afterbody", da->afterbody, "newtonian | reattachment[:turn_deg=N,q_ratio=E,...] | table:FILE")
       ->capture_default_str();
   d->add_option("--vbar-ratio", da->vbar_ratio, "V_bar / V: the mean convective speed past the shoulder")->capture_default_str();
-  d->add_option("--step-deg", da->step_deg, "split-model difference step, deg (0, 5]")->capture_default_str();
-  d->add_option("--diameter", da->diameter_m, "D of NASA's rate convention, m (default 2 x --ref-length)");
+  d->add_option("--step-deg", da->step_deg, "split-model difference step, deg [0.01, 5]")->capture_default_str();
+  d->add_option("--diameter", da->diameter_m, "D of NASA's rate convention, m (default: the mesh's maximum diameter)");
   d->add_option("--split-table", da->split_table, "write C_S over (alpha_S, alpha_N) as CSV (the table model's format)");
   d->add_option("--split-range-deg", da->split_range_deg, "offsets from alpha0 of the split table's grid, deg")
       ->capture_default_str();

@@ -87,17 +87,21 @@ std::vector<RimStation> find_rim(const geometry::Mesh& mesh) {
   return rim;
 }
 
-// The rim station nearest in azimuth (stations sorted by azimuth; the azimuth wraps).
-std::size_t nearest_station(const std::vector<double>& azimuths, double phi) {
-  const auto it = std::lower_bound(azimuths.begin(), azimuths.end(), phi);
+// The two rim stations that bracket azimuth phi (stations sorted by azimuth; the azimuth wraps)
+// and the weight of the second: phi = (1 - w) phi_lo + w phi_hi along the shorter arc.
+struct StationBracket {
+  std::size_t lo, hi;
+  double w;
+};
+StationBracket bracket_stations(const std::vector<double>& azimuths, double phi) {
   const std::size_t n = azimuths.size();
+  const auto it = std::upper_bound(azimuths.begin(), azimuths.end(), phi);
   const std::size_t hi = it == azimuths.end() ? 0 : static_cast<std::size_t>(it - azimuths.begin());
   const std::size_t lo = (hi + n - 1) % n;
-  auto dist = [&](std::size_t i) {
-    double d = std::abs(azimuths[i] - phi);
-    return std::min(d, 2 * kPi - d);
-  };
-  return dist(lo) <= dist(hi) ? lo : hi;
+  double span = azimuths[hi] - azimuths[lo], from = phi - azimuths[lo];
+  if (span <= 0) span += 2 * kPi;  // across the seam
+  if (from < 0) from += 2 * kPi;
+  return {lo, hi, std::clamp(from / span, 0.0, 1.0)};
 }
 
 }  // namespace
@@ -376,31 +380,34 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> SplitBody::front_load(double alpha_r
 
 void SplitBody::occluded(const Eigen::Isometry3d& front_in_aft, std::span<const Eigen::Vector3f> origins,
                          std::span<const Eigen::Vector3f> dirs, std::span<const std::uint32_t> panels,
-                         std::span<std::uint8_t> out) const {
+                         std::span<std::uint8_t> out, std::span<const float> tfar) const {
   const Eigen::Isometry3f aft_to_front = front_in_aft.inverse().cast<float>();
   const bool shared = dirs.size() == 1;
   const float tnear = static_cast<float>(ray_offset_m_);
   constexpr std::size_t kChunk = 2048;
   tbb::parallel_for(std::size_t(0), (origins.size() + kChunk - 1) / kChunk, [&](std::size_t c) {
     const std::size_t b = c * kChunk, e = std::min(origins.size(), b + kChunk);
+    const std::span<const float> far = tfar.empty() ? tfar : tfar.subspan(b, e - b);
     std::vector<Eigen::Vector3f> o(e - b), d(e - b);
     for (std::size_t i = b; i < e; ++i) {
       o[i - b] = aft_to_front * origins[i];
       d[i - b] = aft_to_front.linear() * dirs[shared ? 0 : i];
     }
-    front_scene_->occluded(o, d, tnear, out.subspan(b, e - b));
+    front_scene_->occluded(o, d, tnear, out.subspan(b, e - b), far);  // a rigid move keeps lengths
     // The afterbody's own shadow, only where its hull allows one.
     std::vector<Eigen::Vector3f> so, sd;
+    std::vector<float> sf;
     std::vector<std::size_t> at;
     for (std::size_t i = b; i < e; ++i)
       if (!out[i] && aft_self_[panels[i]]) {
         so.push_back(origins[i]);
         sd.push_back(dirs[shared ? 0 : i]);
+        if (!tfar.empty()) sf.push_back(tfar[i]);
         at.push_back(i);
       }
     if (so.empty()) return;
     std::vector<std::uint8_t> h(so.size());
-    aft_scene_->occluded(so, sd, tnear, h);
+    aft_scene_->occluded(so, sd, tnear, h, sf);
     for (std::size_t k = 0; k < at.size(); ++k) out[at[k]] = h[k];
   });
 }
@@ -450,23 +457,19 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   }
   if (!turned) return L;
 
-  // The turned stream: at each rim station (in the afterbody's frame) the free stream that passes
+  // The turned stream. At each rim station (in the afterbody's frame) the free stream that passes
   // the edge, turned toward the body axis by nu about the station's azimuthal direction.
   const Eigen::Matrix3d R = front_in_aft.linear();
-  const Eigen::Vector3d u = -v;  // the air's velocity relative to the body
-  std::vector<double> azimuths(rim_.size());
-  std::vector<Eigen::Vector3d> dirs(rim_.size());
-  std::vector<std::uint8_t> emits(rim_.size(), 0);
-  std::vector<double> edge_s2(rim_.size(), 0.0);
-  for (std::size_t k = 0; k < rim_.size(); ++k) {
+  const Eigen::Vector3d u = -v;                       // the air's velocity relative to the body
+  const Eigen::Vector3d axis_front = R * Eigen::Vector3d::UnitX();  // the front panel's x_B here
+  const std::size_t m = rim_.size();
+  std::vector<double> azimuths(m), edge_s2(m, 0.0);
+  std::vector<Eigen::Vector3d> points(m), dirs(m);
+  for (std::size_t k = 0; k < m; ++k) {
     const Eigen::Vector3d p = front_in_aft * rim_[k].point_B;
     const Eigen::Vector3d nr = R * rim_[k].normal_B;
+    points[k] = p;
     azimuths[k] = std::atan2(p.z(), p.y());
-    // A station the free stream does not wet (u . n >= 0) has no attached flow to shed. Its
-    // shear layer's dynamic pressure scales with the front panel's Newtonian pressure there,
-    // eta s^2 (s: the front panel's local incidence at the edge, at alpha_N).
-    if (!(u.dot(nr) < 0)) continue;
-    edge_s2[k] = u.dot(nr) * u.dot(nr);
     const Eigen::Vector3d e_r = Eigen::Vector3d(0.0, p.y(), p.z()).normalized();
     const Eigen::Vector3d e_phi = Eigen::Vector3d::UnitX().cross(e_r);
     // The turn from the free-stream direction: given, or the Prandtl-Meyer turn from the rim's
@@ -474,31 +477,54 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
     const double psi = std::acos(std::clamp(rim_[k].normal_B.x(), -1.0, 1.0));
     const double nu = layer.from_surface_tangent ? layer.turn_rad - (0.5 * kPi - psi) : layer.turn_rad;
     dirs[k] = Eigen::AngleAxisd(nu, e_phi) * u;  // +nu about e_phi turns -x toward -e_r: inward
-    emits[k] = 1;
+    // A station the free stream does not wet (u . n >= 0) has no attached flow to shed. Its shear
+    // layer's dynamic pressure scales with the front panel's Newtonian pressure there, eta s^2
+    // (s: the front panel's local incidence at the edge, at alpha_N), which goes to 0 continuously
+    // as the station leaves the wetted side.
+    if (u.dot(nr) < 0) edge_s2[k] = u.dot(nr) * u.dot(nr);
   }
-  // The rim azimuths in order (the pitch keeps them sorted up to the seam; re-sort with the directions).
-  std::vector<std::size_t> order(rim_.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  // The stations in azimuth order (the pitch keeps them sorted up to the seam; re-sort).
+  std::vector<std::size_t> order(m);
+  for (std::size_t k = 0; k < m; ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return azimuths[a] < azimuths[b]; });
-  std::vector<double> az_sorted(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) az_sorted[k] = azimuths[order[k]];
+  std::vector<double> az_sorted(m);
+  for (std::size_t k = 0; k < m; ++k) az_sorted[k] = azimuths[order[k]];
 
+  // Each afterbody panel meets the stream of the rim between the two stations that bracket its
+  // azimuth, interpolated linearly in azimuth (direction, edge pressure and emission point): the
+  // load is then continuous as the front panel's tilt moves the stations past the panels.
   std::vector<std::uint32_t> cand;
   std::vector<Eigen::Vector3f> cand_dir;
+  std::vector<float> cand_far;
   std::vector<double> cand_s2;
+  origins.clear();
   for (std::uint32_t i = 0; i < n; ++i) {
-    const std::size_t k = order[nearest_station(az_sorted, aft_azimuth_[i])];
-    if (!emits[k]) continue;
-    if (!(aft_.normal_B[i].dot(dirs[k]) < 0)) continue;  // the stream moves into the panel
+    const auto [lo, hi, w] = bracket_stations(az_sorted, aft_azimuth_[i]);
+    const std::size_t a = order[lo], b = order[hi];
+    const double s2 = (1 - w) * edge_s2[a] + w * edge_s2[b];
+    if (!(s2 > 0)) continue;
+    const Eigen::Vector3d d = ((1 - w) * dirs[a] + w * dirs[b]).normalized();
+    if (!(aft_.normal_B[i].dot(d) < 0)) continue;  // the stream moves into the panel
+    // The ray runs upstream from the panel to the plane of the shoulder edge (through the
+    // emission point, normal to the front panel's axis), where the layer is born, and no further:
+    // the header says what may shadow a separated layer. Near the edge of a tilted front panel
+    // (an overhang one way, a step the other) the segment shrinks to nothing, and the panel is
+    // reached: the split model's mis-aligned joint is not part of the flow it models.
+    const double closing = -d.dot(axis_front);
+    if (!(closing > 0)) continue;  // a stream that does not leave the edge aft-ward
+    const Eigen::Vector3d o = aft_.centroid_B[i] + offset * aft_.normal_B[i];
+    const Eigen::Vector3d p = (1 - w) * points[a] + w * points[b];
+    const double t_edge = (p - o).dot(axis_front) / closing;
     cand.push_back(i);
-    cand_dir.push_back((-dirs[k]).cast<float>());         // rays upstream
-    cand_s2.push_back(edge_s2[k]);
+    cand_dir.push_back((-d).cast<float>());
+    // The edge is no obstacle (the ray stops short of it); a panel at or ahead of its plane needs
+    // no ray (a zero length: nothing can lie between it and the edge).
+    cand_far.push_back(static_cast<float>(std::max(t_edge - 2 * offset, 0.0)));
+    cand_s2.push_back(s2);
+    origins.push_back(o.cast<float>());
   }
-  origins.resize(cand.size());
   hit.assign(cand.size(), 0);
-  for (std::size_t k = 0; k < cand.size(); ++k)
-    origins[k] = (aft_.centroid_B[cand[k]] + offset * aft_.normal_B[cand[k]]).cast<float>();
-  if (!cand.empty()) occluded(front_in_aft, origins, cand_dir, cand, hit);
+  if (!cand.empty()) occluded(front_in_aft, origins, cand_dir, cand, hit, cand_far);
   L.rays_cast += cand.size();
   // A panel that both streams reach takes the larger pressure, so the load is continuous where
   // the windward afterbody comes out of the free stream's shadow (the shadow onset). Which one
@@ -599,45 +625,78 @@ SplitTable split_table(const SplitBody& body, const std::vector<double>& aS, con
   return t;
 }
 
+std::ostream& operator<<(std::ostream& os, const SplitPartial& p) {
+  return os << p.value << " +- " << p.error << " (forward " << p.forward << ", backward " << p.backward << ")";
+}
+
 SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowCondition& flow, const AfterbodyModel& model,
                                    const Reference& ref, double h) {
-  if (!(std::isfinite(h) && h > 0 && h <= 5 * kDeg))
-    throw InputError("--step-deg: the split-model step must lie in (0, 5] deg, got " + num(h / kDeg));
+  if (!(std::isfinite(h) && h >= kMinSplitStepRad * (1 - 1e-12) && h <= 5 * kDeg))
+    throw InputError("--step-deg: the split-model step must lie in [0.01, 5] deg, got " + num(h / kDeg));
   if (!std::isfinite(a0)) throw InputError("--alpha0-deg: not a finite angle");
   SplitDerivatives d;
   d.alpha0_rad = a0;
   d.step_rad = h;
-  const AfterbodyForce f0 = force_at(body, a0, a0, flow, model, ref);
+  // The loads: the centre, and a0 + k h/4 for k = +-1, 2, 4, 8 along each axis, in parallel.
+  constexpr std::array<int, 4> kSteps = {1, 2, 4, 8};  // h/4, h/2, h, 2h in quarters of h
+  std::vector<std::pair<double, double>> at = {{a0, a0}};
+  for (bool S : {true, false})
+    for (int k : kSteps)
+      for (int sign : {1, -1}) {
+        const double a = a0 + sign * k * h / 4;
+        at.emplace_back(S ? a : a0, S ? a0 : a);
+      }
+  std::vector<AfterbodyForce> f(at.size());
+  tbb::parallel_for(std::size_t(0), at.size(), [&](std::size_t i) {
+    f[i] = force_at(body, at[i].first, at[i].second, flow, model, ref);
+  });
+  const AfterbodyForce& f0 = f[0];
   d.CS0 = f0.CS;
   d.xS_m = f0.xS_m;
   d.xi_S = f0.xi_S;
+  d.afterbody = f0.coefficients;
   d.x_N_m = body.x_N_m();
   d.xi_N = (d.x_N_m - ref.point_B.x()) / ref.length_m;
-  auto cs = [&](double aS, double aN) { return force_at(body, aS, aN, flow, model, ref).CS; };
-  auto central = [&](bool S, double step) {
-    return S ? (cs(a0 + step, a0) - cs(a0 - step, a0)) / (2 * step) : (cs(a0, a0 + step) - cs(a0, a0 - step)) / (2 * step);
+  // f[1 + 8 axis + 2 j + (0: +, 1: -)] at the step kSteps[j] h/4.
+  auto partial = [&](bool S, double (*get)(const AfterbodyForce&)) {
+    const std::size_t base = S ? 1 : 9;
+    auto plus = [&](std::size_t j) { return get(f[base + 2 * j]); };
+    auto minus = [&](std::size_t j) { return get(f[base + 2 * j + 1]); };
+    std::array<double, 4> central{};
+    for (std::size_t j = 0; j < 4; ++j) central[j] = (plus(j) - minus(j)) / (2 * kSteps[j] * h / 4);
+    SplitPartial p;
+    p.value = (4 * central[1] - central[2]) / 3;  // Richardson from h/2 and h
+    double spread = 0.0;
+    for (double c : central) spread = std::max(spread, std::abs(p.value - c));
+    p.error = 5.0 / 3.0 * spread;
+    const double g0 = get(f0);
+    auto one_sided = [&](int sign) {
+      const double dh = sign * (sign > 0 ? plus(2) - g0 : minus(2) - g0) / h;
+      const double dh2 = sign * (sign > 0 ? plus(1) - g0 : minus(1) - g0) / (h / 2);
+      return 2 * dh2 - dh;  // the O(h) term cancels
+    };
+    p.forward = one_sided(1);
+    p.backward = one_sided(-1);
+    return p;
   };
-  for (bool S : {true, false}) {
-    const double dh = central(S, h), dh2 = central(S, h / 2), d2h = central(S, 2 * h);
-    const double rich = (4 * dh2 - dh) / 3;
-    (S ? d.dCS_dalphaS : d.dCS_dalphaN) = rich;
-    // The spread over three steps: truncation and the panel-step noise of a faceted afterbody
-    // (single panels entering or leaving a stream) both show in it; the difference to the h/2
-    // difference alone measured too small against an independent 0.75-deg difference.
-    (S ? d.dCS_dalphaS_error : d.dCS_dalphaN_error) =
-        std::max({std::abs(rich - dh2), std::abs(rich - dh), std::abs(rich - d2h)});
-  }
+  auto CS = [](const AfterbodyForce& x) { return x.CS; };
+  auto Cm = [](const AfterbodyForce& x) { return x.coefficients.Cm; };
+  auto CL = [](const AfterbodyForce& x) { return x.coefficients.CL; };
+  auto CA = [](const AfterbodyForce& x) { return x.coefficients.CA; };
+  d.CS_aS = partial(true, CS);
+  d.CS_aN = partial(false, CS);
+  d.Cm_aS = partial(true, Cm);
+  d.Cm_aN = partial(false, Cm);
+  d.CL_aS = partial(true, CL);
+  d.CL_aN = partial(false, CL);
+  d.CA_aS = partial(true, CA);
+  d.CA_aN = partial(false, CA);
   // Without an afterbody force at alpha0 (a symmetric capsule at zero incidence) its action point
   // is undefined; the derivatives then act at the arm of the increment, dC_m,aft / dC_S along
   // alpha_S (the afterbody's C_m about the CG over its C_S).
-  if (!std::isfinite(d.xi_S) && d.dCS_dalphaS != 0.0) {
-    auto cm = [&](double aS) { return force_at(body, aS, a0, flow, model, ref).coefficients.Cm; };
-    const double dcm = (cm(a0 + h) - cm(a0 - h)) / (2 * h);
-    const double dcs = (cs(a0 + h, a0) - cs(a0 - h, a0)) / (2 * h);
-    if (dcs != 0.0) {
-      d.xi_S = dcm / dcs;
-      d.xS_m = ref.point_B.x() + d.xi_S * ref.length_m;
-    }
+  if (!std::isfinite(d.xi_S) && d.CS_aS.value != 0.0) {
+    d.xi_S = d.Cm_aS.value / d.CS_aS.value;
+    d.xS_m = ref.point_B.x() + d.xi_S * ref.length_m;
   }
   return d;
 }

@@ -82,29 +82,39 @@ DampingDerivatives damping_derivatives(const SplitBody& body, double a0, const A
   d.split = split_derivatives(body, a0, c.flow, model, c.ref, opt.step_rad);
   const SplitDerivatives& s = d.split;
   std::tie(d.CLbar_alpha, d.Cmbar_alpha) = front_derivatives(body, a0, c);
-  ei.dCS_dalphaS = s.dCS_dalphaS;
-  ei.dCS_dalphaN = s.dCS_dalphaN;
+  ei.dCS_dalphaS = s.CS_aS.value;
+  ei.dCS_dalphaN = s.CS_aN.value;
   ei.xi_S = std::isfinite(s.xi_S) ? s.xi_S : 0.0;  // no afterbody force: no arm either
   ei.xi_N = s.xi_N;
   ei.alpha0_rad = a0;
   ei.CLbar_alpha = d.CLbar_alpha;
   ei.Cmbar_alpha = d.Cmbar_alpha;
   d.ericsson = ericsson(ei);
+  d.afterbody_Cm = lagged(s.Cm_aS.value, s.Cm_aN.value, ei.xi_S, ei.xi_N, opt.vbar_ratio);
+  d.afterbody_CL = lagged(s.CL_aS.value, s.CL_aN.value, ei.xi_S, ei.xi_N, opt.vbar_ratio);
 
   // The forebody's quasi-steady rotational damping from its panels (heat shield and shoulder).
   const RateDerivatives rate = rate_derivatives(body.solver(), Attitude{a0, 0.0}, c);
   d.forebody_Cmq_cV = 0.0;
   for (geometry::Part p : {geometry::Part::heat_shield, geometry::Part::shoulder})
     if (const auto& r = rate.parts[part_index(p)]) d.forebody_Cmq_cV += r->Cm_q;
-  d.Cmq_cV = d.ericsson.Cmq_cV + d.forebody_Cmq_cV;
-  d.Cmalphadot_cV = d.ericsson.Cmalphadot_cV;
+  d.CL_alpha = d.CLbar_alpha + d.afterbody_CL.alpha;
+  d.Cm_alpha = d.Cmbar_alpha + d.afterbody_Cm.alpha;
+  d.Cmq_cV = d.afterbody_Cm.q_cV + d.forebody_Cmq_cV;
+  d.Cmalphadot_cV = d.afterbody_Cm.alphadot_cV;
+  d.dropped.CL_alpha = d.CL_alpha - d.ericsson.CL_alpha;
+  d.dropped.CL_alpha_CS0_sin_alpha0 = -s.CS0 * std::sin(a0);
+  d.dropped.Cm_alpha = d.Cm_alpha - d.ericsson.Cm_alpha;
+  d.dropped.Cmq_cV = d.Cmq_cV - (d.ericsson.Cmq_cV + d.forebody_Cmq_cV);
+  d.dropped.Cmalphadot_cV = d.Cmalphadot_cV - d.ericsson.Cmalphadot_cV;
   return d;
 }
 
 std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d) {
   return os << "DampingDerivatives{alpha0 " << d.alpha0_rad / kDeg << " deg, CLbar_alpha " << d.CLbar_alpha
-            << ", Cmbar_alpha " << d.Cmbar_alpha << ", " << d.ericsson << ", forebody Cmq " << d.forebody_Cmq_cV
-            << ", Cmq " << d.Cmq_cV << ", Cmalphadot " << d.Cmalphadot_cV << " (c/V)}";
+            << ", Cmbar_alpha " << d.Cmbar_alpha << ", CL_alpha " << d.CL_alpha << ", Cm_alpha " << d.Cm_alpha
+            << ", forebody Cmq " << d.forebody_Cmq_cV << ", Cmq " << d.Cmq_cV << ", Cmalphadot " << d.Cmalphadot_cV
+            << " (c/V); (6.31): " << d.ericsson << "}";
 }
 
 std::ostream& operator<<(std::ostream& os, const DampingRow& r) {
@@ -261,7 +271,7 @@ DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const
       throw InputError("--table-mach: no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
                        to_string(model));
     const DampingDerivatives d = damping_derivatives(body, t->alpha_rad, cm, model, opt);
-    rows.push_back({m, t->alpha_rad, d.ericsson.CL_alpha, d.ericsson.Cm_alpha, d.Cmq_cV, d.Cmalphadot_cV});
+    rows.push_back({m, t->alpha_rad, d.CL_alpha, d.Cm_alpha, d.Cmq_cV, d.Cmalphadot_cV});
   }
   DampingTable table(std::move(rows), c.ref, to_string(model));
   std::ostringstream d;

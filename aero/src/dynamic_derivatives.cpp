@@ -29,6 +29,17 @@ EricssonDerivatives ericsson(const EricssonInput& in) {
   return d;
 }
 
+LaggedCoefficient lagged(double X_aS, double X_aN, double xi_S, double xi_N, double vbar_ratio) {
+  EricssonInput check;
+  check.vbar_ratio = vbar_ratio;
+  check.validate();
+  LaggedCoefficient x;
+  x.alpha = X_aS + X_aN;
+  x.q_cV = -(xi_S * X_aS + xi_N * X_aN);
+  x.alphadot_cV = -(xi_N - xi_S) / vbar_ratio * X_aN;
+  return x;
+}
+
 std::ostream& operator<<(std::ostream& os, const EricssonDerivatives& d) {
   return os << "EricssonDerivatives{CS_alpha " << d.CS_alpha << ", CS_q " << d.CS_q_cV << ", CS_alphadot "
             << d.CS_alphadot_cV << ", CL_alpha " << d.CL_alpha << ", Cm_alpha " << d.Cm_alpha << ", Cmq " << d.Cmq_cV

@@ -47,6 +47,13 @@ Bounds bounds(const Mesh& mesh) {
   return b;
 }
 
+double max_diameter_normal_to_x_m(const Mesh& mesh) {
+  if (mesh.vertices_B.empty()) throw InputError("mesh has no vertices: its diameter is undefined");
+  double r2 = 0.0;
+  for (const auto& v : mesh.vertices_B) r2 = std::max(r2, v.y() * v.y() + v.z() * v.z());
+  return 2.0 * std::sqrt(r2);
+}
+
 double max_edge_length(const Mesh& mesh) {
   double longest = 0.0;
   for (std::size_t f = 0; f < mesh.num_triangles(); ++f)

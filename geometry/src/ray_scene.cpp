@@ -193,15 +193,18 @@ void RayScene::occluded(std::span<const Eigen::Vector3f> origins_B, const Eigen:
 }
 
 void RayScene::occluded(std::span<const Eigen::Vector3f> origins_B, std::span<const Eigen::Vector3f> dirs_B,
-                        float tnear_m, std::span<std::uint8_t> out) const {
-  if (origins_B.size() != out.size() || dirs_B.size() != out.size())
-    throw std::invalid_argument("RayScene::occluded: origins, dirs and out differ in size");
+                        float tnear_m, std::span<std::uint8_t> out, std::span<const float> tfar_m) const {
+  if (origins_B.size() != out.size() || dirs_B.size() != out.size() || (!tfar_m.empty() && tfar_m.size() != out.size()))
+    throw std::invalid_argument("RayScene::occluded: origins, dirs, out and tfar differ in size");
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay rays[kStreamChunk];
   for (std::size_t base = 0; base < origins_B.size(); base += kStreamChunk) {
     const std::size_t m = std::min(kStreamChunk, origins_B.size() - base);
-    for (std::size_t k = 0; k < m; ++k) rays[k] = make_ray(origins_B[base + k], dirs_B[base + k], tnear_m);
+    for (std::size_t k = 0; k < m; ++k) {
+      rays[k] = make_ray(origins_B[base + k], dirs_B[base + k], tnear_m);
+      if (!tfar_m.empty()) rays[k].tfar = tfar_m[base + k];
+    }
     rtcOccluded1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRay));
     for (std::size_t k = 0; k < m; ++k) out[base + k] = rays[k].tfar < 0.0f ? 1 : 0;
   }

@@ -12,9 +12,24 @@
 //                 station's azimuthal direction (so the windward layer, already inclined toward
 //                 the axis by the incidence, turns onto the afterbody and the leeward one away
 //                 from it); Cp = eta Cp_l (n . d)^2 on the panels the turned stream d meets, eta
-//                 the shear layer's dynamic-pressure ratio, Cp_l its stagnation coefficient; the
-//                 front panel and the afterbody shadow the turned stream (Embree rays);
+//                 the shear layer's dynamic-pressure ratio, Cp_l its stagnation coefficient;
 //   table         C_S and its action point x_S from data (a user's tunnel measurements).
+//
+// What may shadow a separated layer (the turned stream's rays, Embree). A shear layer is born at
+// the shoulder edge it separates from and moves aft from there, so only what lies between that
+// edge and an afterbody panel can hide the panel from it: the afterbody itself (a concave
+// afterbody shades its own panels, e.g. gemini-stepped's RCS cylinder over its R&R frustum), and
+// any part of the front panel that reaches aft of its own edge. What lies upstream of the edge,
+// the heat shield's face and the rim the layer leaves, cannot: a ray traced from a panel back
+// along the stream therefore ends at the plane of the shoulder edge (through the emission point,
+// normal to the front panel's axis), two ray offsets short of it. The free stream is different:
+// it comes from infinity, and the front panel shadows it (rays without end). The split model's
+// mis-aligned joint (a tilted front panel's edge overhangs the afterbody's first rows one way
+// and steps inside them the other) is an artefact of the experiment that the report asks to keep
+// out of it ("flow must not enter the gap"), not part of the flow: it neither hides nor exposes a
+// panel. Both choices make the load smooth through alpha_N = alpha_S (tests/aero/test_afterbody.cpp).
+// Each afterbody panel meets the stream of the rim between the two edge stations that bracket its
+// azimuth, interpolated in azimuth, so the load is continuous as the stations move past it.
 // The afterbody normal-force coefficient is the report's C_S = S_bar / (q S): the afterbody's
 // C_N in its own body axes, positive toward -z_B (it opposes the lift of a capsule trimmed at
 // alpha > 0, and C_S > 0 there restores: C_m += xi_S C_S with xi_S < 0).
@@ -148,8 +163,9 @@ class SplitBody {
 
   /// The afterbody at alpha_S with the front panel at alpha_N (beta 0), each rotated about the
   /// pivot, under the newtonian or reattachment `model` at `flow`: one ray per afterbody panel
-  /// centroid toward the free stream (facing panels) and toward the turned stream (the others
-  /// it moves into). Throws std::invalid_argument for the table model (it has no panel load).
+  /// centroid toward the free stream (facing panels) and one back along the turned stream to the
+  /// shoulder edge (the panels it moves into; see the header). Throws std::invalid_argument for
+  /// the table model (it has no panel load).
   AfterbodyLoad load(double alpha_S_rad, double alpha_N_rad, const FlowCondition& flow, const AfterbodyModel& model) const;
 
   /// The front panel alone at alpha (heat_shield + shoulder of the whole-body solver), F/q and
@@ -176,10 +192,11 @@ class SplitBody {
   std::vector<double> aft_azimuth_;     ///< per afterbody panel: atan2(z, y) of its centroid
   double ray_offset_m_ = 0.0;
   /// out[i] = 1 if the ray (afterbody frame) from origins[i] along dirs[i] (or dirs[0] for all)
-  /// hits the front panel at pose front_in_aft or the afterbody; `panels[i]` selects the self test.
+  /// hits the front panel at pose front_in_aft or the afterbody within tfar[i] (empty: unlimited);
+  /// `panels[i]` selects the self test.
   void occluded(const Eigen::Isometry3d& front_in_aft, std::span<const Eigen::Vector3f> origins,
                 std::span<const Eigen::Vector3f> dirs, std::span<const std::uint32_t> panels,
-                std::span<std::uint8_t> out) const;
+                std::span<std::uint8_t> out, std::span<const float> tfar = {}) const;
 };
 
 /// The turn angle and dynamic-pressure ratio a model gives at a flow (reattachment only).
@@ -211,24 +228,52 @@ struct SplitTable {
 SplitTable split_table(const SplitBody& body, const std::vector<double>& alpha_S_rad, const std::vector<double>& alpha_N_rad,
                        const FlowCondition& flow, const AfterbodyModel& model, const Reference& ref);
 
-/// The partials of C_S at (alpha0, alpha0) by central differences with Richardson extrapolation
-/// over steps h and h/2; the error estimate is the largest difference between that value and the
-/// central differences at h/2, h and 2h.
+/// One partial derivative of the split model at (alpha0, alpha0), per rad: the central difference
+/// Richardson-extrapolated from steps h and h/2, its uncertainty, and the one-sided differences
+/// (forward and backward, each Richardson-extrapolated from h and h/2), which tell a kink at
+/// alpha_N = alpha_S from a smooth load.
+///
+/// The uncertainty is 5/3 of the largest difference between that value and the central differences
+/// at h/4, h/2, h and 2h. The spread over 2h shows the truncation; the one at h/4 shows the
+/// faceting noise of smaller steps (single panels entering or leaving a stream). The factor makes it
+/// a bound on what one step halving moves the value: the value at h/2, (4 D(h/4) - D(h/2))/3,
+/// lies within |D(h/4) - v| + |D(h/4) - D(h/2)|/3 <= (1 + 2/3) spread of the value v at h.
+struct SplitPartial {
+  double value = 0.0;
+  double error = 0.0;
+  double forward = 0.0, backward = 0.0;
+};
+std::ostream& operator<<(std::ostream& os, const SplitPartial& p);
+
+/// The split-model experiment at (alpha0, alpha0): the afterbody's load there and the partials of
+/// its coefficients with respect to its own attitude alpha_S and the front panel's alpha_N.
 struct SplitDerivatives {
   double alpha0_rad = 0.0;
   /// C_S and its action point at (alpha0, alpha0); when C_S0 = 0 (no force, no action point),
   /// x_S is the arm of the increment, dC_m,aft/dC_S along alpha_S.
   double CS0 = 0.0, xS_m = 0.0, xi_S = 0.0, x_N_m = 0.0, xi_N = 0.0;
-  double dCS_dalphaS = 0.0, dCS_dalphaN = 0.0;          ///< per rad
-  double dCS_dalphaS_error = 0.0, dCS_dalphaN_error = 0.0;
+  /// The afterbody's coefficients at (alpha0, alpha0): its own axes at alpha_S, moments about the
+  /// reference point (the CG); C_m includes the moment of its axial force about an offset CG.
+  Coefficients afterbody;
+  SplitPartial CS_aS, CS_aN;  ///< C_S (= the afterbody's C_N): the report's C_S,aS and C_S,aN
+  SplitPartial Cm_aS, Cm_aN;  ///< the afterbody's C_m about the CG (xi_S C_S and the axial-force moment)
+  SplitPartial CL_aS, CL_aN;  ///< the afterbody's C_L (wind axes of the free stream)
+  SplitPartial CA_aS, CA_aN;  ///< the afterbody's C_A (its own axes)
   double step_rad = 0.0;
 };
-/// Default step 1 deg. Why: C_S(alpha) of a faceted afterbody moves in steps as single panels
-/// enter or leave the free or the turned stream's shadow (one panel of a 180-segment Gemini is
-/// ~1e-4 of C_S); a central difference over 2h turns a step e into an error e/(2h), 3e-3 /rad at
-/// h = 1 deg, while the truncation error h^2 C_S'''/6 stays below 1e-3 /rad for the smooth part.
-inline constexpr double kDefaultSplitStepRad = 1.0 * 3.14159265358979323846 / 180.0;
-/// Throws InputError (naming --step-deg) for a step outside (0, 5 deg].
+
+/// Default step 0.5 deg, from the convergence measured on the calibrated Gemini at its 14-deg trim
+/// (docs/dynamic_stability.md, "Convergence"; tests/aero/test_afterbody.cpp): over h = 1, 0.5,
+/// 0.25, 0.125 deg the partials of C_S move by at most 2e-6 /rad and C_mq + C_malphadot by 1e-6,
+/// each halving within the uncertainty reported at the larger step; at 0.5 deg that uncertainty
+/// is 7e-5 /rad. A smaller step gains nothing there and costs accuracy where single panels make
+/// the load steppy (a Newtonian afterbody's free-stream shadow, a concave afterbody's self-shadow:
+/// a step e costs e/(2h)); the tunnel's tables use the same spacing.
+inline constexpr double kDefaultSplitStepRad = 0.5 * 3.14159265358979323846 / 180.0;
+/// The smallest step: below it the float rays' rounding (1e-7 of C_S) would dominate the difference.
+inline constexpr double kMinSplitStepRad = 0.01 * 3.14159265358979323846 / 180.0;
+/// Throws InputError (naming --step-deg) for a step outside [0.01, 5] deg, and for a non-finite alpha0
+/// (naming --alpha0-deg). 13 loads (the centre and 4 steps each side on each axis).
 SplitDerivatives split_derivatives(const SplitBody& body, double alpha0_rad, const FlowCondition& flow,
                                    const AfterbodyModel& model, const Reference& ref,
                                    double step_rad = kDefaultSplitStepRad);

@@ -30,32 +30,48 @@
 namespace capsule::aero {
 
 struct DampingOptions {
-  /// The split-model difference step (split_derivatives: (0, 5 deg], else InputError naming --step-deg).
+  /// The split-model difference step (split_derivatives: [0.01, 5] deg, else InputError naming --step-deg).
   double step_rad = kDefaultSplitStepRad;
   /// V_bar / V, the mean convective speed past the shoulder (> 0, else InputError naming --vbar-ratio).
   double vbar_ratio = 1.0;
 };
 
 /// The dynamic derivatives at alpha0 (beta 0), rates with c/V, per rad.
+///
+/// The totals (CL_alpha, Cm_alpha, Cmq_cV, Cmalphadot_cV) are the complete linearisation of the
+/// split model under Ericsson's lumped lag: the front panel's own derivatives and rotational
+/// damping plus lagged() applied to the afterbody's own C_m and C_L. This is the model the virtual
+/// tunnel integrates in time, so the two agree. `ericsson` holds (6.30)-(6.31) as the report prints
+/// them (C_S at the fixed arm xi_S), and `dropped` what those relations leave out.
 struct DampingDerivatives {
   double alpha0_rad = 0.0;
-  SplitDerivatives split;          ///< the partials of C_S at (alpha0, alpha0) and the arms
-  EricssonDerivatives ericsson;    ///< (6.30)-(6.31): the afterbody's terms and the totals C_L_alpha, C_m_alpha
+  SplitDerivatives split;          ///< the partials at (alpha0, alpha0) and the arms
+  EricssonDerivatives ericsson;    ///< (6.30)-(6.31) as printed: the afterbody's terms and their totals
+  LaggedCoefficient afterbody_Cm;  ///< lagged() of the afterbody's C_m about the CG
+  LaggedCoefficient afterbody_CL;  ///< lagged() of the afterbody's C_L
   double CLbar_alpha = 0.0;        ///< the front panel's own C_L_alpha (heat shield + shoulder)
   double Cmbar_alpha = 0.0;        ///< the front panel's own C_m_alpha about the CG
   double forebody_Cmq_cV = 0.0;    ///< heat shield + shoulder, quasi-steady (rate_derivatives)
-  double Cmq_cV = 0.0;             ///< ericsson.Cmq_cV (afterbody) + forebody_Cmq_cV
-  double Cmalphadot_cV = 0.0;      ///< ericsson.Cmalphadot_cV (the afterbody's lag; the forebody has none)
+  double CL_alpha = 0.0;           ///< CLbar_alpha + afterbody_CL.alpha
+  double Cm_alpha = 0.0;           ///< Cmbar_alpha + afterbody_Cm.alpha
+  double Cmq_cV = 0.0;             ///< afterbody_Cm.q_cV + forebody_Cmq_cV
+  double Cmalphadot_cV = 0.0;      ///< afterbody_Cm.alphadot_cV (the afterbody's lag; the forebody has none)
   double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }
+  /// The complete values less (6.31)'s; CL_alpha_CS0_sin_alpha0 = -C_S0 sin(alpha0) is the part of
+  /// CL_alpha from the tilt of the afterbody's normal force (the rest: its axial force).
+  struct Dropped {
+    double CL_alpha = 0.0, CL_alpha_CS0_sin_alpha0 = 0.0, Cm_alpha = 0.0, Cmq_cV = 0.0, Cmalphadot_cV = 0.0;
+  } dropped;
 };
 std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d);
 
 /// The derivatives of `body` (whose pivot must be c.ref.point_B) at alpha0 under the afterbody
 /// `model` at c.flow: split_derivatives at opt.step_rad; the front panel's C_L_alpha and
 /// C_m_alpha by central differences at h = kDefaultDerivativeStepRad and h/2 with Richardson
-/// extrapolation; ericsson() with opt.vbar_ratio (xi_S taken as 0 when the afterbody carries no
-/// force, x_S being undefined); the forebody's C_m_q as the heat-shield and shoulder parts of
-/// rate_derivatives at (alpha0, 0). Throws capsule::InputError naming --step-deg or --vbar-ratio.
+/// extrapolation; ericsson() and lagged() with opt.vbar_ratio (xi_S taken as 0 when the afterbody
+/// carries no force, x_S being undefined); the forebody's C_m_q as the heat-shield and shoulder
+/// parts of rate_derivatives at (alpha0, 0). Throws capsule::InputError naming --step-deg or
+/// --vbar-ratio.
 DampingDerivatives damping_derivatives(const SplitBody& body, double alpha0_rad, const AeroCase& c,
                                        const AfterbodyModel& model, const DampingOptions& opt = {});
 
@@ -63,8 +79,8 @@ DampingDerivatives damping_derivatives(const SplitBody& body, double alpha0_rad,
 struct DampingRow {
   double mach = 0.0;
   double alpha_trim_rad = 0.0;
-  double CL_alpha = 0.0;        ///< per rad, the whole capsule (EricssonDerivatives::CL_alpha)
-  double Cm_alpha = 0.0;        ///< per rad, the whole capsule (EricssonDerivatives::Cm_alpha)
+  double CL_alpha = 0.0;        ///< per rad, the whole capsule (DampingDerivatives::CL_alpha)
+  double Cm_alpha = 0.0;        ///< per rad, the whole capsule (DampingDerivatives::Cm_alpha)
   double Cmq_cV = 0.0;          ///< DampingDerivatives::Cmq_cV
   double Cmalphadot_cV = 0.0;   ///< DampingDerivatives::Cmalphadot_cV
   double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }

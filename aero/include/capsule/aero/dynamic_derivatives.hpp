@@ -36,6 +36,24 @@ struct EricssonDerivatives {
 std::ostream& operator<<(std::ostream& os, const EricssonDerivatives& d);
 EricssonDerivatives ericsson(const EricssonInput& in);
 
+/// The lumped time-lag hypothesis of (6.26)-(6.29) applied to one of the afterbody's own
+/// coefficients X (its C_m about the CG, its C_L) instead of to C_S at the fixed arm of (6.31):
+/// Delta X(t) = X,aS Delta alpha_S(t) + X,aN Delta alpha_N(t - Delta t), with the local incidences
+/// Delta alpha_S = Delta alpha - xi_S q_hat and Delta alpha_N(t - dt) = Delta alpha - (V dt/c)
+/// alphadot_hat - xi_N q_hat, gives
+///   X_alpha = X,aS + X,aN,   X_q = -(xi_S X,aS + xi_N X,aN),   X_alphadot = -(V dt/c) X,aN,
+/// V dt / c = (xi_N - xi_S) / (V_bar / V). With X = xi_S C_S (the action point fixed, no axial
+/// force) this is (6.31); the difference is what (6.31) drops: the motion of x_S with the
+/// attitudes, the moment of the afterbody's axial force about a CG off the axis, and in C_L the
+/// terms -C_S0 sin(alpha0) and the axial force's lift. It is the linearisation of the time-domain
+/// model the virtual tunnel runs (windtunnel/tunnel.hpp). Throws InputError naming --vbar-ratio.
+struct LaggedCoefficient {
+  double alpha = 0.0;        ///< per rad
+  double q_cV = 0.0;         ///< per unit q c/V
+  double alphadot_cV = 0.0;  ///< per unit alphadot c/V
+};
+LaggedCoefficient lagged(double X_aS, double X_aN, double xi_S, double xi_N, double vbar_ratio);
+
 /// Force rate derivatives from the report's convention (rate c/V) to NASA's (rate D/(2V); the same
 /// S): x_2VD = x_cV * 2c / D. (Moment rate derivatives: cmq_2VD_from_cV, rate_derivatives.hpp.)
 double force_rate_2VD_from_cV(double x_cV, double c_m, double D_m);

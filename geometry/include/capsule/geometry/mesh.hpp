@@ -57,6 +57,12 @@ struct Bounds {
 /// Throws capsule::InputError for a mesh without vertices.
 Bounds bounds(const Mesh& mesh);
 
+/// The body's maximum diameter normal to x_B, metres: twice the largest distance of a vertex from
+/// the x_B axis (the symmetry axis of a capsule stored in body axes; for an axisymmetric mesh the
+/// diameter of its largest section, which a polygonal section attains at its vertices). The D of
+/// NASA's rate-derivative convention. Throws capsule::InputError for a mesh without vertices.
+double max_diameter_normal_to_x_m(const Mesh& mesh);
+
 /// Length of the longest triangle edge, metres.
 double max_edge_length(const Mesh& mesh);
 

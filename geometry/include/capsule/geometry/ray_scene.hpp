@@ -68,10 +68,12 @@ class RayScene {
                 std::span<std::uint8_t> out) const;
 
   /// Batched shadow rays, one direction per ray (unit): out[i] = 1 if the ray from origins[i]
-  /// along dirs[i] hits anything past tnear_m (streams, rtcOccluded1M). Throws
-  /// std::invalid_argument if the sizes of origins, dirs and out differ.
+  /// along dirs[i] hits anything in [tnear_m, tfar_m[i]] (tfar_m empty: to infinity; below tnear_m:
+  /// an empty segment, never a hit; a segment,
+  /// e.g. a stream traced back to where it was born). Streams, rtcOccluded1M. Throws
+  /// std::invalid_argument if the sizes of origins, dirs, out (and a non-empty tfar_m) differ.
   void occluded(std::span<const Eigen::Vector3f> origins_B, std::span<const Eigen::Vector3f> dirs_B, float tnear_m,
-                std::span<std::uint8_t> out) const;
+                std::span<std::uint8_t> out, std::span<const float> tfar_m = {}) const;
 
   /// Closest hit along the ray, if any.
   std::optional<RayHit> intersect(const Eigen::Vector3d& origin_B, const Eigen::Vector3d& dir_B, double tnear_m) const;
