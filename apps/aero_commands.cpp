@@ -6,9 +6,12 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include <fmt/core.h>
 
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
@@ -73,9 +76,17 @@ struct AeroArgs {
   std::string vtk_dir;
   std::string table;
   std::string table_mach;
+  std::string afterbody = "newtonian";
   bool derivatives = false;
   bool json = false;
 };
+
+// A separated-flow afterbody model other than the whole-body Newtonian solver's (--afterbody).
+std::optional<aero::AfterbodyModel> separated_flow_model(const std::string& text) {
+  aero::AfterbodyModel m = aero::parse_afterbody_model(text);
+  if (m.kind == aero::AfterbodyModel::Kind::newtonian) return std::nullopt;
+  return m;
+}
 
 // One ParaView surface file per case: DIR/case_M<mach>_a<alpha>_b<beta>.vtp.
 void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero::NewtonianSolver& solver,
@@ -143,21 +154,39 @@ void run_aero(const AeroArgs& a) {
   const aero::AeroCase c = a.in.aero_case();
   const auto alphas = parse_angle_list_deg(a.alpha_deg, "--alpha-deg");
   const auto betas = parse_angle_list_deg(a.beta_deg, "--beta-deg", 90.0);
+  const std::optional<aero::AfterbodyModel> model = separated_flow_model(a.afterbody);
+  if (model) {
+    for (double b : betas)
+      if (b != 0.0) throw InputError("--afterbody: the separated-flow models are pitch-plane models: give --beta-deg 0");
+    if (!a.table.empty() || !a.vtk_dir.empty())
+      throw InputError(std::string(a.table.empty() ? "--vtk" : "--table") +
+                       ": not available with a separated-flow --afterbody (the panel model's pressures only)");
+  }
   const aero::ShadowOptions shadow = a.in.shadow_options();
   const geometry::Mesh mesh = a.in.mesh();
-  const aero::NewtonianSolver solver(mesh, shadow);
   std::vector<aero::Attitude> atts;
   for (double al : alphas)
     for (double be : betas) atts.push_back({al, be});
-  const auto geo = solver.geometry(atts);
   std::vector<aero::AeroResult> results;
-  for (const auto& g : geo) results.push_back(aero::evaluate(g, c.flow, c.model, c.ref));
   std::vector<aero::StaticDerivatives> derivs;
-  if (a.derivatives)
-    for (const auto& att : atts) derivs.push_back(aero::static_derivatives(solver, att, c));
+  std::optional<aero::NewtonianSolver> solver;
+  if (model) {
+    // The front panel Newtonian, the afterbody under the model (aero::SplitBody, about the CG).
+    const aero::SplitBody body(mesh, c.ref.point_B, shadow);
+    for (const auto& att : atts) {
+      results.push_back(body.result(att.alpha_rad, c.flow, *model, c.ref));
+      if (a.derivatives) derivs.push_back(aero::model_static_derivatives(body, att.alpha_rad, c.flow, *model, c.ref));
+    }
+  } else {
+    solver.emplace(mesh, shadow);
+    const auto geo = solver->geometry(atts);
+    for (const auto& g : geo) results.push_back(aero::evaluate(g, c.flow, c.model, c.ref));
+    if (a.derivatives)
+      for (const auto& att : atts) derivs.push_back(aero::static_derivatives(*solver, att, c));
+  }
   if (!a.csv.empty()) write_csv_atomically(a.csv, results);
-  if (!a.vtk_dir.empty()) write_vtk_cases(a.vtk_dir, mesh, solver, c, atts);
-  if (!a.table.empty()) write_table(a, solver, c, alphas, betas);
+  if (!a.vtk_dir.empty()) write_vtk_cases(a.vtk_dir, mesh, *solver, c, atts);
+  if (!a.table.empty()) write_table(a, *solver, c, alphas, betas);
 
   if (a.json) {
     nlohmann::json cases = nlohmann::json::array();
@@ -173,13 +202,14 @@ void run_aero(const AeroArgs& a) {
       cases.push_back(j);
     }
     nlohmann::json j = case_json(a.in, c);
+    j["afterbody"] = model ? aero::to_string(*model) : "newtonian";
     j["cases"] = cases;
     print_json(j);
     return;
   }
-  fmt::print("{}: {} panels, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m\n", a.in.body_name(), solver.panels().size(),
-             fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law), c.ref.area_m2,
-             c.ref.length_m);
+  fmt::print("{}: {} triangles, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m, afterbody {}\n", a.in.body_name(),
+             mesh.num_triangles(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
+             c.ref.area_m2, c.ref.length_m, model ? aero::to_string(*model) : "newtonian");
   if (a.in.moments_about_nose())
     fmt::print("moments about the nose (no --cg given)\n");
   else
@@ -204,6 +234,7 @@ struct TrimArgs {
   AeroOptions in;
   double beta_deg = 0.0;
   std::string alpha_range_deg = "-60:60";
+  std::string afterbody = "newtonian";
   bool json = false;
 };
 
@@ -221,8 +252,27 @@ void run_trim(const TrimArgs& a) {
     opt.alpha_max_rad = hi[0];
     opt.validate();
   }
-  const aero::NewtonianSolver solver(a.in.mesh(), a.in.shadow_options());
-  const aero::TrimAnalysis t = aero::find_trims(solver, a.beta_deg * kDeg, c, opt);
+  const std::optional<aero::AfterbodyModel> model = separated_flow_model(a.afterbody);
+  aero::TrimAnalysis t;
+  if (model) {
+    // The stable trim nearest alpha = 0 under the model (aero::find_model_trim), pitch plane only.
+    if (a.beta_deg != 0.0)
+      throw InputError("--afterbody: the separated-flow models are pitch-plane models: give --beta-deg 0");
+    const aero::SplitBody body(a.in.mesh(), c.ref.point_B, a.in.shadow_options());
+    if (const auto m = aero::find_model_trim(body, c.flow, *model, c.ref, opt.alpha_min_rad, opt.alpha_max_rad)) {
+      aero::TrimPoint p;
+      p.alpha_rad = m->alpha_rad;
+      p.stable = m->stable;
+      p.result = body.result(m->alpha_rad, c.flow, *model, c.ref);
+      p.derivatives = m->derivatives;
+      p.x_cp_minus_ref_m = p.result.total.x_cp_m - c.ref.point_B.x();
+      t.trims.push_back(p);
+      t.primary = 0;
+    }
+  } else {
+    const aero::NewtonianSolver solver(a.in.mesh(), a.in.shadow_options());
+    t = aero::find_trims(solver, a.beta_deg * kDeg, c, opt);
+  }
 
   if (a.json) {
     nlohmann::json trims = nlohmann::json::array();
@@ -239,6 +289,7 @@ void run_trim(const TrimArgs& a) {
       trims.push_back(j);
     }
     nlohmann::json j = case_json(a.in, c);
+    j["afterbody"] = model ? aero::to_string(*model) : "newtonian";
     j["mach"] = number_or_null(c.flow.mach);
     j["mach_infinite"] = std::isinf(c.flow.mach);
     j["beta_deg"] = a.beta_deg;
@@ -250,7 +301,8 @@ void run_trim(const TrimArgs& a) {
   fmt::print("{}: M {}, Cp_max {:.5f} ({}), beta {:g} deg, CG ({:g}, {:g}, {:g}) m, S {:g} m^2, c {:g} m\n",
              a.in.body_name(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
              a.beta_deg, c.ref.point_B.x(), c.ref.point_B.y(), c.ref.point_B.z(), c.ref.area_m2, c.ref.length_m);
-  if (t.trims.empty()) fmt::print("no trim (C_m = 0) in alpha {}\n", a.alpha_range_deg);
+  if (model) fmt::print("afterbody {}: the stable trim nearest alpha 0\n", aero::to_string(*model));
+  if (t.trims.empty()) fmt::print("no {}trim (C_m = 0) in alpha {}\n", model ? "stable " : "", a.alpha_range_deg);
   for (const auto& p : t.trims) {
     const auto& r = p.result.total;
     fmt::print("trim alpha {:7.3f} deg ({}): CL {:+.4f} CD {:.4f} L/D {:+.4f}  Cm_alpha {:+.4f} /rad  CL_alpha {:+.4f} /rad"
@@ -270,6 +322,10 @@ void add_aero_commands(CLI::App& app) {
   a->add_option("--alpha-deg", aa->alpha_deg, "angles of attack: a,b,c or start:stop:step")->capture_default_str();
   a->add_option("--beta-deg", aa->beta_deg, "sideslip angles: a,b,c or start:stop:step")->capture_default_str();
   a->add_option("--csv", aa->csv, "write the coefficients (total and per part) as CSV");
+  a->add_option("--afterbody", aa->afterbody,
+                "afterbody model: newtonian (the panel solver) | reattachment[:turn_deg=N,q_ratio=E,...] | table:FILE "
+                "(docs/dynamic_stability.md; beta 0)")
+      ->capture_default_str();
   a->add_flag("--derivatives", aa->derivatives, "also C_m_alpha, C_L_alpha, C_N_alpha, C_A_alpha per rad at each case");
   a->add_option("--table", aa->table, "write an aerodynamic table (Mach x alpha x beta, docs/aero.md) to this CSV");
   a->add_option("--table-mach", aa->table_mach, "Mach numbers of the table: a,b,c or start:stop:step (default: --mach)");
@@ -282,6 +338,10 @@ void add_aero_commands(CLI::App& app) {
   ta->in.add_to(*t);
   t->add_option("--beta-deg", ta->beta_deg, "sideslip, deg")->capture_default_str();
   t->add_option("--alpha-range-deg", ta->alpha_range_deg, "alpha range A:B, deg")->capture_default_str();
+  t->add_option("--afterbody", ta->afterbody,
+                "afterbody model: newtonian (the panel solver) | reattachment[:turn_deg=N,q_ratio=E,...] | table:FILE "
+                "(the stable trim nearest 0, beta 0)")
+      ->capture_default_str();
   t->add_flag("--json", ta->json, "one JSON object on stdout");
   t->callback([ta] { run_trim(*ta); });
 }

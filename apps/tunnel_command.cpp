@@ -192,7 +192,15 @@ void run_tunnel(const TunnelArgs& a) {
   j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;  // the static equilibrium on the sting
   j["afterbody"] = aero::to_string(model);
   j["delay_s"] = pm.delay_s();
-  j["model"] = {{"Cm_alpha", pm.Cm_alpha(theta_s)}, {"Cmq_plus_Cmalphadot_cV", pm.Cmq_plus_Cmalphadot_cV(theta_s)},
+  // The model's own linearisation at the equilibrium: quasi-steady (omega -> 0, what capsule derivs
+  // gives) and at the test's frequency (the lag turned by e^{-i omega dt}: what (6.35)/(6.38) measure).
+  const double omega_test = first_free ? first_free->wind_on.omega_rad_s : first_forced->omega_rad_s;
+  const wt::LinearResponse at_k = pm.linear_response(theta_s, omega_test, ms.length_m / s.V_m_s);
+  j["model"] = {{"Cm_alpha", pm.Cm_alpha(theta_s)},
+                {"Cmq_plus_Cmalphadot_cV", pm.Cmq_plus_Cmalphadot_cV(theta_s)},
+                {"Cm_alpha_minus_k2_Cmqdot", at_k.in_phase},
+                {"Cmq_plus_Cmalphadot_cV_at_k", at_k.quadrature_cV},
+                {"k", ms.length_m * omega_test / s.V_m_s},
                 {"at_alpha_deg", (alpha_m + theta_s) / kDeg}};
   {
     // The wind-off tare: two forced runs at 0.8 and 1.2 of the wind-off resonance return the mount.

@@ -553,20 +553,48 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   return L;
 }
 
-Coefficients SplitBody::coefficients(double alpha, const FlowCondition& flow, const AfterbodyModel& model,
-                                     const Reference& ref) const {
-  auto [F, M] = front_load(alpha, flow);
+AeroResult SplitBody::result(double alpha, const FlowCondition& flow, const AfterbodyModel& model,
+                             const Reference& ref) const {
+  flow.validate();
+  const Attitude att{alpha, 0.0};
+  const AttitudeGeometry g = whole_->geometry(att);
+  const double cpm = cp_max(flow);
+  AeroResult r;
+  r.attitude = att;
+  r.mach = flow.mach;
+  r.cp_max = cpm;
+  double wetted = 0.0;
+  for (Part p : {Part::heat_shield, Part::shoulder}) {
+    const PartGeometry& pg = g.parts[part_index(p)];
+    if (pg.panels == 0) continue;
+    const Eigen::Vector3d F = -cpm * pg.pressure_vector, M = -cpm * pg.pressure_moment;
+    r.parts[part_index(p)] = make_coefficients(F, M, att, ref);
+    r.F_over_q_B += F;
+    r.M_nose_over_q_B += M;
+    wetted += pg.wetted_area_m2;
+  }
+  Eigen::Vector3d Fa, Ma;
   if (model.kind == AfterbodyModel::Kind::table) {
     const auto [CS, xS] = model.table->lookup(alpha, alpha);
-    const Eigen::Vector3d Fa(0.0, 0.0, -CS * ref.area_m2);
-    F += Fa;
-    M += Eigen::Vector3d(xS, 0.0, 0.0).cross(Fa);
+    Fa = Eigen::Vector3d(0.0, 0.0, -CS * ref.area_m2);
+    Ma = Eigen::Vector3d(xS, 0.0, 0.0).cross(Fa);
   } else {
     const AfterbodyLoad L = load(alpha, alpha, flow, model);
-    F += L.F_over_q();
-    M += L.M_over_q();
+    Fa = L.F_over_q();
+    Ma = L.M_over_q();
+    wetted += L.wetted_area_m2;
   }
-  return make_coefficients(F, M, Attitude{alpha, 0.0}, ref);
+  r.parts[part_index(Part::afterbody)] = make_coefficients(Fa, Ma, att, ref);
+  r.F_over_q_B += Fa;
+  r.M_nose_over_q_B += Ma;
+  r.total = make_coefficients(r.F_over_q_B, r.M_nose_over_q_B, att, ref);
+  r.wetted_fraction = g.area_m2() > 0 ? wetted / g.area_m2() : 0.0;
+  return r;
+}
+
+Coefficients SplitBody::coefficients(double alpha, const FlowCondition& flow, const AfterbodyModel& model,
+                                     const Reference& ref) const {
+  return result(alpha, flow, model, ref).total;
 }
 
 // ---- the split-model experiment -------------------------------------------------------------------
@@ -615,12 +643,14 @@ SplitTable split_table(const SplitBody& body, const std::vector<double>& aS, con
   t.alpha_N_rad = aN;
   t.CS.resize(aS.size() * aN.size());
   t.xS_m.resize(t.CS.size());
+  t.Cm.resize(t.CS.size());
   flow.validate();
   // Points in parallel (each point's rays run in parallel too; TBB nests).
   tbb::parallel_for(std::size_t(0), t.CS.size(), [&](std::size_t k) {
     const AfterbodyForce f = force_at(body, aS[k / aN.size()], aN[k % aN.size()], flow, model, ref);
     t.CS[k] = f.CS;
     t.xS_m[k] = f.xS_m;
+    t.Cm[k] = f.coefficients.Cm;
   });
   return t;
 }

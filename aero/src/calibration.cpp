@@ -2,6 +2,8 @@
 
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -34,27 +36,61 @@ double root(F f, double a, double b) {
 }
 }  // namespace
 
+StaticDerivatives model_static_derivatives(const SplitBody& body, double alpha, const FlowCondition& flow,
+                                           const AfterbodyModel& model, const Reference& ref, double h) {
+  if (!(std::isfinite(h) && h > 0)) throw InputError("the derivative step must be positive");
+  auto diff = [&](double step) {
+    const Coefficients p = body.coefficients(alpha + step, flow, model, ref);
+    const Coefficients m = body.coefficients(alpha - step, flow, model, ref);
+    return std::array<double, 4>{(p.Cm - m.Cm) / (2 * step), (p.CL - m.CL) / (2 * step), (p.CN - m.CN) / (2 * step),
+                                 (p.CA - m.CA) / (2 * step)};
+  };
+  const auto d1 = diff(h), d2 = diff(h / 2);
+  auto rich = [&](std::size_t k) { return (4 * d2[k] - d1[k]) / 3; };
+  StaticDerivatives d;
+  d.Cm_alpha = rich(0);
+  d.CL_alpha = rich(1);
+  d.CN_alpha = rich(2);
+  d.CA_alpha = rich(3);
+  d.step_rad = h;
+  d.Cm_alpha_error = std::abs(d.Cm_alpha - d2[0]);
+  return d;
+}
+
 std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondition& flow, const AfterbodyModel& model,
                                          const Reference& ref, double a0, double a1, double step) {
   if (!(a1 > a0 && step > 0)) throw InputError("--alpha-range-deg: the range must be increasing");
   auto cm = [&](double a) { return body.coefficients(a, flow, model, ref).Cm; };
-  std::optional<ModelTrim> best;
-  double a_prev = a0, m_prev = cm(a0);
-  for (double a = a0 + step; a <= a1 + 1e-12 && !best; a += step) {
-    const double m = cm(a);
-    if (m_prev >= 0 && m < 0) {
-      ModelTrim t;
-      t.alpha_rad = m_prev == 0 ? a_prev : root(cm, a_prev, a);
-      t.at_trim = body.coefficients(t.alpha_rad, flow, model, ref);
-      const double h = 0.5 * kDeg;
-      t.Cm_alpha = (cm(t.alpha_rad + h) - cm(t.alpha_rad - h)) / (2 * h);
-      t.stable = t.Cm_alpha < 0;
-      best = t;
+  // Outward from alpha = 0 (or from the end of the range nearest it): the first bracket met on
+  // each side; the nearer of the two.
+  auto scan = [&](double from, double to, int dir) -> std::optional<std::pair<double, double>> {
+    double a_prev = from, m_prev = cm(from);
+    for (int i = 1;; ++i) {
+      double a = from + dir * i * step;
+      if (dir * (a - to) > 0) a = to;
+      const double m = cm(a);
+      const double lo = dir > 0 ? a_prev : a, hi = dir > 0 ? a : a_prev;
+      const double m_lo = dir > 0 ? m_prev : m, m_hi = dir > 0 ? m : m_prev;
+      if (m_lo >= 0 && m_hi < 0) return std::pair{lo, hi};
+      if (a == to) return std::nullopt;
+      a_prev = a;
+      m_prev = m;
     }
-    a_prev = a;
-    m_prev = m;
+  };
+  const double start = std::clamp(0.0, a0, a1);
+  std::optional<std::pair<double, double>> bracket = start < a1 ? scan(start, a1, +1) : std::nullopt;
+  if (start > a0) {
+    const auto down = scan(start, a0, -1);
+    if (down && (!bracket || std::abs(down->second) < std::abs(bracket->first))) bracket = down;
   }
-  return best;
+  if (!bracket) return std::nullopt;
+  ModelTrim t;
+  t.alpha_rad = cm(bracket->first) == 0 ? bracket->first : root(cm, bracket->first, bracket->second);
+  t.at_trim = body.coefficients(t.alpha_rad, flow, model, ref);
+  t.derivatives = model_static_derivatives(body, t.alpha_rad, flow, model, ref);
+  t.Cm_alpha = t.derivatives.Cm_alpha;
+  t.stable = t.Cm_alpha < 0;
+  return t;
 }
 
 Calibration calibrate_reattachment(const SplitBody& body, const FlowCondition& flow, const Reference& ref, double target,

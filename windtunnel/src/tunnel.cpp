@@ -180,6 +180,20 @@ double SeparatedFlowPitchMoment::Cmq_plus_Cmalphadot_cV(double theta0) const {
   return front(a, t_.front_Cmq_cV) - t_.xi_S * dS - t_.xi_N * dN - V_dt_over_c * dN;
 }
 
+LinearResponse SeparatedFlowPitchMoment::linear_response(double theta0, double omega, double c_over_V) const {
+  const double h = step();
+  const double a = alpha_m_ + theta0;
+  auto G = [&](double aS, double aN) { return split(aS, aN); };
+  const double dF = (front(a + h, t_.front_Cm) - front(a - h, t_.front_Cm)) / (2 * h);
+  const double dS = (G(a + h, a) - G(a - h, a)) / (2 * h), dN = (G(a, a + h) - G(a, a - h)) / (2 * h);
+  const double wt = omega * delay_s_;
+  // dN (1 - xi_N c s / V) e^{-s dt} at s = i omega, split into its parts along theta and (c/V) theta-dot.
+  const double wc = omega * c_over_V;
+  const double lag_in = dN * (std::cos(wt) - t_.xi_N * wc * std::sin(wt));
+  const double lag_quad = wc > 0 ? -dN * (std::sin(wt) / wc + t_.xi_N * std::cos(wt)) : -dN * (delay_s_ / c_over_V + t_.xi_N);
+  return {dF + dS + lag_in, front(a, t_.front_Cmq_cV) - t_.xi_S * dS + lag_quad};
+}
+
 SeparatedFlowTables separated_flow_tables(const aero::SplitBody& body, const aero::AeroCase& c,
                                           const aero::AfterbodyModel& model, double alpha_m, double span, double step) {
   if (!(span > 0 && step > 0 && span / step < 200)) throw InputError("separated-flow tables: bad span or step");
@@ -198,11 +212,7 @@ SeparatedFlowTables separated_flow_tables(const aero::SplitBody& body, const aer
   t.split_alpha_S_rad = t.alpha_rad;
   t.split_alpha_N_rad = t.alpha_rad;
   const aero::SplitTable s = aero::split_table(body, t.alpha_rad, t.alpha_rad, c.flow, model, c.ref);
-  t.split_Cm.resize(s.CS.size());
-  for (std::size_t k = 0; k < s.CS.size(); ++k) {
-    const double xi = (s.xS_m[k] - c.ref.point_B.x()) / c.ref.length_m;
-    t.split_Cm[k] = std::isfinite(xi) ? xi * s.CS[k] : 0.0;  // no force, no moment
-  }
+  t.split_Cm = s.Cm;
   const aero::SplitDerivatives d = aero::split_derivatives(body, alpha_m, c.flow, model, c.ref);
   t.xi_S = std::isfinite(d.xi_S) ? d.xi_S : 0.0;
   t.xi_N = d.xi_N;

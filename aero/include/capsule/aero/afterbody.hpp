@@ -175,6 +175,11 @@ class SplitBody {
   /// The whole capsule at alpha (front panel + afterbody model at alpha_S = alpha_N = alpha).
   Coefficients coefficients(double alpha_rad, const FlowCondition& flow, const AfterbodyModel& model,
                             const Reference& ref) const;
+  /// The same with its parts (beta 0): parts[heat_shield] and parts[shoulder] the front panel's
+  /// (the whole-body solver's, Newtonian), parts[afterbody] the afterbody model's load (the
+  /// afterbody and base panels together, or the table's C_S at x_S; parts[base] empty), the total
+  /// their sum; wetted_fraction is the free stream's wetted area over the whole area.
+  AeroResult result(double alpha_rad, const FlowCondition& flow, const AfterbodyModel& model, const Reference& ref) const;
 
  private:
   std::unique_ptr<NewtonianSolver> whole_;
@@ -219,6 +224,9 @@ ShearLayer shear_layer(const ReattachmentParams& p, const FlowCondition& flow);
 struct SplitTable {
   std::vector<double> alpha_S_rad, alpha_N_rad;
   std::vector<double> CS, xS_m;  ///< [iS * alpha_N.size() + iN]
+  /// The afterbody's C_m about the reference point, [iS * alpha_N.size() + iN]: xi_S C_S and the
+  /// moment of its axial force about a CG off the axis (not written: the table format has C_S, x_S).
+  std::vector<double> Cm;
   double at(std::size_t iS, std::size_t iN) const { return CS[iS * alpha_N_rad.size() + iN]; }
   /// As an AfterbodyTable (for the table model and the tunnel).
   AfterbodyTable as_table() const;

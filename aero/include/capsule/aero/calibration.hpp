@@ -9,14 +9,23 @@
 
 namespace capsule::aero {
 
+/// The whole capsule's static derivatives under an afterbody model at alpha (beta 0): central
+/// differences of SplitBody::coefficients at h and h/2, Richardson-extrapolated, as
+/// static_derivatives() does for the panel solver (its Cm_alpha_error likewise).
+StaticDerivatives model_static_derivatives(const SplitBody& body, double alpha_rad, const FlowCondition& flow,
+                                           const AfterbodyModel& model, const Reference& ref,
+                                           double step_rad = kDefaultDerivativeStepRad);
+
 struct ModelTrim {
   double alpha_rad = 0.0;
   Coefficients at_trim;
-  double Cm_alpha = 0.0;  ///< per rad, central difference
+  double Cm_alpha = 0.0;  ///< per rad, derivatives.Cm_alpha
+  StaticDerivatives derivatives;  ///< model_static_derivatives at the trim
   bool stable = false;
 };
-/// The stable trim (C_m falling through zero) nearest alpha = 0 in [alpha_min, alpha_max] at beta 0:
-/// a scan at `scan_step_rad`, refined by TOMS 748. Empty when there is none.
+/// The stable trim (C_m falling through zero as alpha grows) nearest alpha = 0 in [alpha_min,
+/// alpha_max] at beta 0: a scan at `scan_step_rad` over the whole range, the bracket nearest 0
+/// refined by TOMS 748. Empty when there is none.
 std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondition& flow, const AfterbodyModel& model,
                                          const Reference& ref, double alpha_min_rad = 0.0, double alpha_max_rad = 0.7,
                                          double scan_step_rad = 0.5 * 3.14159265358979323846 / 180.0);

@@ -31,6 +31,14 @@ struct ModelScale {
   double length_m = 0.0;
 };
 
+/// The linearised moment's steady response to theta = Theta cos(omega t): C_m = in_phase theta +
+/// quadrature_cV (c/V) theta-dot. What (6.38) measures at omega: in_phase is C_m_alpha - k^2
+/// C_m_qdot, quadrature_cV is C_mq + C_malphadot; with a convective lag both depend on k.
+struct LinearResponse {
+  double in_phase = 0.0;       ///< per rad
+  double quadrature_cV = 0.0;  ///< per unit q c / V
+};
+
 /// C_m about the pivot as a function of the motion: the attitude and rate now and, for a model
 /// with a convective lag, the attitude and rate delay_s() ago.
 class PitchMoment {
@@ -45,6 +53,13 @@ class PitchMoment {
   /// dt theta-dot; the report's (6.30)-(6.31)).
   virtual double Cm_alpha(double theta0 = 0.0) const = 0;
   virtual double Cmq_plus_Cmalphadot_cV(double theta0 = 0.0) const = 0;
+  /// The linearisation's response at omega (rad/s) with c/V = c_over_V_s, the lag kept exact
+  /// (e^{-i omega dt}). Without a lag: {Cm_alpha, Cmq_plus_Cmalphadot_cV} at any omega.
+  virtual LinearResponse linear_response(double theta0, double omega_rad_s, double c_over_V_s) const {
+    (void)omega_rad_s;
+    (void)c_over_V_s;
+    return {Cm_alpha(theta0), Cmq_plus_Cmalphadot_cV(theta0)};
+  }
 };
 
 /// A linear model with given derivatives: C_m = Cm0 + Cm_alpha theta + (Cmq + Cmalphadot) q_hat.
@@ -72,13 +87,18 @@ class DelayedLinearPitchMoment final : public PitchMoment {
   double delay_s() const override { return tau_; }
   double Cm_alpha(double = 0.0) const override { return Cma_; }
   double Cmq_plus_Cmalphadot_cV(double = 0.0) const override { return Cmq_ - Cma_ * tau_ / c_over_V_; }
+  LinearResponse linear_response(double, double omega, double c_over_V) const override {
+    return {Cma_ * std::cos(omega * tau_), Cmq_ - Cma_ * std::sin(omega * tau_) / (omega * c_over_V)};
+  }
 
  private:
   double Cma_, Cmq_, tau_, c_over_V_;
 };
 
 /// Ericsson's separated-flow moment in the time domain: the front panel's quasi-steady moment
-/// at the instantaneous attitude and rate, plus the afterbody's xi_S C_S(alpha_S, alpha_N) with
+/// at the instantaneous attitude and rate, plus the afterbody's own C_m(alpha_S, alpha_N) (its
+/// normal force at x_S and its axial force about a CG off the axis: the statics' moment, so the
+/// model rests at the trim of aero::find_model_trim) with
 /// the afterbody's local incidence now, alpha_S = alpha + theta - xi_S q_hat (6.26), and the
 /// front panel edge's incidence Delta t ago, alpha_N = alpha + theta(t - dt) - xi_N q_hat(t - dt).
 /// Inputs are tables (1-D in alpha for the front panel, 2-D for the afterbody), so a run traces no ray.
@@ -87,13 +107,13 @@ struct SeparatedFlowTables {
   std::vector<double> front_Cm;         ///< front panel C_m about the pivot
   std::vector<double> front_Cmq_cV;     ///< front panel quasi-steady C_mq (panel model)
   std::vector<double> split_alpha_S_rad, split_alpha_N_rad;  ///< ascending
-  std::vector<double> split_Cm;         ///< afterbody xi_S C_S about the pivot, [iS * nN + iN]
+  std::vector<double> split_Cm;         ///< the afterbody's C_m about the pivot (SplitTable::Cm), [iS * nN + iN]
   double xi_S = 0.0, xi_N = 0.0;        ///< at the mean attitude (for the local incidences)
   double x_N_minus_x_S_m = 0.0;         ///< at full scale; the lag scales with the model
 };
 
 /// The tables from the panel model: the front panel's C_m and quasi-steady C_mq over
-/// alpha_m + [-span, span] at `step`, and the afterbody's C_m = xi_S C_S on the same grid in
+/// alpha_m + [-span, span] at `step`, and the afterbody's C_m (SplitTable::Cm) on the same grid in
 /// (alpha_S, alpha_N), under `model` (rays are traced here, once).
 SeparatedFlowTables separated_flow_tables(const aero::SplitBody& body, const aero::AeroCase& c,
                                           const aero::AfterbodyModel& model, double alpha_m_rad, double span_rad,
@@ -119,6 +139,9 @@ class SeparatedFlowPitchMoment final : public PitchMoment {
   double delay_s() const override { return delay_s_; }
   double Cm_alpha(double theta0 = 0.0) const override;
   double Cmq_plus_Cmalphadot_cV(double theta0 = 0.0) const override;
+  /// C_m = front + front_q q_hat + [dS (theta - xi_S q_hat)] + dN [theta - xi_N q_hat](t - dt): at
+  /// omega the lagged part turns by e^{-i omega dt}.
+  LinearResponse linear_response(double theta0, double omega_rad_s, double c_over_V_s) const override;
   /// The afterbody's table C_m at (alpha_S, alpha_N) (bilinear, clamped).
   double afterbody_Cm(double alpha_S_rad, double alpha_N_rad) const { return split(alpha_S_rad, alpha_N_rad); }
 
