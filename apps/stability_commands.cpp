@@ -128,6 +128,7 @@ void run_derivs(const DerivsArgs& a) {
                       {"Cmq_cV", Cmq},
                       {"Cmalphadot_cV", Cmad},
                       {"Cmq_plus_Cmalphadot_cV", Cmq + Cmad},
+                      {"Cmq_plus_Cmalphadot_error_cV", dd.Cmq_plus_Cmalphadot_error_cV},
                       {"ericsson_6_31",
                        {{"CL_alpha_per_rad", e.CL_alpha},
                         {"Cm_alpha_per_rad", e.Cm_alpha},

@@ -530,7 +530,10 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   // the windward afterbody comes out of the free stream's shadow (the shadow onset). Which one
   // is larger depends on eta: here for the model's eta, the turned part kept per unit eta.
   for (std::size_t k = 0; k < cand.size(); ++k) {
-    if (hit[k]) continue;
+    if (hit[k]) {
+      ++L.turned_rays_blocked;
+      continue;
+    }
     const std::uint32_t i = cand[k];
     const double s = aft_.normal_B[i].dot(-cand_dir[k].cast<double>().normalized());
     const double cp_turned = layer.cp_stagnation * cand_s2[k] * s * s;  // per unit eta
@@ -696,9 +699,6 @@ SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowC
     for (std::size_t j = 0; j < 4; ++j) central[j] = (plus(j) - minus(j)) / (2 * kSteps[j] * h / 4);
     SplitPartial p;
     p.value = (4 * central[1] - central[2]) / 3;  // Richardson from h/2 and h
-    double spread = 0.0;
-    for (double c : central) spread = std::max(spread, std::abs(p.value - c));
-    p.error = 5.0 / 3.0 * spread;
     const double g0 = get(f0);
     auto one_sided = [&](int sign) {
       const double dh = sign * (sign > 0 ? plus(2) - g0 : minus(2) - g0) / h;
@@ -707,6 +707,9 @@ SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowC
     };
     p.forward = one_sided(1);
     p.backward = one_sided(-1);
+    double spread = std::max(std::abs(p.forward - p.value), std::abs(p.backward - p.value));
+    for (double c : central) spread = std::max(spread, std::abs(p.value - c));
+    p.error = 5.0 / 3.0 * spread;
     return p;
   };
   auto CS = [](const AfterbodyForce& x) { return x.CS; };

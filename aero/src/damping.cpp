@@ -102,6 +102,8 @@ DampingDerivatives damping_derivatives(const SplitBody& body, double a0, const A
   d.Cm_alpha = d.Cmbar_alpha + d.afterbody_Cm.alpha;
   d.Cmq_cV = d.afterbody_Cm.q_cV + d.forebody_Cmq_cV;
   d.Cmalphadot_cV = d.afterbody_Cm.alphadot_cV;
+  d.Cmq_plus_Cmalphadot_error_cV =
+      std::abs(ei.xi_S) * s.Cm_aS.error + (std::abs(ei.xi_N) + std::abs(d.ericsson.lag_V_over_c)) * s.Cm_aN.error;
   d.dropped.CL_alpha = d.CL_alpha - d.ericsson.CL_alpha;
   d.dropped.CL_alpha_CS0_sin_alpha0 = -s.CS0 * std::sin(a0);
   d.dropped.Cm_alpha = d.Cm_alpha - d.ericsson.Cm_alpha;

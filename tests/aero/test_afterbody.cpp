@@ -3,14 +3,17 @@
 // whole-body Newtonian solver (a second path), and central differences.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/cases.hpp"
+#include "capsule/aero/damping.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 
@@ -128,9 +131,9 @@ TEST_CASE("afterbody: split-model partials against central differences of the ta
   const double g = 0.75 * kDeg;
   const SplitTable t = split_table(b, {a0 - g, a0, a0 + g}, {a0 - g, a0, a0 + g}, c.flow, m, c.ref);
   const double dS = (t.at(2, 1) - t.at(0, 1)) / (2 * g), dN = (t.at(1, 2) - t.at(1, 0)) / (2 * g);
-  CAPTURE(d.dCS_dalphaS, d.dCS_dalphaN, dS, dN, d.dCS_dalphaS_error, d.dCS_dalphaN_error);
-  CHECK(std::abs(d.dCS_dalphaS - dS) < 2 * d.dCS_dalphaS_error + 4e-3);
-  CHECK(std::abs(d.dCS_dalphaN - dN) < 2 * d.dCS_dalphaN_error + 4e-3);
+  CAPTURE(d.CS_aS, d.CS_aN, dS, dN);
+  CHECK(std::abs(d.CS_aS.value - dS) < 2 * d.CS_aS.error + 4e-3);
+  CHECK(std::abs(d.CS_aN.value - dN) < 2 * d.CS_aN.error + 4e-3);
   CHECK(t.at(1, 1) == Approx(d.CS0).epsilon(1e-12));
   CHECK(d.xi_N > 0.0);
   CHECK(d.xi_S < 0.0);
@@ -139,13 +142,144 @@ TEST_CASE("afterbody: split-model partials against central differences of the ta
   CHECK_THROWS_AS(split_derivatives(b, a0, c.flow, m, c.ref, 6 * kDeg), InputError);
 }
 
+// ---- the turned stream's geometry (issue 13) --------------------------------------------------
+
+namespace {
+// The calibrated reattachment model: trims the preset at 14 deg at M 20 (capsule calibrate --shape
+// gemini --case gemini --target-trim-deg 14).
+AfterbodyModel calibrated() { return parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219"); }
+
+// Second-order one-sided slopes at a0 from loads at a0 + k s, k = -2..2, along one axis.
+struct Slopes {
+  double forward, backward;
+};
+template <class Get>
+Slopes one_sided_slopes(const SplitBody& b, bool along_S, double a0, double s, const AeroCase& c, const AfterbodyModel& m,
+                        Get get) {
+  auto f = [&](int k) {
+    const double a = a0 + k * s;
+    return get(afterbody_force(b.load(along_S ? a : a0, along_S ? a0 : a, c.flow, m), c.ref));
+  };
+  const double f0 = f(0), f1 = f(1), f2 = f(2), fm1 = f(-1), fm2 = f(-2);
+  return {(-3 * f0 + 4 * f1 - f2) / (2 * s), (3 * f0 - 4 * fm1 + fm2) / (2 * s)};
+}
+}  // namespace
+
+TEST_CASE("afterbody: a shear layer is not shadowed by the edge it leaves", "[afterbody][split]") {
+  // The turned stream's rays run from each panel back to the plane of the shoulder edge and no
+  // further. On the preset's convex afterbody nothing lies between a panel and the edge, so no ray
+  // may be blocked at any relative tilt of the two parts; the rays of the first design ran on
+  // upstream into the tilted heat shield's own rim (alpha_N < alpha_S) and were.
+  const SplitBody& b = gemini_split();
+  const AeroCase c = gemini();
+  for (double dN : {-3.0, -1.0, -0.25, 0.0, 0.25, 1.0, 3.0}) {
+    const AfterbodyLoad L = b.load(14 * kDeg, (14 + dN) * kDeg, c.flow, calibrated());
+    CAPTURE(dN, L.rays_cast, L.reached_area_m2);
+    CHECK(L.reached_area_m2 > 0.5 * 20.0 * 0.5);  // more than half the windward half of the ~20 m^2 afterbody
+    CHECK(L.turned_rays_blocked == 0);
+  }
+  // A concave afterbody still shades itself: gemini-stepped's RCS cylinder over its R&R frustum.
+  const SplitBody stepped(geometry::generate_shape("gemini-stepped"), c.ref.point_B);
+  const AfterbodyLoad S = stepped.load(14 * kDeg, 14 * kDeg, c.flow, calibrated());
+  CAPTURE(S.rays_cast, S.turned_rays_blocked);
+  CHECK(S.turned_rays_blocked > 0);
+}
+
+TEST_CASE("afterbody: the split model's load is smooth through alpha_N = alpha_S", "[afterbody][split]") {
+  // A fine line across the diagonal along each axis, at 1/16 deg: the slopes from either side
+  // (second-order one-sided differences over 1/8 deg) must agree. Tolerances: a smooth load's
+  // slope drifts by ~1e-4 /rad per 1/8 deg along these lines (C_S'' ~ 0.05 /rad^2), and one
+  // panel (8e-4 m^2, Cp ~ 0.3) switching within the stencil would move a slope by ~5e-3 /rad; the
+  // kink of the first design was 0.07-0.09 /rad in C_S (0.003 above the diagonal against 0.07-0.09
+  // below it) and ~7 m/rad in x_S. The bounds sit a decade above the smooth drift and a decade
+  // and more below the kink.
+  constexpr double kCSJumpTol = 2e-3;   // /rad
+  constexpr double kXSJumpTol = 0.05;   // m/rad
+  constexpr double kCmJumpTol = 1e-3;   // /rad (C_m = xi_S C_S, |xi_S| ~ 0.15, plus x_S's motion times C_S / c)
+  const SplitBody& b = gemini_split();
+  const AeroCase c = gemini();
+  const double s = kDeg / 16;
+  for (double a0_deg : {14.0, 16.0}) {
+    for (bool along_S : {true, false}) {
+      const double a0 = a0_deg * kDeg;
+      const Slopes cs = one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.CS; });
+      const Slopes xs = one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.xS_m; });
+      const Slopes cm =
+          one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.coefficients.Cm; });
+      CAPTURE(a0_deg, along_S, cs.forward, cs.backward, xs.forward, xs.backward, cm.forward, cm.backward);
+      CHECK(std::abs(cs.forward - cs.backward) < kCSJumpTol);
+      CHECK(std::abs(xs.forward - xs.backward) < kXSJumpTol);
+      CHECK(std::abs(cm.forward - cm.backward) < kCmJumpTol);
+    }
+  }
+}
+
+TEST_CASE("afterbody: the split-model partials converge as the step shrinks", "[afterbody][split]") {
+  // The calibrated Gemini at its 14-deg trim. Over h = 1, 0.5, 0.25, 0.125 deg: each step halving
+  // moves each partial by no more than the uncertainty reported at the larger step (the bound
+  // split_derivatives states; 1e-9 /rad of rounding allowed); the one-sided values at every step
+  // agree with the finest central value within the uncertainty reported at that step, and their
+  // gap to it shrinks with h (at least halving per halving until it reaches the load's floor below:
+  // a kink at alpha_N = alpha_S would hold it at the slope jump); the damping
+  // sum moves by less than the issue's 0.005 (c/V) over the four steps, within its own propagated
+  // uncertainty.
+  constexpr double kRounding = 1e-9;
+  constexpr double kSumSpreadTol = 5e-3;  // the issue's bound on C_mq + C_malphadot (c/V)
+  const SplitBody& b = gemini_split();
+  const AeroCase c = gemini();
+  const double a0 = 14 * kDeg;
+  std::vector<SplitDerivatives> d;
+  std::vector<double> sum, sum_error;
+  for (double h : {1.0, 0.5, 0.25, 0.125}) {
+    d.push_back(split_derivatives(b, a0, c.flow, calibrated(), c.ref, h * kDeg));
+    DampingOptions o;
+    o.step_rad = h * kDeg;
+    const DampingDerivatives dd = damping_derivatives(b, a0, c, calibrated(), o);
+    sum.push_back(dd.Cmq_plus_Cmalphadot_cV());
+    sum_error.push_back(dd.Cmq_plus_Cmalphadot_error_cV);
+  }
+  // The floor of the one-sided gap: panels whose n . d crosses 0 switch on with C^1 contact (their
+  // s^2 starts from 0), each a small jump in the load's second derivative; measured, they hold the
+  // gap along alpha_S at 1.5e-5 of the slope from h = 0.25 deg down (C_S itself is smooth to 5e-11
+  // over 2e-5-rad steps). A kink, 0.07 /rad in the first design, stays far above it.
+  constexpr double kLoadFloorRel = 3e-5, kLoadFloorAbs = 1e-7;
+  auto check = [&](const char* name, SplitPartial SplitDerivatives::*p) {
+    const double finest = (d.back().*p).value;
+    double gap_prev = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const SplitPartial& x = d[i].*p;
+      CAPTURE(name, i, x, finest);
+      CHECK(std::abs(x.forward - finest) <= x.error + kRounding);
+      CHECK(std::abs(x.backward - finest) <= x.error + kRounding);
+      const double gap = std::max(std::abs(x.forward - finest), std::abs(x.backward - finest));
+      if (i > 0) {
+        const SplitPartial& coarse = d[i - 1].*p;
+        CAPTURE(coarse, gap, gap_prev);
+        CHECK(std::abs(x.value - coarse.value) <= coarse.error + kRounding);
+        CHECK((gap <= 0.5 * gap_prev || gap < kLoadFloorRel * std::abs(finest) + kLoadFloorAbs));
+      }
+      gap_prev = gap;
+    }
+  };
+  check("CS_aS", &SplitDerivatives::CS_aS);
+  check("CS_aN", &SplitDerivatives::CS_aN);
+  check("Cm_aS", &SplitDerivatives::Cm_aS);
+  check("Cm_aN", &SplitDerivatives::Cm_aN);
+  check("CL_aS", &SplitDerivatives::CL_aS);
+  check("CL_aN", &SplitDerivatives::CL_aN);
+  const auto [lo, hi] = std::minmax_element(sum.begin(), sum.end());
+  CAPTURE(sum[0], sum[1], sum[2], sum[3], sum_error[0]);
+  CHECK(*hi - *lo < kSumSpreadTol);
+  for (std::size_t i = 1; i < sum.size(); ++i) CHECK(std::abs(sum[i] - sum[i - 1]) <= sum_error[i - 1] + kRounding);
+}
+
 TEST_CASE("afterbody: with the newtonian model below the shadow onset there is no afterbody force", "[afterbody][split]") {
   SplitBody& b = gemini_split();
   const AeroCase c = gemini();
   const SplitDerivatives d = split_derivatives(b, 8 * kDeg, c.flow, parse_afterbody_model("newtonian"), c.ref);
   CHECK(d.CS0 == 0.0);
-  CHECK(d.dCS_dalphaS == 0.0);
-  CHECK(d.dCS_dalphaN == 0.0);
+  CHECK(d.CS_aS.value == 0.0);
+  CHECK(d.CS_aN.value == 0.0);
 }
 
 TEST_CASE("afterbody: the table law", "[afterbody][table]") {
@@ -165,8 +299,8 @@ TEST_CASE("afterbody: the table law", "[afterbody][table]") {
   // dC_S/dalpha_S at (5, 5) = (0.3 - 0.05)/10 per deg.
   SplitBody& b = gemini_split();
   const SplitDerivatives d = split_derivatives(b, 5 * kDeg, gemini().flow, m2, gemini().ref);
-  CHECK(d.dCS_dalphaS == Approx(0.025 / kDeg).epsilon(1e-9));
-  CHECK(d.dCS_dalphaN == Approx(0.015 / kDeg).epsilon(1e-9));
+  CHECK(d.CS_aS.value == Approx(0.025 / kDeg).epsilon(1e-9));
+  CHECK(d.CS_aN.value == Approx(0.015 / kDeg).epsilon(1e-9));
   // Bad files name themselves.
   const auto bad = dir / "capsule_test_afterbody_bad.csv";
   std::ofstream(bad) << "alpha_deg,CS\n0,0\n";

@@ -1,6 +1,7 @@
 // The dynamic derivatives at one angle (damping.hpp) against their parts computed on their own
-// paths and the calibrated Gemini's documented damping sum; the per-Mach damping table: the
-// file round trip, linear interpolation and clamping in closed form, bad tables and bad files.
+// paths, the heat shield's closed-form rotational damping and a manufactured afterbody whose lag
+// derivatives are known in closed form; the per-Mach damping table: the file round trip, linear
+// interpolation and clamping in closed form, bad tables and bad files.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../reference/dynamic_references.hpp"
 
 using namespace capsule;
 using namespace capsule::aero;
@@ -35,7 +37,7 @@ SplitBody& gemini_split() {
 AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian, the report's CG and reference
 // The reattachment model calibrated to the flight trim of 14 deg (capsule calibrate --shape gemini
 // --case gemini --target-trim-deg 14).
-AfterbodyModel calibrated() { return parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153191"); }
+AfterbodyModel calibrated() { return parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219"); }
 
 std::filesystem::path scratch(const std::string& name) {
   static const std::filesystem::path dir = [] {
@@ -81,12 +83,12 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
 
   // The split-model experiment and Ericsson's relations, called here directly.
   const SplitDerivatives s = split_derivatives(body, a0, c.flow, model, c.ref, opt.step_rad);
-  CHECK(d.split.dCS_dalphaS == s.dCS_dalphaS);
-  CHECK(d.split.dCS_dalphaN == s.dCS_dalphaN);
+  CHECK(d.split.CS_aS.value == s.CS_aS.value);
+  CHECK(d.split.CS_aN.value == s.CS_aN.value);
   CHECK(d.split.xi_S == s.xi_S);
   EricssonInput ei;
-  ei.dCS_dalphaS = s.dCS_dalphaS;
-  ei.dCS_dalphaN = s.dCS_dalphaN;
+  ei.dCS_dalphaS = s.CS_aS.value;
+  ei.dCS_dalphaN = s.CS_aN.value;
   ei.xi_S = s.xi_S;  // the calibrated afterbody carries a force at 14 deg: x_S is defined
   ei.xi_N = s.xi_N;
   ei.alpha0_rad = a0;
@@ -98,15 +100,22 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
   CHECK(d.ericsson.Cmalphadot_cV == e.Cmalphadot_cV);
   CHECK(d.ericsson.CL_alpha == e.CL_alpha);
   CHECK(d.ericsson.Cm_alpha == e.Cm_alpha);
+  // The complete linearisation: the lag applied to the afterbody's own C_m and C_L partials.
+  const double lag = (s.xi_N - s.xi_S) / 0.8;
+  CHECK(d.Cm_alpha == Approx(d.Cmbar_alpha + s.Cm_aS.value + s.Cm_aN.value).epsilon(1e-14));
+  CHECK(d.CL_alpha == Approx(d.CLbar_alpha + s.CL_aS.value + s.CL_aN.value).epsilon(1e-14));
+  CHECK(d.Cmalphadot_cV == Approx(-lag * s.Cm_aN.value).epsilon(1e-14));
 
   // The forebody: rate_derivatives of the whole-body solver, heat shield and shoulder.
   const RateDerivatives rate = rate_derivatives(body.solver(), Attitude{a0, 0.0}, c);
-  const double forebody = rate.parts[part_index(geometry::Part::heat_shield)]->Cm_q +
-                          rate.parts[part_index(geometry::Part::shoulder)]->Cm_q;
+  double forebody = rate.parts[part_index(geometry::Part::heat_shield)]->Cm_q;
+  if (const auto& sh = rate.parts[part_index(geometry::Part::shoulder)]) forebody += sh->Cm_q;
   CHECK(d.forebody_Cmq_cV == Approx(forebody).epsilon(1e-15));
-  CHECK(d.Cmq_cV == Approx(e.Cmq_cV + forebody).epsilon(1e-15));
-  CHECK(d.Cmalphadot_cV == e.Cmalphadot_cV);  // the forebody has no lag
+  CHECK(d.Cmq_cV == Approx(-(s.xi_S * s.Cm_aS.value + s.xi_N * s.Cm_aN.value) + forebody).epsilon(1e-14));
   CHECK(d.Cmq_plus_Cmalphadot_cV() == d.Cmq_cV + d.Cmalphadot_cV);
+  // What (6.31) drops is the difference, and -C_S0 sin(alpha0) is one part of it.
+  CHECK(d.dropped.Cm_alpha == Approx(d.Cm_alpha - e.Cm_alpha).epsilon(1e-14));
+  CHECK(d.dropped.CL_alpha_CS0_sin_alpha0 == Approx(-s.CS0 * std::sin(a0)).epsilon(1e-14));
 
   // The front panel's own static derivatives against a plain central difference of its load at
   // a quarter of the library's step (h = 0.125 deg: truncation h^2 f'''/6 ~ 1e-6 /rad; the float
@@ -128,29 +137,76 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
   bad = DampingOptions{};
   bad.step_rad = 10 * kDeg;
   CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+  bad.step_rad = 0.005 * kDeg;
+  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
 }
 
-TEST_CASE("damping: the calibrated Gemini at its 14-deg trim, the documented damping sum", "[damping]") {
+TEST_CASE("damping: the heat shield's rotational damping is its sphere centre's plunge", "[damping]") {
+  // The preset's heat shield is a spherical segment with a sharp shoulder, so the forebody's C_m_q
+  // is the closed form of tests/reference/dynamic_references.hpp (identity 1) at the preset's 180
+  // segments, within the cap's measured faceting error.
   const SplitBody& body = gemini_split();
   const AeroCase c = gemini();
-  const auto trim = find_model_trim(body, c.flow, calibrated(), c.ref);
-  REQUIRE(trim);
-  CHECK(trim->alpha_rad / kDeg == Approx(14.0).epsilon(0).margin(1e-3));  // q_ratio is printed to 6 digits
-  const DampingDerivatives d = damping_derivatives(body, trim->alpha_rad, c, calibrated());
-  CAPTURE(d);
-  // docs/dynamic_stability.md: C_mq + C_malphadot = -0.411 (c/V), C_mq = +0.003 - 0.421 (afterbody +
-  // forebody). The margin: the split-model partials carry their own error estimate (+-0.013 and
-  // +-0.015 /rad, from the panel steps of C_S); the sum moves with them by -xi_S^2 dC_S,aS and
-  // -xi_S (2 xi_N - xi_S) dC_S,aN, 0.023 x 0.013 + 0.28 x 0.015 = 4.5e-3; plus half a unit of the
-  // documented third decimal.
-  constexpr double kSumTol = 5e-3;
-  CHECK(d.Cmq_plus_Cmalphadot_cV() == Approx(-0.411).epsilon(0).margin(kSumTol));
-  // The forebody's share is smooth in the geometry (no split difference): the documented -0.421 to
-  // half a unit of its third decimal.
-  CHECK(d.forebody_Cmq_cV == Approx(-0.421).epsilon(0).margin(5e-4));
-  // The late restoring afterbody force undamps (sec. 6.4).
-  CHECK(d.Cmalphadot_cV > 0.0);
-  CHECK(d.ericsson.Cm_alpha < 0.0);
+  const double tol = test_reference::kCapRateTol * test_reference::faceting(180);
+  for (double a_deg : {10.0, 14.0, 17.0}) {
+    const double a0 = a_deg * kDeg;
+    const DampingDerivatives d = damping_derivatives(body, a0, c, calibrated());
+    const auto exact = test_reference::spherical_cap_rate(cp_max(c.flow), test_reference::kGeminiRn,
+                                                          test_reference::kGeminiRb, a0, c.ref.point_B, c.ref.area_m2,
+                                                          c.ref.length_m);
+    CAPTURE(a_deg, d.forebody_Cmq_cV, exact.Cm_q, tol);
+    CHECK(d.forebody_Cmq_cV == Approx(exact.Cm_q).epsilon(tol));
+    CHECK(exact.Cm_q < 0.0);  // the centre of curvature, 2.5 m aft of the CG, plunges against q: damping
+  }
+}
+
+TEST_CASE("damping: a manufactured afterbody's lag derivatives come back in closed form", "[damping]") {
+  // Identity 2 of tests/reference/dynamic_references.hpp: C_S linear in both attitudes at a fixed
+  // x_S, given as table data (one bilinear cell on 0..30 deg reproduces it exactly). The split
+  // partials, the lag relations and the totals must return the hand-derived values. The partials
+  // of linear data have no truncation error; rounding of the table's arithmetic over 2h: 1e-12.
+  constexpr double kExact = 1e-11;
+  // C_L = C_S cos(alpha) is not linear: Richardson's h^4 f^(5) term, ~0.2 (0.0087)^4 ~ 1e-9 at h = 0.5 deg.
+  constexpr double kLiftTrunc = 1e-8;
+  // x_N of the faceted rim is the sphere's to 1e-6 m (test_afterbody), which moves the q terms by
+  // b xi_S 1e-6 / c ~ 1e-6.
+  constexpr double kRimTol = 1e-5;
+  const SplitBody& body = gemini_split();
+  const AeroCase c = gemini();
+  test_reference::LinearAfterbody lin;
+  lin.alpha0_rad = 14 * kDeg;
+  lin.CS0 = 0.05;
+  lin.a = 0.2;
+  lin.b = 0.4;  // a strong dependence on the front panel: a large lag term
+  lin.xS_m = -2.5;
+  const AfterbodyModel model = lin.model(0.0, 30 * kDeg);
+  for (double vbar : {1.0, 0.8}) {
+    DampingOptions o;
+    o.vbar_ratio = vbar;
+    const DampingDerivatives d = damping_derivatives(body, lin.alpha0_rad, c, model, o);
+    const auto x = test_reference::linear_afterbody_derivatives(lin, c.ref, test_reference::gemini_x_N_m(), vbar);
+    CAPTURE(vbar, d, x.Cm_alpha, x.Cmq_cV, x.Cmalphadot_cV, x.CL_alpha);
+    CHECK(d.split.CS_aS.value == Approx(lin.a).epsilon(0).margin(kExact));
+    CHECK(d.split.CS_aN.value == Approx(lin.b).epsilon(0).margin(kExact));
+    CHECK(d.split.xi_S == Approx(x.xi_S).epsilon(1e-14));
+    CHECK(d.split.xi_N == Approx(x.xi_N).epsilon(0).margin(kRimTol));
+    CHECK(d.Cm_alpha - d.Cmbar_alpha == Approx(x.Cm_alpha).epsilon(0).margin(kExact));
+    CHECK(d.CL_alpha - d.CLbar_alpha == Approx(x.CL_alpha).epsilon(0).margin(kLiftTrunc));
+    CHECK(d.Cmq_cV - d.forebody_Cmq_cV == Approx(x.Cmq_cV).epsilon(0).margin(kRimTol));
+    CHECK(d.Cmalphadot_cV == Approx(x.Cmalphadot_cV).epsilon(0).margin(kRimTol));
+    // (6.31) as printed holds for a fixed x_S without axial force, but for -C_S0 sin(alpha0) in C_L_alpha.
+    CHECK(d.dropped.CL_alpha == Approx(x.CL_alpha_dropped_by_6_31).epsilon(0).margin(kLiftTrunc));
+    CHECK(d.dropped.Cm_alpha == Approx(0.0).epsilon(0).margin(kExact));
+    CHECK(d.dropped.Cmq_cV == Approx(0.0).epsilon(0).margin(kExact));
+    CHECK(d.dropped.Cmalphadot_cV == Approx(0.0).epsilon(0).margin(kExact));
+    // The whole damping sum against the closed forms of both parts, within the cap's faceting error.
+    const auto cap = test_reference::spherical_cap_rate(cp_max(c.flow), test_reference::kGeminiRn,
+                                                        test_reference::kGeminiRb, lin.alpha0_rad, c.ref.point_B,
+                                                        c.ref.area_m2, c.ref.length_m);
+    const double exact_sum = cap.Cm_q + x.Cmq_cV + x.Cmalphadot_cV;
+    const double tol = test_reference::kCapRateTol * test_reference::faceting(180) * std::abs(cap.Cm_q) + kRimTol;
+    CHECK(d.Cmq_plus_Cmalphadot_cV() == Approx(exact_sum).epsilon(0).margin(tol));
+  }
 }
 
 TEST_CASE("damping: a table built per Mach, written and read back exactly", "[damping][table]") {
@@ -168,8 +224,8 @@ TEST_CASE("damping: a table built per Mach, written and read back exactly", "[da
   const DampingRow& r20 = t.rows()[2];
   CHECK(r20.mach == 20.0);
   CHECK(r20.alpha_trim_rad == trim->alpha_rad);
-  CHECK(r20.CL_alpha == d20.ericsson.CL_alpha);
-  CHECK(r20.Cm_alpha == d20.ericsson.Cm_alpha);
+  CHECK(r20.CL_alpha == d20.CL_alpha);
+  CHECK(r20.Cm_alpha == d20.Cm_alpha);
   CHECK(r20.Cmq_cV == d20.Cmq_cV);
   CHECK(r20.Cmalphadot_cV == d20.Cmalphadot_cV);
   for (const DampingRow& r : t.rows()) {

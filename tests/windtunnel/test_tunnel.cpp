@@ -2,13 +2,18 @@
 // mount's constants, and the separated-flow model's own linearisation (TR-651 sec. 6.4).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <numbers>
 
+#include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
+#include "capsule/aero/damping.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
+#include "../reference/dynamic_references.hpp"
 
 using namespace capsule;
 using namespace capsule::windtunnel;
@@ -127,7 +132,7 @@ TEST_CASE("tunnel: noise averages out within its stated uncertainty", "[tunnel]"
 TEST_CASE("tunnel: the separated-flow model's own linearisation comes back at small amplitude", "[tunnel][ericsson]") {
   const aero::AeroCase c = aero::case_preset("gemini");
   const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
-  const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153");
+  const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
   const double am = 14 * kDeg;
   const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, am, 10 * kDeg, 1 * kDeg);
   const TestSection s = section();
@@ -139,28 +144,155 @@ TEST_CASE("tunnel: the separated-flow model's own linearisation comes back at sm
   const FreeResult f = free_oscillation(s, model(), mount(), pm, o);
   const ForcedResult g = forced_oscillation(s, model(), mount(), pm, o);
   CAPTURE(f.Cm_alpha_minus_k2_Cmqdot, f.Cmq_plus_Cmalphadot_cV, g.Cm_alpha_minus_k2_Cmqdot, g.Cmq_plus_Cmalphadot_cV, f.k);
-  // The issue's bound: max(2 %, 5 k^2) relative (k ~ 7e-3 here, so 2 %), for the static term; the
-  // damping sum is small (-0.41) against the static term's share of the signal, so it gets the
-  // same bound on the scale of the static coefficient: 2 % of |C_m_alpha| per unit k in the rate.
-  const double tol = std::max(0.02, 5 * f.k * f.k);
-  CHECK(f.Cm_alpha_minus_k2_Cmqdot == Approx(Cma).epsilon(tol));
-  CHECK(g.Cm_alpha_minus_k2_Cmqdot == Approx(Cma).epsilon(tol));
-  CHECK(f.Cmq_plus_Cmalphadot_cV == Approx(Cmq).epsilon(tol));
-  CHECK(g.Cmq_plus_Cmalphadot_cV == Approx(Cmq).epsilon(tol));
+  // The forced run at omega against the linearisation's response at that omega, the lag turned by
+  // e^{-i omega dt} (linear_response): what is left is the integrator and demodulation (1e-5 of the
+  // stiffness, as for the pure delay above) and the amplitude (1 deg; the turned-stream load's
+  // curvature, < 1e-4 relative here, measured by the 0.5-to-8-deg sweep of docs/windtunnel.md).
+  const LinearResponse at_w = pm.linear_response(g.theta_static_rad, g.omega_rad_s, model().length_m / s.V_m_s);
+  CHECK(g.Cm_alpha_minus_k2_Cmqdot == Approx(at_w.in_phase).epsilon(2e-4));
+  CHECK(g.Cmq_plus_Cmalphadot_cV == Approx(at_w.quadrature_cV).epsilon(2e-4));
+  CHECK(f.Cm_alpha_minus_k2_Cmqdot == Approx(Cma).epsilon(2e-4));
+  CHECK(f.Cmq_plus_Cmalphadot_cV == Approx(Cmq).epsilon(2e-4));
   // The direct mode checks the tables: the front panel's C_m is smooth, so the 1-deg linear
-  // interpolation errs by h^2/8 |C_m''| ~ 1e-5; the afterbody's C_m has kinks where the front
-  // panel's rim starts to shadow the turned stream (alpha_N < alpha_S), which the bilinear table
-  // rounds off: within 5 % of its range.
+  // interpolation errs by h^2/8 |C_m''| ~ 1e-5; the afterbody's C_m is smooth now too (no kink at
+  // alpha_N = alpha_S; tests/aero/test_afterbody.cpp), so the bilinear table errs by h^2/8 times its
+  // curvature, ~1e-5 as well: 1e-4 for both.
   const TableCheck tc = check_tables(body, c, afterbody, t, 20, 7);
   CAPTURE(tc.max_front_Cm_error, tc.max_afterbody_Cm_error, tc.afterbody_Cm_range);
   CHECK(tc.max_front_Cm_error < 1e-4);
-  CHECK(tc.max_afterbody_Cm_error < 0.05 * tc.afterbody_Cm_range);
-  // At 8 deg the model's nonlinearity shows in the damping (the turned-stream load is not linear
-  // in the incidence): the departure from the linearisation clearly exceeds the small-amplitude one.
+  CHECK(tc.max_afterbody_Cm_error < 1e-4);
+  // At 8 deg the model's nonlinearity shows: the departure from the linearisation clearly
+  // exceeds the small-amplitude one (the large-amplitude departure, docs/windtunnel.md).
   o.amplitude_rad = 8 * kDeg;
   const FreeResult big = free_oscillation(s, model(), mount(), pm, o);
   CAPTURE(big.Cm_alpha_minus_k2_Cmqdot, big.Cmq_plus_Cmalphadot_cV);
   CHECK(std::abs(big.Cmq_plus_Cmalphadot_cV - Cmq) > 1.5 * std::abs(f.Cmq_plus_Cmalphadot_cV - Cmq));
+  CHECK(std::abs(big.Cm_alpha_minus_k2_Cmqdot - Cma) > 10 * std::abs(f.Cm_alpha_minus_k2_Cmqdot - Cma));
+}
+
+namespace {
+// The tunnel's damping sum against a reference R, with the tolerance the issue asks for, derived
+// from the test itself: the k^2 part (the linearisation at the test's omega against omega -> 0,
+// computed from the model), the amplitude part (a symmetric nonlinearity moves a describing-function
+// measurement by ~kappa A^2, so the departure at A is (m(2A) - m(A)) / 3), the fit's stated
+// uncertainty, and the reference's own uncertainty.
+struct OnePath {
+  double free, forced, tol;
+};
+OnePath tunnel_sum(const TestSection& s, const ModelScale& ms, const Mount& mt, const PitchMoment& pm, double amp,
+                   double reference_error) {
+  RunOptions o;
+  o.amplitude_rad = amp;
+  const FreeResult f1 = free_oscillation(s, ms, mt, pm, o);
+  const ForcedResult g1 = forced_oscillation(s, ms, mt, pm, o);
+  o.amplitude_rad = 2 * amp;
+  const FreeResult f2 = free_oscillation(s, ms, mt, pm, o);
+  const ForcedResult g2 = forced_oscillation(s, ms, mt, pm, o);
+  const double c_over_V = ms.length_m / s.V_m_s;
+  const double k2_part = std::abs(pm.linear_response(f1.theta_static_rad, f1.wind_on.omega_rad_s, c_over_V).quadrature_cV -
+                                  pm.Cmq_plus_Cmalphadot_cV(f1.theta_static_rad));
+  const double amp_part = std::max(std::abs(f2.Cmq_plus_Cmalphadot_cV - f1.Cmq_plus_Cmalphadot_cV),
+                                   std::abs(g2.Cmq_plus_Cmalphadot_cV - g1.Cmq_plus_Cmalphadot_cV)) / 3;
+  // The fit's standard error of mu, through (6.35): (2 I V / (q S c^2)) mu_std.
+  const double fit_part = 2 * mt.inertia_kg_m2 * s.V_m_s / (s.q_Pa * ms.area_m2 * ms.length_m * ms.length_m) *
+                          std::hypot(f1.wind_on.mu_std, f1.wind_off.mu_std);
+  // The integrator's and demodulation's floor, 1e-4 of the quadrature (the pure-delay test above).
+  const double floor = 1e-4 * std::abs(pm.Cmq_plus_Cmalphadot_cV(f1.theta_static_rad));
+  return {f1.Cmq_plus_Cmalphadot_cV, g1.Cmq_plus_Cmalphadot_cV, k2_part + amp_part + fit_part + floor + reference_error};
+}
+}  // namespace
+
+TEST_CASE("tunnel: the model rests at the statics' trim and measures derivs' damping sum", "[tunnel][ericsson]") {
+  // The calibrated Gemini at M 6 in the tunnel of the main job (1/10 model, 13 Hz sting). Its tables
+  // hold the afterbody's whole C_m about the CG, so with the spring neutral at the trim of
+  // find_model_trim the model rests there; and free and forced runs at 0.5 deg return the damping
+  // sum of damping_derivatives at that trim within the derived tolerance (the issue's 2 % at most).
+  aero::AeroCase c = aero::case_preset("gemini");
+  c.flow.mach = 6;
+  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
+  const auto trim = aero::find_model_trim(body, c.flow, afterbody, c.ref);
+  REQUIRE(trim);
+  const TestSection s = section();
+  const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, trim->alpha_rad, 4 * kDeg, 0.5 * kDeg);
+  const SeparatedFlowPitchMoment pm(t, trim->alpha_rad, s.V_m_s, 0.1, 1.0);
+  const double theta_s = static_equilibrium(s, model(), mount(), pm);
+  CAPTURE(trim->alpha_rad / kDeg, theta_s / kDeg);
+  CHECK(std::abs(theta_s) < 0.01 * kDeg);  // the issue's 0.01 deg (the tables hold the trim at a node)
+
+  const aero::DampingDerivatives d = aero::damping_derivatives(body, trim->alpha_rad, c, afterbody);
+  const OnePath p = tunnel_sum(s, model(), mount(), pm, 0.5 * kDeg, d.Cmq_plus_Cmalphadot_error_cV);
+  CAPTURE(d.Cmq_plus_Cmalphadot_cV(), d.Cmq_plus_Cmalphadot_error_cV, p.free, p.forced, p.tol);
+  CHECK(p.tol < 0.02 * std::abs(d.Cmq_plus_Cmalphadot_cV()));
+  CHECK(p.free == Approx(d.Cmq_plus_Cmalphadot_cV()).epsilon(0).margin(p.tol));
+  CHECK(p.forced == Approx(d.Cmq_plus_Cmalphadot_cV()).epsilon(0).margin(p.tol));
+}
+
+TEST_CASE("tunnel: a manufactured afterbody's closed-form lag derivatives come back from both procedures",
+          "[tunnel][ericsson]") {
+  // Identity 2 of tests/reference/dynamic_references.hpp through the time domain: C_S linear in
+  // alpha_S and alpha_N at a fixed x_S, a strong front-panel dependence (b = 0.4 /rad) far aft
+  // (x_S = -2.5 m), so the lag's C_m_alphadot (+1.2) outweighs all damping and the sum is positive:
+  // the free model diverges slowly, the forced one needs mechanical damping. The reference is the
+  // closed forms of both parts: the heat shield's sphere-centre plunge (identity 1) within its
+  // faceting error, and the afterbody's hand-derived lag derivatives.
+  aero::AeroCase c = aero::case_preset("gemini");
+  c.flow.mach = 6;
+  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  test_reference::LinearAfterbody lin;
+  lin.alpha0_rad = 14 * kDeg;
+  lin.CS0 = 0.05;
+  lin.a = 0.2;
+  lin.b = 0.4;
+  lin.xS_m = -2.5;
+  const aero::AfterbodyModel afterbody = lin.model(0.0, 30 * kDeg);
+  const TestSection s = section();
+  const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, lin.alpha0_rad, 4 * kDeg, 0.5 * kDeg);
+  Mount mt = mount();
+  mt.damping_Nms_rad = 0.05;  // above the aerodynamic undamping, 7e-3 N m s/rad
+  for (double vbar : {1.0, 0.5}) {
+    const SeparatedFlowPitchMoment pm(t, lin.alpha0_rad, s.V_m_s, 0.1, vbar);
+    const double theta_s = static_equilibrium(s, model(), mt, pm);
+    const auto x = test_reference::linear_afterbody_derivatives(lin, c.ref, test_reference::gemini_x_N_m(), vbar);
+    const auto cap = test_reference::spherical_cap_rate(aero::cp_max(c.flow), test_reference::kGeminiRn,
+                                                        test_reference::kGeminiRb, lin.alpha0_rad + theta_s,
+                                                        c.ref.point_B, c.ref.area_m2, c.ref.length_m);
+    const double exact = cap.Cm_q + x.Cmq_cV + x.Cmalphadot_cV;
+    const double cap_error = test_reference::kCapRateTol * test_reference::faceting(180) * std::abs(cap.Cm_q);
+    const OnePath p = tunnel_sum(s, model(), mt, pm, 0.5 * kDeg, cap_error);
+    CAPTURE(vbar, theta_s / kDeg, exact, x.Cmalphadot_cV, p.free, p.forced, p.tol);
+    CHECK(exact > 0.0);  // undamped: the lag wins
+    CHECK(p.tol < 0.02 * std::abs(exact));
+    CHECK(p.free == Approx(exact).epsilon(0).margin(p.tol));
+    CHECK(p.forced == Approx(exact).epsilon(0).margin(p.tol));
+  }
+}
+
+TEST_CASE("tunnel: the linearisation does not depend on where the trim falls in a table cell", "[tunnel][ericsson]") {
+  // The same absolute attitude (14.2 deg) at four places in a 0.5-deg cell: tables centred at
+  // 14.2 deg less 0, 1/4, 1/2 and 3/4 of a cell. The bilinear table's slope at a point is a mix of
+  // the two neighbouring cells' secants, which for a smooth load differ by h |C_m''| ~ 0.0087 x 0.05
+  // = 4e-4 /rad; the kinked tables of the first design moved the linearisation by 1.7 % (-0.2344 at
+  // 0.25-deg steps against -0.2306 at 0.5 deg). Bounds: 1e-3 /rad on C_m_alpha and on the sum.
+  constexpr double kCellTol = 1e-3;
+  aero::AeroCase c = aero::case_preset("gemini");
+  c.flow.mach = 6;
+  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
+  const double target = 14.2 * kDeg, h = 0.5 * kDeg;
+  std::vector<double> cma, cmq;
+  for (double f : {0.0, 0.25, 0.5, 0.75}) {
+    const double am = target - f * h;
+    const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, am, 2 * kDeg, h);
+    const SeparatedFlowPitchMoment pm(t, am, section().V_m_s, 0.1, 1.0);
+    cma.push_back(pm.Cm_alpha(target - am));
+    cmq.push_back(pm.Cmq_plus_Cmalphadot_cV(target - am));
+  }
+  const auto [a0, a1] = std::minmax_element(cma.begin(), cma.end());
+  const auto [q0, q1] = std::minmax_element(cmq.begin(), cmq.end());
+  CAPTURE(cma[0], cma[1], cma[2], cma[3], cmq[0], cmq[1], cmq[2], cmq[3]);
+  CHECK(*a1 - *a0 < kCellTol);
+  CHECK(*q1 - *q0 < kCellTol);
 }
 
 TEST_CASE("tunnel: bad input", "[tunnel]") {

@@ -239,16 +239,13 @@ TableCheck check_tables(const aero::SplitBody& body, const aero::AeroCase& c, co
     const auto [F, M] = body.front_load(aS, c.flow);
     const double front = aero::make_coefficients(F, M, aero::Attitude{aS, 0.0}, c.ref).Cm;
     r.max_front_Cm_error = std::max(r.max_front_Cm_error, std::abs(front - interp(t.alpha_rad, t.front_Cm, aS)));
-    double CS = 0.0, xS = 0.0;
+    double direct = 0.0;
     if (model.kind == aero::AfterbodyModel::Kind::table) {
-      std::tie(CS, xS) = model.table->lookup(aS, aN);  // data: the "direct" value is the data's own
+      const auto [CS, xS] = model.table->lookup(aS, aN);  // data: the "direct" value is the data's own
+      direct = (xS - c.ref.point_B.x()) / c.ref.length_m * CS;
     } else {
-      const aero::AfterbodyForce f = aero::afterbody_force(body.load(aS, aN, c.flow, model), c.ref);
-      CS = f.CS;
-      xS = f.xS_m;
+      direct = aero::afterbody_force(body.load(aS, aN, c.flow, model), c.ref).coefficients.Cm;
     }
-    const double xi = (xS - c.ref.point_B.x()) / c.ref.length_m;
-    const double direct = std::isfinite(xi) ? xi * CS : 0.0;
     r.max_afterbody_Cm_error = std::max(r.max_afterbody_Cm_error, std::abs(direct - lookup.afterbody_Cm(aS, aN)));
   }
   return r;

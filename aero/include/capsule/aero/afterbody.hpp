@@ -125,6 +125,7 @@ struct AfterbodyLoad {
   double wetted_area_m2 = 0.0;      ///< reached by the free stream
   double reached_area_m2 = 0.0;     ///< reached by the turned stream (not by the free stream)
   std::size_t rays_cast = 0;
+  std::size_t turned_rays_blocked = 0;  ///< turned-stream rays that met the front panel or the afterbody
 
   Eigen::Vector3d F_over_q() const { return F_free_over_q + eta * F_turned_per_eta; }
   Eigen::Vector3d M_over_q() const { return M_free_over_q + eta * M_turned_per_eta; }
@@ -242,10 +243,12 @@ SplitTable split_table(const SplitBody& body, const std::vector<double>& alpha_S
 /// alpha_N = alpha_S from a smooth load.
 ///
 /// The uncertainty is 5/3 of the largest difference between that value and the central differences
-/// at h/4, h/2, h and 2h. The spread over 2h shows the truncation; the one at h/4 shows the
-/// faceting noise of smaller steps (single panels entering or leaving a stream). The factor makes it
-/// a bound on what one step halving moves the value: the value at h/2, (4 D(h/4) - D(h/2))/3,
-/// lies within |D(h/4) - v| + |D(h/4) - D(h/2)|/3 <= (1 + 2/3) spread of the value v at h.
+/// at h/4, h/2, h and 2h and the two one-sided values. The spread over 2h shows the truncation; the
+/// one at h/4 the faceting noise of smaller steps (single panels entering or leaving a stream); the
+/// one-sided values the odd part that central differences cannot see (a kink shows there first).
+/// The factor makes it a bound on what one step halving moves the value: the value at h/2,
+/// (4 D(h/4) - D(h/2))/3, lies within |D(h/4) - v| + |D(h/4) - D(h/2)|/3 <= (1 + 2/3) spread of the
+/// value v at h.
 struct SplitPartial {
   double value = 0.0;
   double error = 0.0;

@@ -57,6 +57,9 @@ struct DampingDerivatives {
   double Cmq_cV = 0.0;             ///< afterbody_Cm.q_cV + forebody_Cmq_cV
   double Cmalphadot_cV = 0.0;      ///< afterbody_Cm.alphadot_cV (the afterbody's lag; the forebody has none)
   double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }
+  /// The uncertainty of that sum from the split partials': |xi_S| err(C_m,aS) + (|xi_N| + V dt/c)
+  /// err(C_m,aN) (the forebody's analytic term has none to speak of).
+  double Cmq_plus_Cmalphadot_error_cV = 0.0;
   /// The complete values less (6.31)'s; CL_alpha_CS0_sin_alpha0 = -C_S0 sin(alpha0) is the part of
   /// CL_alpha from the tilt of the afterbody's normal force (the rest: its axial force).
   struct Dropped {
