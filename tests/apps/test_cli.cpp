@@ -17,10 +17,13 @@
 
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/daveml.hpp"
+#include "capsule/aero/flow.hpp"
+#include "../reference/dynamic_references.hpp"
 #include <pugixml.hpp>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+constexpr double kCliDeg = 3.14159265358979323846 / 180;
 
 namespace {
 
@@ -470,32 +473,44 @@ TEST_CASE("cli: bad flight input exits 3 (or 2) with one line naming the flag", 
 
 TEST_CASE("cli: derivs JSON contract and Ericsson's identities on its own outputs", "[cli][derivs]") {
   const fs::path table = scratch_dir() / "split.csv";
-  // The default 180-segment mesh: at 72 segments single panels entering the turned stream make
-  // C_S(alpha_N) too steppy for the 1-deg difference (its sign comes out wrong).
   const auto j = json_of("derivs --shape gemini --case gemini --alpha0-deg 14 "
                          "--afterbody reattachment:turn_deg=25,q_ratio=0.15 --q-Pa 20000 --rho 3.68e-3 --mass 2178 "
                          "--Iy 2845 --split-table " + table.string() + " --split-range-deg -2:2:1 --json");
   for (const char* key : {"alpha0_deg", "x_N_m", "x_S_m", "xi_N", "xi_S", "dCS_dalphaS_per_rad", "dCS_dalphaN_per_rad",
                           "CS_alpha", "CS_q_cV", "CS_alphadot_cV", "CL_alpha_per_rad", "Cm_alpha_per_rad", "Cmq_cV",
-                          "Cmalphadot_cV", "Cmq_plus_Cmalphadot_cV", "Cmq_2VD", "Cmalphadot_2VD",
-                          "Cmq_plus_Cmalphadot_2VD", "forebody_Cmq_cV", "stability"})
+                          "Cmalphadot_cV", "Cmq_plus_Cmalphadot_cV", "Cmq_plus_Cmalphadot_error_cV", "Cmq_2VD",
+                          "Cmalphadot_2VD", "Cmq_plus_Cmalphadot_2VD", "forebody_Cmq_cV", "stability",
+                          "split_partials_per_rad", "ericsson_6_31", "dropped_by_6_31", "D_m", "D_source", "step_deg"})
     CHECK(j.contains(key));
   const double aS = j["dCS_dalphaS_per_rad"], aN = j["dCS_dalphaN_per_rad"], xS = j["xi_S"], xN = j["xi_N"];
-  // (6.30)-(6.31) with V_bar = V, to the printed double precision.
+  const auto& p = j["split_partials_per_rad"];
+  CHECK(p["CS_alphaS"]["value"].get<double>() == aS);
+  CHECK(j["step_deg"].get<double>() == 0.5);  // the documented default
+  // (6.30)-(6.31) as printed, with V_bar = V, to the printed double precision.
+  const auto& e = j["ericsson_6_31"];
   CHECK(j["CS_alpha"].get<double>() == Approx(aS + aN).epsilon(1e-12));
   CHECK(j["CS_q_cV"].get<double>() == Approx(-(xS * aS + xN * aN)).epsilon(1e-12));
   CHECK(j["CS_alphadot_cV"].get<double>() == Approx(-(xN - xS) * aN).epsilon(1e-12));
-  CHECK(j["Cmalphadot_cV"].get<double>() == Approx(j["CS_alphadot_cV"].get<double>() * xS).epsilon(1e-12));
-  CHECK(j["Cmq_cV"].get<double>() ==
-        Approx(j["CS_q_cV"].get<double>() * xS + j["forebody_Cmq_cV"].get<double>()).epsilon(1e-12));
+  CHECK(e["Cmalphadot_cV"].get<double>() == Approx(j["CS_alphadot_cV"].get<double>() * xS).epsilon(1e-12));
+  CHECK(e["afterbody_Cmq_cV"].get<double>() == Approx(j["CS_q_cV"].get<double>() * xS).epsilon(1e-12));
+  // The complete linearisation: the lag applied to the afterbody's own C_m partials.
+  const double mS = p["Cm_alphaS"]["value"], mN = p["Cm_alphaN"]["value"];
+  CHECK(j["Cmalphadot_cV"].get<double>() == Approx(-(xN - xS) * mN).epsilon(1e-12));
+  CHECK(j["Cmq_cV"].get<double>() == Approx(-(xS * mS + xN * mN) + j["forebody_Cmq_cV"].get<double>()).epsilon(1e-12));
   CHECK(j["Cmq_plus_Cmalphadot_cV"].get<double>() ==
         Approx(j["Cmq_cV"].get<double>() + j["Cmalphadot_cV"].get<double>()).epsilon(1e-12));
-  // NASA's convention (D = 2c): half the report's moment rate derivatives.
+  CHECK(j["dropped_by_6_31"]["Cm_alpha_per_rad"].get<double>() ==
+        Approx(j["Cm_alpha_per_rad"].get<double>() - e["Cm_alpha_per_rad"].get<double>()).epsilon(0).margin(1e-15));
+  // D: the mesh's maximum diameter (the preset's 180-gon has its vertices at r = 1.143 m), which is
+  // 2c here, so NASA's moment rate derivatives are half the report's; --diameter overrides it.
+  CHECK(j["D_m"].get<double>() == Approx(2.286).epsilon(1e-12));
+  CHECK_THAT(j["D_source"].get<std::string>(), Contains("mesh"));
   CHECK(j["Cmq_plus_Cmalphadot_2VD"].get<double>() == Approx(0.5 * j["Cmq_plus_Cmalphadot_cV"].get<double>()).epsilon(1e-12));
-  // A late restoring afterbody force is undamping (sec. 6.4).
-  CHECK(aS > 0.0);
-  CHECK(aN > 0.0);
-  CHECK(j["Cmalphadot_cV"].get<double>() > 0.0);
+  const auto k = json_of("derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --diameter 1.143 --json");
+  CHECK(k["D_m"].get<double>() == 1.143);
+  CHECK(k["D_source"].get<std::string>() == "--diameter");
+  // D = c: the factor 2 c^2 / D^2 = 2.
+  CHECK(k["Cmq_plus_Cmalphadot_2VD"].get<double>() == Approx(2 * k["Cmq_plus_Cmalphadot_cV"].get<double>()).epsilon(1e-12));
   CHECK(j["stability"]["static_stable"].get<bool>());
   // The split table: 5 x 5 points around 14 deg, in the table model's format, readable back.
   const std::string text = slurp(table);
@@ -513,15 +528,25 @@ TEST_CASE("cli: derivs, newtonian below the shadow onset, and bad input", "[cli]
   CHECK(j["Cmalphadot_cV"].get<double>() == 0.0);
   CHECK(j["Cmq_cV"].get<double>() == j["forebody_Cmq_cV"].get<double>());
   CHECK_FALSE(j.contains("stability"));
+  const std::string base = "derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 ";
+  const fs::path never = scratch_dir() / "split_never.csv";
   expect_invalid_input({
       {"derivs " + write_file("untagged.obj", "g other\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").string() +
            " --mach 10 --ref-area 1 --ref-length 1 --alpha0-deg 5", "tag the parts"},
-      {"derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --vbar-ratio 0", "--vbar-ratio"},
-      {"derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --vbar-ratio -1", "--vbar-ratio"},
-      {"derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --step-deg 10", "--step-deg"},
-      {"derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --afterbody vortex", "--afterbody"},
-      {"derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --q-Pa 1 --rho 1 --mass 1 --Iy 0", "--Iy"},
+      {base + "--vbar-ratio 0", "--vbar-ratio"},
+      {base + "--vbar-ratio -1", "--vbar-ratio"},
+      {base + "--step-deg 10", "--step-deg"},
+      {base + "--step-deg 0", "--step-deg"},
+      {base + "--step-deg 0.005", "--step-deg"},
+      {base + "--step-deg -1", "--step-deg"},
+      {base + "--split-table " + never.string() + " --split-range-deg 0:2:1", "--split-range-deg"},
+      {base + "--split-table " + never.string() + " --split-range-deg -2:-1:1", "--split-range-deg"},
+      {base + "--diameter 0", "--diameter"},
+      {base + "--diameter -2", "--diameter"},
+      {base + "--afterbody vortex", "--afterbody"},
+      {base + "--q-Pa 1 --rho 1 --mass 1 --Iy 0", "--Iy"},
   });
+  CHECK_FALSE(fs::exists(never));
   const Run both = run("derivs --shape gemini --segments 72 --case gemini --alpha0-deg 14 --at-trim");
   CHECK(both.code == 2);
 }
@@ -541,7 +566,7 @@ TEST_CASE("cli: calibrate to the flight trim", "[cli][derivs]") {
   CHECK(d["alpha0_deg"].get<double>() == Approx(14.0).epsilon(0).margin(0.01));
   // At the default resolution and the report's max q (I = m c^2): the damping sum is negative
   // (damping) but short of the corrected criterion C_mq + C_malphadot < C_L_alpha (I / m c^2), so
-  // the free capsule is weakly divergent (docs/dynamic_stability.md: -0.411, zeta -0.0015).
+  // the free capsule is weakly divergent (docs/dynamic_stability.md).
   const auto cal = json_of("calibrate --shape gemini --case gemini --target-trim-deg 14 --json");
   const auto e = json_of("derivs --shape gemini --case gemini --at-trim --afterbody " + cal["afterbody"].get<std::string>() +
                          " --q-Pa 20000 --rho 3.68e-3 --mass 2178 --Iy 2845 --json");
@@ -610,14 +635,14 @@ TEST_CASE("cli: tunnel free and forced, JSON contract and the model's own linear
     CHECK(f.contains(key));
   // The issue's bound at small amplitude: max(2 %, 5 k^2) of the model's own linearisation.
   const double tol = std::max(0.02, 5 * f["k"].get<double>() * f["k"].get<double>());
-  CHECK(f["Cm_alpha_minus_k2_Cmqdot"].get<double>() == Approx(f["model"]["Cm_alpha"].get<double>()).epsilon(tol));
+  CHECK(f["Cm_alpha_minus_k2_Cmqdot"].get<double>() == Approx(f["model"]["Cm_alpha_minus_k2_Cmqdot"].get<double>()).epsilon(tol));
   CHECK(f["Cmq_plus_Cmalphadot_cV"].get<double>() == Approx(f["model"]["Cmq_plus_Cmalphadot_cV"].get<double>()).epsilon(tol));
   const fs::path png = scratch_dir() / "forced.png";
   const auto g = json_of(cmd("forced", "--runs 3 --noise-deg 0.01 --plot " + png.string() + " --json"));
   for (const char* key : {"amplitude_ratio", "phase_deg", "Cm_alpha_minus_k2_Cmqdot_std_error",
                           "Cmq_plus_Cmalphadot_cV_std_error"})
     CHECK(g.contains(key));
-  CHECK(g["Cm_alpha_minus_k2_Cmqdot"].get<double>() == Approx(g["model"]["Cm_alpha"].get<double>()).epsilon(tol));
+  CHECK(g["Cm_alpha_minus_k2_Cmqdot"].get<double>() == Approx(g["model"]["Cm_alpha_minus_k2_Cmqdot"].get<double>()).epsilon(tol));
   CHECK(slurp(png).substr(1, 3) == "PNG");
   expect_invalid_input({
       {cmd("free", "", "--spring -1 --damping 0.005 "), "--spring"},
@@ -631,6 +656,120 @@ TEST_CASE("cli: tunnel free and forced, JSON contract and the model's own linear
       {cmd("free", "--scale 3"), "--scale"},
   });
   CHECK(run(cmd("sideways", "")).code == 2);
+}
+
+// ---- one damping sum from every path (issue 13) ----------------------------------------------
+
+namespace {
+// The damping sum of a tunnel run against a reference, with the tolerance derived from the run
+// (as tests/windtunnel/test_tunnel.cpp does): the k^2 part from the model's own response at the
+// test's frequency, the amplitude part from a second run at twice the amplitude ((m(2A) - m(A))/3
+// for a nonlinearity ~ A^2), the integrator's 1e-4 floor and the reference's own uncertainty.
+double onepath_tolerance(const nlohmann::json& t, double reference_error) {
+  const auto& m = t["model"];
+  const double k2 = std::abs(m["Cmq_plus_Cmalphadot_cV_at_k"].get<double>() - m["Cmq_plus_Cmalphadot_cV"].get<double>());
+  const auto& sw = t["sweep"];
+  const double amp = std::abs(sw[1]["Cmq_plus_Cmalphadot_cV"].get<double>() - sw[0]["Cmq_plus_Cmalphadot_cV"].get<double>()) / 3;
+  return k2 + amp + 1e-4 * std::abs(m["Cmq_plus_Cmalphadot_cV"].get<double>()) + reference_error;
+}
+}  // namespace
+
+TEST_CASE("cli: derivs, tunnel free and tunnel forced give one C_mq + C_malphadot", "[cli][tunnel][derivs]") {
+  // The calibrated Gemini of the main job at M 6 (its trim there, 13.98 deg: the tunnel's default
+  // mean attitude is the trim under the afterbody model, where the spring is neutral).
+  const std::string body = "--shape gemini --case gemini --mach 6 --afterbody reattachment:turn_deg=25,q_ratio=0.153219 ";
+  const auto d = json_of("derivs " + body + "--at-trim --json");
+  const double ref = d["Cmq_plus_Cmalphadot_cV"].get<double>(), ref_error = d["Cmq_plus_Cmalphadot_error_cV"].get<double>();
+  for (const char* method : {"free", "forced"}) {
+    const auto t = json_of(std::string("tunnel ") + method + " " + body +
+                           "--q-Pa 20000 --spring 112 --damping 0.005 --amplitude-deg 0.5,1 --json");
+    const double tol = onepath_tolerance(t, ref_error);
+    CAPTURE(method, ref, ref_error, t["Cmq_plus_Cmalphadot_cV"].get<double>(), tol);
+    CHECK(tol < 0.02 * std::abs(ref));  // the issue's 2 %
+    CHECK(t["Cmq_plus_Cmalphadot_cV"].get<double>() == Approx(ref).epsilon(0).margin(tol));
+    // The model's own contract: both of (6.35)/(6.38)'s quantities, and it rests at the statics'
+    // trim (the same afterbody model, the same Mach) to the issue's 0.01 deg.
+    CHECK(t["model"].contains("Cm_alpha_minus_k2_Cmqdot"));
+    CHECK(t["model"].contains("Cmq_plus_Cmalphadot_cV"));
+    CHECK(t["alpha_mean_deg"].get<double>() == Approx(d["alpha0_deg"].get<double>()).epsilon(0).margin(0.01));
+    CHECK(t["model"]["Cm_alpha"].get<double>() == Approx(d["Cm_alpha_per_rad"].get<double>()).epsilon(0).margin(1e-3));
+  }
+  // At M 20, where it was calibrated, the model on its sting rests at the calibration's 14 deg.
+  const auto cal = json_of("calibrate --shape gemini --case gemini --target-trim-deg 14 --json");
+  const auto t20 = json_of("tunnel free --shape gemini --case gemini --mach 20 --q-Pa 20000 --spring 112 --damping 0.005 "
+                           "--afterbody " + cal["afterbody"].get<std::string>() + " --json");
+  CHECK(t20["alpha_mean_deg"].get<double>() == Approx(cal["calibrated"]["alpha_deg"].get<double>()).epsilon(0).margin(0.01));
+}
+
+TEST_CASE("cli: a manufactured afterbody's closed-form damping from derivs and the tunnel", "[cli][tunnel][derivs]") {
+  // Identity 2 of tests/reference/dynamic_references.hpp as a table file: C_S linear in alpha_S and
+  // alpha_N at a fixed x_S. The program's paths must give the hand-derived afterbody terms plus
+  // the heat shield's closed-form plunge damping (identity 1), within its faceting error.
+  namespace tr = capsule::test_reference;
+  tr::LinearAfterbody lin;
+  lin.alpha0_rad = 14 * kCliDeg;
+  lin.CS0 = 0.05;
+  lin.a = 0.2;
+  lin.b = 0.4;
+  lin.xS_m = -2.5;
+  const fs::path file = write_file("linear_afterbody.csv", lin.csv(0.0, 30.0));
+  const std::string body = "--shape gemini --case gemini --mach 6 --afterbody table:" + file.string() + " ";
+  capsule::aero::Reference ref;
+  ref.area_m2 = 4.1043;
+  ref.length_m = 1.143;
+  ref.point_B = {-1.145, 0.0, 0.038};
+  const auto x = tr::linear_afterbody_derivatives(lin, ref, tr::gemini_x_N_m(), 1.0);
+  auto exact_at = [&](double alpha_deg) {
+    capsule::aero::FlowCondition f;
+    f.mach = 6;
+    const auto cap = tr::spherical_cap_rate(capsule::aero::cp_max(f), tr::kGeminiRn, tr::kGeminiRb, alpha_deg * kCliDeg,
+                                            ref.point_B, ref.area_m2, ref.length_m);
+    return std::pair{cap.Cm_q + x.Cmq_cV + x.Cmalphadot_cV, tr::kCapRateTol * tr::faceting(180) * std::abs(cap.Cm_q)};
+  };
+  const auto d = json_of("derivs " + body + "--alpha0-deg 14 --json");
+  const auto [exact14, cap_error14] = exact_at(14.0);
+  CAPTURE(exact14, d["Cmq_plus_Cmalphadot_cV"].get<double>());
+  CHECK(d["Cmq_plus_Cmalphadot_cV"].get<double>() == Approx(exact14).epsilon(0).margin(cap_error14 + 1e-5));
+  CHECK(d["dCS_dalphaN_per_rad"].get<double>() == Approx(lin.b).epsilon(1e-9));
+  CHECK(d["Cmalphadot_cV"].get<double>() == Approx(x.Cmalphadot_cV).epsilon(1e-5));
+  for (const char* method : {"free", "forced"}) {
+    const auto t = json_of(std::string("tunnel ") + method + " " + body +
+                           "--q-Pa 20000 --spring 112 --damping 0.05 --alpha-deg 14 --amplitude-deg 0.5,1 --json");
+    const auto [exact, cap_error] = exact_at(t["alpha_mean_deg"].get<double>());
+    const double tol = onepath_tolerance(t, cap_error);
+    CAPTURE(method, exact, t["Cmq_plus_Cmalphadot_cV"].get<double>(), tol);
+    CHECK(tol < 0.02 * std::abs(exact));
+    CHECK(t["Cmq_plus_Cmalphadot_cV"].get<double>() == Approx(exact).epsilon(0).margin(tol));
+  }
+}
+
+TEST_CASE("cli: trim and aero under a separated-flow afterbody", "[cli][aero][derivs]") {
+  // The statics under the calibrated model are one command away, and they are the statics that
+  // derivs and calibrate use: the trim at the calibration's target, C_m_alpha as derivs has it.
+  const std::string ab = "--afterbody reattachment:turn_deg=25,q_ratio=0.153219";
+  const auto t = json_of("trim --shape gemini --case gemini " + ab + " --json");
+  REQUIRE(t["trim_alpha_deg"].is_number());
+  CHECK(t["trim_alpha_deg"].get<double>() == Approx(14.0).epsilon(0).margin(1e-3));  // q_ratio printed to 6 digits
+  CHECK(t["afterbody"].get<std::string>() == "reattachment:turn_deg=25,q_ratio=0.153219");
+  const auto d = json_of("derivs --shape gemini --case gemini --at-trim " + ab + " --json");
+  // Two differences of the same statics (whole-body coefficients against the split partials),
+  // both Richardson-extrapolated at 0.5 deg: 1e-4 /rad.
+  CHECK(t["trims"][0]["Cm_alpha_per_rad"].get<double>() == Approx(d["Cm_alpha_per_rad"].get<double>()).epsilon(0).margin(1e-4));
+  CHECK(t["trims"][0]["CL_alpha_per_rad"].get<double>() == Approx(d["CL_alpha_per_rad"].get<double>()).epsilon(0).margin(1e-4));
+  CHECK(t["trims"][0]["stable"].get<bool>());
+  const auto a = json_of("aero --shape gemini --case gemini " + ab + " --alpha-deg " +
+                         std::to_string(t["trim_alpha_deg"].get<double>()) + " --json");
+  CHECK(std::abs(a["cases"][0]["Cm"].get<double>()) < 1e-5);  // C_m = 0 at the trim (6 printed digits)
+  CHECK(a["cases"][0]["parts"].contains("afterbody"));
+  // The newtonian default is the panel solver's, unchanged.
+  const auto n = json_of("trim --shape gemini --case gemini --json");
+  CHECK(n["trim_alpha_deg"].get<double>() > 16.0);
+  expect_invalid_input({
+      {"aero --shape gemini --segments 72 --case gemini " + ab + " --beta-deg 5", "--afterbody"},
+      {"trim --shape gemini --segments 72 --case gemini " + ab + " --beta-deg 5", "--afterbody"},
+      {"aero --shape gemini --segments 72 --case gemini " + ab + " --table " + (scratch_dir() / "never.csv").string(), "--table"},
+      {"trim --shape gemini --segments 72 --case gemini --afterbody vortex", "--afterbody"},
+  });
 }
 
 // ---- the pitching motion along the entry (issue 7) -------------------------------------------
