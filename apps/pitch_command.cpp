@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "capsule/aero/damping.hpp"
+#include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/dynamics/pitch.hpp"
@@ -33,7 +34,8 @@ struct PitchArgs {
   std::string derivatives = "report";
   std::optional<double> damping_bracket_given;  // the report's -2 unless given
   double damping_bracket() const { return damping_bracket_given.value_or(-2.0); }
-  std::optional<double> cm_alpha, cl_alpha, cmq_sum, alpha_trim_deg;
+  std::optional<double> cm_alpha, cl_alpha, cmq_sum, cmq_sum_2VD, alpha_trim_deg;
+  std::optional<double> diameter_m;
   std::string control = "none";
   double control_period_s = 0.01;
   double moment_arm_m = 0.0, isp_s = 0.0;
@@ -61,6 +63,7 @@ struct LoadedTables {
   std::unique_ptr<PitchTables> tables;
   aero::AeroTable statics;
   std::string source;
+  std::optional<Diameter> diameter;  ///< the damping table's D, or the in-process mesh's
 };
 
 LoadedTables load_tables(const PitchArgs& a) {
@@ -75,7 +78,9 @@ LoadedTables load_tables(const PitchArgs& a) {
     if (!std::filesystem::exists(dm, ec))
       throw InputError("--tables: no " + dm.string() + " (write it with `capsule derivs ... --damping-table`)");
     t.statics = aero::AeroTable::read(st);
-    t.tables = std::make_unique<PitchTables>(t.statics, aero::DampingTable::read(dm));
+    const aero::DampingTable damping = aero::DampingTable::read(dm);
+    if (damping.diameter_m) t.diameter = Diameter{*damping.diameter_m, "damping table: " + damping.diameter_source};
+    t.tables = std::make_unique<PitchTables>(t.statics, damping);
     t.source = a.tables;
     return t;
   }
@@ -87,6 +92,7 @@ LoadedTables load_tables(const PitchArgs& a) {
   o.mach = 20.0;
   const geometry::Mesh mesh = o.mesh();
   const aero::AeroCase c = o.aero_case();
+  t.diameter = rate_diameter(std::nullopt, mesh);
   const aero::NewtonianSolver solver(mesh, o.shadow_options());
   const std::vector<double> mach = {1.5, 2, 3, 5, 10, 20, 30};
   std::vector<double> alpha;
@@ -186,9 +192,9 @@ unset multiplot)",
 
 // The report's derivatives, with the ones given on the command line instead. A given C_L_alpha
 // keeps the damping bracket (C_mq follows it) unless C_mq + C_malphadot is given too.
-PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
-  if (a.cmq_sum && a.damping_bracket_given)
-    throw UsageError("give either --damping-bracket or --cmq-plus-cmalphadot, not both");
+PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v, const Diameter& D) {
+  if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket_given.has_value()) > 1)
+    throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
   PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket());
   auto finite = [](const std::optional<double>& x, const char* flag) {
     if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
@@ -196,6 +202,7 @@ PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
   finite(a.cm_alpha, "--cm-alpha");
   finite(a.cl_alpha, "--cl-alpha");
   finite(a.cmq_sum, "--cmq-plus-cmalphadot");
+  finite(a.cmq_sum_2VD, "--cmq-plus-cmalphadot-2VD");
   if (a.alpha_trim_deg && !(std::isfinite(*a.alpha_trim_deg) && std::abs(*a.alpha_trim_deg) < 60))
     throw InputError(fmt::format("--alpha-trim-deg: must lie in (-60, 60), got {}", *a.alpha_trim_deg));
   if (a.cm_alpha) d.Cm_alpha = *a.cm_alpha;
@@ -204,6 +211,7 @@ PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v) {
     d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket());
   }
   if (a.cmq_sum) d.Cmq_cV = *a.cmq_sum;
+  if (a.cmq_sum_2VD) d.Cmq_cV = *a.cmq_sum_2VD / aero::cmq_2VD_from_cV(1.0, v.ref_length_m, D.m);  // to c/V
   if (a.alpha_trim_deg) d.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
   return d;
 }
@@ -214,7 +222,8 @@ void run_pitch(const PitchArgs& a) {
     throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
   if (a.derivatives != "report" && a.derivatives != "computed")
     throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  const bool given = a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.alpha_trim_deg;
+  const bool given =
+      a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.cmq_sum_2VD || a.alpha_trim_deg;
   if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
@@ -267,6 +276,16 @@ void run_pitch(const PitchArgs& a) {
     if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
   }
 
+  // The D of NASA's rate convention, for the inputs and outputs in it: --diameter, else the damping
+  // table's (or the in-process mesh's), else 2 c (the report's c is the maximum radius).
+  Diameter D{2 * vehicle.ref_length_m, "2 x ref_length_m (the report's c is the maximum radius)"};
+  if (a.diameter_m) {
+    if (!(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
+      throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *a.diameter_m));
+    D = {*a.diameter_m, "--diameter"};
+  } else if (lt.diameter) {
+    D = *lt.diameter;
+  }
   const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
   EntryOptions entry;
   entry.atmosphere = atm.get();
@@ -293,7 +312,7 @@ void run_pitch(const PitchArgs& a) {
     bank.sigma0_rad = std::abs(a.ld) < std::abs(ld_trim) ? std::acos(a.ld / ld_trim) : (a.ld * ld_trim >= 0 ? 0.0 : kPi);
     path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
   } else {
-    const PitchDerivatives d = given_derivatives(a, vehicle);
+    const PitchDerivatives d = given_derivatives(a, vehicle, D);
     derivs = [d](double) { return d; };
     path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
   }
@@ -377,10 +396,11 @@ void run_pitch(const PitchArgs& a) {
   j["tables"] = need_tables ? nlohmann::json(lt.source) : nlohmann::json(nullptr);
   j["control"] = to_string(control);
   j["vehicle"] = {{"mass_kg", vehicle.mass_kg}, {"Iy_kg_m2", vehicle.Iy_kg_m2}, {"ref_area_m2", vehicle.ref_area_m2},
-                  {"ref_length_m", vehicle.ref_length_m}};
-  j["derivatives_at_max_q"] = {{"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
-                               {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV},
-                               {"Cmalphadot_cV", dmq.Cmalphadot_cV}};
+                  {"ref_length_m", vehicle.ref_length_m}, {"D_m", D.m}, {"D_source", D.source}};
+  j["derivatives_at_max_q"] = {
+      {"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
+      {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV}, {"Cmalphadot_cV", dmq.Cmalphadot_cV},
+      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(dmq.Cmq_cV + dmq.Cmalphadot_cV, vehicle.ref_length_m, D.m)}};
   j["frequency_constant_rad_s_per_sqrtPa"] = number_or_null(frequency_constant(vehicle, dmq));
   j["damping_constant_per_sqrt_kg_m3"] = number_or_null(damping_constant(vehicle, dmq));
   j["bank"] = {{"sigma0_deg", bank.sigma0_rad / kDeg}, {"roll_start_s", bank.roll_start_s},
@@ -470,6 +490,10 @@ void add_pitch_command(CLI::App& app) {
   p->add_option("--cm-alpha", pa->cm_alpha, "linear model: C_m_alpha, per rad (report: -0.2)");
   p->add_option("--cl-alpha", pa->cl_alpha, "linear model: C_L_alpha, per rad (report: -1.4)");
   p->add_option("--cmq-plus-cmalphadot", pa->cmq_sum, "linear model: C_mq + C_malphadot, c/V (report's damping: -3.4)");
+  p->add_option("--cmq-plus-cmalphadot-2VD", pa->cmq_sum_2VD,
+                "linear model: C_mq + C_malphadot in NASA's convention (rates q D/(2V), moments S D), with --diameter");
+  p->add_option("--diameter", pa->diameter_m,
+                "D of NASA's rate convention, m (default: the damping table's, the in-process mesh's, else 2 c)");
   p->add_option("--alpha-trim-deg", pa->alpha_trim_deg, "linear model: the trim the motion is about, deg (report: 13)");
   p->add_option("--control", pa->control, "none | pd:K0:K1 (N m/rad, N m s/rad) | rate-deadband:DEG_S:TORQUE_NM")
       ->capture_default_str();

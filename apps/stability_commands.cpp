@@ -178,6 +178,8 @@ void run_derivs(const DerivsArgs& a) {
   if (!a.damping_table.empty()) {
     damping = aero::build_damping_table(body, c, model, table_machs, opt);
     damping->description = a.in.body_name() + "; " + damping->description;
+    damping->diameter_m = D.m;
+    damping->diameter_source = D.source;
     damping->write(a.damping_table);
     j["damping_table"] = a.damping_table;
   }

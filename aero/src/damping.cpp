@@ -179,6 +179,13 @@ void DampingTable::write(const std::filesystem::path& path) const {
   std::replace(ab.begin(), ab.end(), '\n', ' ');
   std::replace(d.begin(), d.end(), '\n', ' ');
   out << "# afterbody = " << ab << "\n";
+  if (diameter_m) {
+    if (!(std::isfinite(*diameter_m) && *diameter_m > 0))
+      throw InputError("cannot write damping table '" + path.string() + "': the diameter must be positive");
+    std::string src = diameter_source;
+    std::replace(src.begin(), src.end(), '\n', ' ');
+    out << "# diameter_m = " << *diameter_m << " (" << src << ")\n";
+  }
   out << "# description = " << d << "\n";
   out << "# per rad at the stable trim; rates non-dimensional with c/V, moments with S c (TR-651)\n";
   out << kHeader << "\n";
@@ -193,7 +200,8 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
   if (!in) throw InputError("cannot open damping table '" + path.string() + "'");
   const std::string where = "damping table '" + path.string() + "'";
   Reference ref;
-  std::string afterbody, description;
+  std::string afterbody, description, diameter_source;
+  std::optional<double> diameter;
   bool magic = false, have_ref = false, have_header = false;
   std::vector<DampingRow> rows;
   std::string line;
@@ -217,6 +225,14 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
         have_ref = true;
       }
       if (line.rfind("# afterbody = ", 0) == 0) afterbody = line.substr(14);
+      if (line.rfind("# diameter_m = ", 0) == 0) {
+        const std::string rest = line.substr(15);
+        const std::size_t open = rest.find(" (");
+        const double D = parse_number(rest.substr(0, open), at_line + " (the diameter)");
+        if (!(D > 0)) throw InputError(at_line + ": the diameter must be positive");
+        diameter = D;
+        if (open != std::string::npos && rest.back() == ')') diameter_source = rest.substr(open + 2, rest.size() - open - 3);
+      }
       if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
       continue;
     }
@@ -250,6 +266,8 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
   if (rows.empty()) throw InputError(where + ": no data rows");
   DampingTable t(std::move(rows), ref, afterbody);
   t.description = description;
+  t.diameter_m = diameter;
+  t.diameter_source = diameter_source;
   return t;
 }
 

@@ -234,7 +234,10 @@ TEST_CASE("damping: a table built per Mach, written and read back exactly", "[da
     CHECK(r.alpha_trim_rad > 0.0);
   }
 
-  for (const DampingTable& table : {t, hand_table()}) {
+  DampingTable with_D = hand_table();
+  with_D.diameter_m = 2.286;
+  with_D.diameter_source = "mesh: the largest section";
+  for (const DampingTable& table : {t, hand_table(), with_D}) {
     const auto path = scratch("round_trip.csv");
     table.write(path);
     const DampingTable back = DampingTable::read(path);
@@ -244,6 +247,8 @@ TEST_CASE("damping: a table built per Mach, written and read back exactly", "[da
     CHECK(back.reference().area_m2 == table.reference().area_m2);
     CHECK(back.reference().length_m == table.reference().length_m);
     CHECK(back.reference().point_B == table.reference().point_B);
+    CHECK(back.diameter_m == table.diameter_m);
+    CHECK(back.diameter_source == table.diameter_source);
     for (std::size_t i = 0; i < table.rows().size(); ++i) {
       const DampingRow &a = table.rows()[i], &b = back.rows()[i];
       CAPTURE(i, a, b);

@@ -589,6 +589,8 @@ TEST_CASE("cli: derivs --damping-table writes the per-Mach table the pitch integ
   CHECK(t.afterbody() == "newtonian");
   CHECK(t.reference().area_m2 == 4.1043);
   CHECK(t.reference().point_B.z() == 0.038);
+  CHECK(t.diameter_m == j["D_m"].get<double>());  // the D derivs used, from the mesh
+  CHECK_THAT(t.diameter_source, Contains("mesh"));
   // At the case's own Mach the row is the derivs output at trim (both printed to round-trip precision).
   const capsule::aero::DampingRow& r = t.rows()[2];
   CHECK(r.alpha_trim_rad * 180 / 3.14159265358979323846 == Approx(j["alpha0_deg"].get<double>()).epsilon(1e-14));
@@ -890,11 +892,25 @@ TEST_CASE("cli: pitch with given derivatives and with the tables' own", "[cli][p
   const double q = computed["max_q_Pa"].get<double>(), Cma = d["Cm_alpha_per_rad"].get<double>();
   CHECK(computed["omega_n_at_max_q_rad_s"].get<double>() ==
         Approx(std::sqrt(-4.1043 * q * 1.143 * Cma / (2178 * 1.143 * 1.143))).epsilon(1e-9));
+  // NASA's convention needs a D, and the JSON names the one used: the report's c is the maximum
+  // radius, so 2c by default (a sum of -1 per q D/(2V) is -2 per q c/V), or --diameter.
+  CHECK(neutral["vehicle"]["D_m"].get<double>() == Approx(2.286).epsilon(1e-15));
+  CHECK_THAT(neutral["vehicle"]["D_source"].get<std::string>(), Contains("2 x ref_length_m"));
+  const auto nasa = json_of("pitch --cmq-plus-cmalphadot-2VD -1 --json");
+  CHECK(nasa["derivatives_at_max_q"]["Cmq_cV"].get<double>() == Approx(-2.0).epsilon(1e-14));
+  const auto nasa_c = json_of("pitch --cmq-plus-cmalphadot-2VD -1 --diameter 1.143 --json");
+  CHECK(nasa_c["derivatives_at_max_q"]["Cmq_cV"].get<double>() == Approx(-0.5).epsilon(1e-14));  // 2 c^2 / D^2 = 2
+  CHECK(nasa_c["vehicle"]["D_source"].get<std::string>() == "--diameter");
+  CHECK(computed["vehicle"]["D_m"].get<double>() == Approx(2.286).epsilon(1e-12));  // the in-process mesh's
+  CHECK_THAT(computed["vehicle"]["D_source"].get<std::string>(), Contains("mesh"));
   // Given derivatives belong to the linear model with the report's set.
   CHECK(run("pitch --model nonlinear --cm-alpha -0.3").code == 2);
+  CHECK(run("pitch --cmq-plus-cmalphadot -1 --cmq-plus-cmalphadot-2VD -1").code == 2);
   CHECK(run("pitch --derivatives computed --cl-alpha -1").code == 2);
   CHECK(run("pitch --damping-bracket -1 --cmq-plus-cmalphadot -1").code == 2);
-  expect_invalid_input({{"pitch --alpha-trim-deg 70", "--alpha-trim-deg"}, {"pitch --cm-alpha nan", "--cm-alpha"}});
+  expect_invalid_input({{"pitch --alpha-trim-deg 70", "--alpha-trim-deg"},
+                        {"pitch --cm-alpha nan", "--cm-alpha"},
+                        {"pitch --cmq-plus-cmalphadot-2VD -1 --diameter 0", "--diameter"}});
 }
 
 // ---- aerodynamic databases (issue 8) ---------------------------------------------------------

@@ -13,12 +13,14 @@
 //   # capsule damping table 1
 //   # ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z
 //   # afterbody = <to_string(model)>
+//   # diameter_m = D (where D came from)      optional: the D of NASA's q D/(2V) convention
 //   # description = free text
 // then a header row
 //   mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV
 // and one row per Mach number, ascending. The last column is the sum of the two before it
 // (written for readers; checked on reading).
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -102,6 +104,10 @@ class DampingTable {
   const Reference& reference() const { return ref_; }
   const std::string& afterbody() const { return afterbody_; }
   std::string description;  ///< one line of free text for the file
+  /// The D of NASA's rate convention for readers converting the c/V derivatives (x_2VD = x_cV
+  /// 2 c^2 / D^2, cmq_2VD_from_cV) and where it came from; empty when the file has no such line.
+  std::optional<double> diameter_m;
+  std::string diameter_source;
 
   /// Every field linear in Mach between the two rows that bracket `mach`; outside the table the
   /// end row is held (and `*clamped`, if given, set true; false otherwise). The returned row's
