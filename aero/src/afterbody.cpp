@@ -360,6 +360,105 @@ SplitBody::SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B,
     aft_self_[i] = supporting[aft_.triangle[i]] ? 0 : 1;
     aft_azimuth_[i] = std::atan2(aft_.centroid_B[i].z(), aft_.centroid_B[i].y());
   }
+  // Edge neighbours of each afterbody panel (through the mesh's triangles).
+  std::vector<std::uint32_t> panel_of(aft_mesh.triangles.size());
+  for (std::uint32_t i = 0; i < aft_.size(); ++i) panel_of[aft_.triangle[i]] = i;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edges;
+  for (std::uint32_t t = 0; t < aft_mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = aft_mesh.triangles[t][k], b = aft_mesh.triangles[t][(k + 1) % 3];
+      edges[{std::min(a, b), std::max(a, b)}].push_back(panel_of[t]);
+    }
+  std::vector<std::vector<std::uint32_t>> nb(aft_.size());
+  for (const auto& [e, ps] : edges)
+    for (std::uint32_t p : ps)
+      for (std::uint32_t q : ps)
+        if (p != q) nb[p].push_back(q);
+  neighbour_begin_.assign(1, 0);
+  for (const auto& v : nb) {
+    neighbours_.insert(neighbours_.end(), v.begin(), v.end());
+    neighbour_begin_.push_back(static_cast<std::uint32_t>(neighbours_.size()));
+  }
+  band_subsamples_ = shadow.mode == ShadowMode::subsample ? shadow.subsamples : 4;
+}
+
+std::vector<SplitBody::Exposure> SplitBody::exposure(const Eigen::Isometry3d& front_in_aft,
+                                                     std::span<const std::uint32_t> panels,
+                                                     std::span<const Eigen::Vector3f> dirs,
+                                                     std::span<const EdgePlane> planes, std::size_t& rays,
+                                                     std::size_t& blocked) const {
+  const std::size_t n = panels.size();
+  const double offset = ray_offset_m_;
+  auto far = [&](std::size_t k, const Eigen::Vector3d& o) {
+    const EdgePlane& e = planes[k];
+    return static_cast<float>(std::max((e.point - o).dot(e.axis) / e.closing - 2 * offset, 0.0));
+  };
+  // Centroid rays.
+  std::vector<Eigen::Vector3f> origins(n);
+  std::vector<float> tfar(planes.empty() ? 0 : n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d o = aft_.centroid_B[panels[k]] + offset * aft_.normal_B[panels[k]];
+    origins[k] = o.cast<float>();
+    if (!planes.empty()) tfar[k] = far(k, o);
+  }
+  std::vector<std::uint8_t> hit(n, 0);
+  if (n) occluded(front_in_aft, origins, dirs, panels, hit, tfar);
+  rays += n;
+  std::vector<Exposure> out(n);
+  std::vector<std::int32_t> slot(aft_.size(), -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    slot[panels[k]] = static_cast<std::int32_t>(k);
+    out[k] = {hit[k] ? 0.0 : 1.0, aft_.centroid_B[panels[k]]};
+    blocked += hit[k];
+  }
+  // The band a shadow edge crosses: panels whose centroid result differs from a neighbour's.
+  std::vector<std::size_t> band;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = panels[k];
+    for (std::uint32_t m = neighbour_begin_[i]; m < neighbour_begin_[i + 1]; ++m) {
+      const std::int32_t j = slot[neighbours_[m]];
+      if (j >= 0 && hit[static_cast<std::size_t>(j)] != hit[k]) {
+        band.push_back(k);
+        break;
+      }
+    }
+  }
+  if (band.empty()) return out;
+  const std::vector<Eigen::Vector2d> pattern = subsample_pattern(band_subsamples_);
+  const std::size_t ms = pattern.size();
+  std::vector<Eigen::Vector3f> so(band.size() * ms), sd(dirs.size() == 1 ? 1 : band.size() * ms);
+  std::vector<float> sf(planes.empty() ? 0 : so.size());
+  std::vector<std::uint32_t> sp(so.size());
+  if (dirs.size() == 1) sd[0] = dirs[0];
+  for (std::size_t b = 0; b < band.size(); ++b) {
+    const std::size_t k = band[b];
+    const std::uint32_t i = panels[k];
+    const auto& c = aft_.corners_B[i];
+    for (std::size_t q = 0; q < ms; ++q) {
+      const Eigen::Vector3d o = c[0] + pattern[q].x() * (c[1] - c[0]) + pattern[q].y() * (c[2] - c[0]) +
+                                offset * aft_.normal_B[i];
+      so[b * ms + q] = o.cast<float>();
+      if (dirs.size() != 1) sd[b * ms + q] = dirs[k];
+      if (!planes.empty()) sf[b * ms + q] = far(k, o);
+      sp[b * ms + q] = i;
+    }
+  }
+  std::vector<std::uint8_t> sh(so.size(), 0);
+  occluded(front_in_aft, so, sd, sp, sh, sf);
+  rays += so.size();
+  for (std::size_t b = 0; b < band.size(); ++b) {
+    const std::size_t k = band[b];
+    std::size_t reached = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t q = 0; q < ms; ++q)
+      if (!sh[b * ms + q]) {
+        ++reached;
+        sum += so[b * ms + q].cast<double>();
+      }
+    out[k].fraction = static_cast<double>(reached) / static_cast<double>(ms);
+    if (reached) out[k].centroid_B = sum / static_cast<double>(reached) - offset * aft_.normal_B[panels[k]];
+  }
+  return out;
 }
 
 SplitBody::~SplitBody() = default;
@@ -430,30 +529,28 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   const geometry::RigidTransform front_in_aft = geometry::pitch_about(alpha_N - alpha_S, pivot_);
   const Eigen::Vector3d v = geometry::velocity_direction_B(alpha_S, 0.0);
   const Eigen::Vector3f vf = v.cast<float>();
-  const double offset = ray_offset_m_;
   const double cpm = cp_max(flow);
   const std::size_t n = aft_.size();
 
-  // Free stream: facing panels not shadowed (one ray per panel centroid).
+  // Free stream: the facing panels' shares that the front panel and the afterbody leave in the open.
   std::vector<std::uint32_t> facing;
   for (std::uint32_t i = 0; i < n; ++i)
     if (faces_flow(aft_, i, vf)) facing.push_back(i);
-  std::vector<Eigen::Vector3f> origins(facing.size());
-  for (std::size_t k = 0; k < facing.size(); ++k)
-    origins[k] = (aft_.centroid_B[facing[k]] + offset * aft_.normal_B[facing[k]]).cast<float>();
-  std::vector<std::uint8_t> hit(facing.size());
-  if (!facing.empty()) occluded(front_in_aft, origins, std::span<const Eigen::Vector3f>(&vf, 1), facing, hit);
-  L.rays_cast += facing.size();
-  std::vector<std::uint8_t> wetted(n, 0);
+  std::size_t free_blocked = 0;
+  const std::vector<Exposure> open =
+      exposure(front_in_aft, facing, std::span<const Eigen::Vector3f>(&vf, 1), {}, L.rays_cast, free_blocked);
+  // Per panel: its free-stream force (for the comparison with the turned stream below).
+  std::vector<Eigen::Vector3d> free_dF(n, Eigen::Vector3d::Zero());
+  std::vector<Exposure> free_share(n, Exposure{0.0, Eigen::Vector3d::Zero()});
   for (std::size_t k = 0; k < facing.size(); ++k) {
-    if (hit[k]) continue;
+    if (!(open[k].fraction > 0)) continue;
     const std::uint32_t i = facing[k];
-    wetted[i] = 1;
     const double s = aft_.normal_B[i].dot(v);
-    const Eigen::Vector3d dF = -cpm * s * s * aft_.area_m2[i] * aft_.normal_B[i];
-    L.F_free_over_q += dF;
-    L.M_free_over_q += aft_.centroid_B[i].cross(dF);
-    L.wetted_area_m2 += aft_.area_m2[i];
+    free_share[i] = open[k];
+    free_dF[i] = -cpm * s * s * open[k].fraction * aft_.area_m2[i] * aft_.normal_B[i];
+    L.F_free_over_q += free_dF[i];
+    L.M_free_over_q += open[k].centroid_B.cross(free_dF[i]);
+    L.wetted_area_m2 += open[k].fraction * aft_.area_m2[i];
   }
   if (!turned) return L;
 
@@ -495,9 +592,8 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   // load is then continuous as the front panel's tilt moves the stations past the panels.
   std::vector<std::uint32_t> cand;
   std::vector<Eigen::Vector3f> cand_dir;
-  std::vector<float> cand_far;
+  std::vector<EdgePlane> cand_plane;
   std::vector<double> cand_s2;
-  origins.clear();
   for (std::uint32_t i = 0; i < n; ++i) {
     const auto [lo, hi, w] = bracket_stations(az_sorted, aft_azimuth_[i]);
     const std::size_t a = order[lo], b = order[hi];
@@ -512,46 +608,32 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
     // reached: the split model's mis-aligned joint is not part of the flow it models.
     const double closing = -d.dot(axis_front);
     if (!(closing > 0)) continue;  // a stream that does not leave the edge aft-ward
-    const Eigen::Vector3d o = aft_.centroid_B[i] + offset * aft_.normal_B[i];
-    const Eigen::Vector3d p = (1 - w) * points[a] + w * points[b];
-    const double t_edge = (p - o).dot(axis_front) / closing;
     cand.push_back(i);
     cand_dir.push_back((-d).cast<float>());
-    // The edge is no obstacle (the ray stops short of it); a panel at or ahead of its plane needs
-    // no ray (a zero length: nothing can lie between it and the edge).
-    cand_far.push_back(static_cast<float>(std::max(t_edge - 2 * offset, 0.0)));
+    cand_plane.push_back({(1 - w) * points[a] + w * points[b], axis_front, closing});
     cand_s2.push_back(s2);
-    origins.push_back(o.cast<float>());
   }
-  hit.assign(cand.size(), 0);
-  if (!cand.empty()) occluded(front_in_aft, origins, cand_dir, cand, hit, cand_far);
-  L.rays_cast += cand.size();
-  // A panel that both streams reach takes the larger pressure, so the load is continuous where
-  // the windward afterbody comes out of the free stream's shadow (the shadow onset). Which one
-  // is larger depends on eta: here for the model's eta, the turned part kept per unit eta.
+  const std::vector<Exposure> reached =
+      exposure(front_in_aft, cand, cand_dir, cand_plane, L.rays_cast, L.turned_rays_blocked);
+  // A panel that both streams reach takes the larger of their loads, so the load is continuous
+  // where the windward afterbody comes out of the free stream's shadow (the shadow onset). Which
+  // one is larger depends on eta: here for the model's eta, the turned part kept per unit eta.
   for (std::size_t k = 0; k < cand.size(); ++k) {
-    if (hit[k]) {
-      ++L.turned_rays_blocked;
-      continue;
-    }
+    if (!(reached[k].fraction > 0)) continue;
     const std::uint32_t i = cand[k];
     const double s = aft_.normal_B[i].dot(-cand_dir[k].cast<double>().normalized());
     const double cp_turned = layer.cp_stagnation * cand_s2[k] * s * s;  // per unit eta
-    double cp_free = 0.0;
-    if (wetted[i]) {
-      const double sf = aft_.normal_B[i].dot(v);
-      cp_free = cpm * sf * sf;
-      if (!(layer.eta * cp_turned > cp_free)) continue;
-      // Replace the free-stream pressure by the turned stream's.
-      const Eigen::Vector3d dF0 = -cp_free * aft_.area_m2[i] * aft_.normal_B[i];
-      L.F_free_over_q -= dF0;
-      L.M_free_over_q -= aft_.centroid_B[i].cross(dF0);
-      L.wetted_area_m2 -= aft_.area_m2[i];
+    const Eigen::Vector3d dF = -cp_turned * reached[k].fraction * aft_.area_m2[i] * aft_.normal_B[i];
+    if (free_share[i].fraction > 0) {
+      if (!(layer.eta * dF.norm() > free_dF[i].norm())) continue;
+      // Replace the free-stream load by the turned stream's.
+      L.F_free_over_q -= free_dF[i];
+      L.M_free_over_q -= free_share[i].centroid_B.cross(free_dF[i]);
+      L.wetted_area_m2 -= free_share[i].fraction * aft_.area_m2[i];
     }
-    const Eigen::Vector3d dF = -cp_turned * aft_.area_m2[i] * aft_.normal_B[i];
     L.F_turned_per_eta += dF;
-    L.M_turned_per_eta += aft_.centroid_B[i].cross(dF);
-    L.reached_area_m2 += aft_.area_m2[i];
+    L.M_turned_per_eta += reached[k].centroid_B.cross(dF);
+    L.reached_area_m2 += reached[k].fraction * aft_.area_m2[i];
   }
   return L;
 }

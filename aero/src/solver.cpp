@@ -12,10 +12,6 @@
 #include "capsule/geometry/transform.hpp"
 
 namespace capsule::aero {
-namespace {
-
-// Barycentric (u, v) of the centroids of the k x k congruent sub-triangles of a triangle
-// (k(k+1)/2 pointing up, k(k-1)/2 pointing down), each carrying 1/k^2 of the area.
 std::vector<Eigen::Vector2d> subsample_pattern(int k) {
   std::vector<Eigen::Vector2d> uv;
   for (int i = 0; i < k; ++i)
@@ -25,6 +21,8 @@ std::vector<Eigen::Vector2d> subsample_pattern(int k) {
     }
   return uv;
 }
+
+namespace {
 
 // Lanes of the float pass: each lane sums its own panels, so the loop vectorises without
 // reassociating a reduction; lane sums go to double every block.

@@ -149,7 +149,9 @@ AfterbodyForce afterbody_force(const AfterbodyLoad& load, const Reference& ref);
 class SplitBody {
  public:
   /// Throws capsule::InputError when the mesh has no front panel (heat_shield/shoulder), no
-  /// afterbody (afterbody/base) or no edge between them, naming how to tag the parts.
+  /// afterbody (afterbody/base) or no edge between them, naming how to tag the parts. `shadow`
+  /// sets the whole-body solver's mode; on the afterbody, panels that a shadow edge crosses get
+  /// K x K sub-samples (K = shadow.subsamples in subsample mode, else 4) whatever the mode.
   SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B, const ShadowOptions& shadow = {});
   ~SplitBody();
   SplitBody(SplitBody&&) noexcept;
@@ -196,7 +198,28 @@ class SplitBody {
   std::unique_ptr<geometry::RayScene> front_scene_, aft_scene_;
   std::vector<std::uint8_t> aft_self_;  ///< per afterbody panel: may be shadowed by the afterbody
   std::vector<double> aft_azimuth_;     ///< per afterbody panel: atan2(z, y) of its centroid
+  /// The afterbody panels sharing an edge with panel i: [neighbour_begin_[i], neighbour_begin_[i + 1]).
+  std::vector<std::uint32_t> neighbour_begin_, neighbours_;
+  int band_subsamples_ = 4;             ///< K of the K x K sub-samples across a shadow edge
   double ray_offset_m_ = 0.0;
+  /// Where a stream's ray ends: the plane of the shoulder edge through `point` normal to `axis`
+  /// (the front panel's x_B), `closing` = -d . axis; the ray from o runs to (point - o) . axis / closing.
+  struct EdgePlane {
+    Eigen::Vector3d point, axis;
+    double closing = 1.0;
+  };
+  /// The share of each panel `panels[k]` that the stream reaches and its centroid: one ray from the
+  /// centroid, and K x K sub-sample rays where a shadow edge passes (the centroid result differs
+  /// from an edge neighbour's among `panels`), so the load moves smoothly as an edge sweeps a panel.
+  /// `dirs` toward the stream's source, one per panel or one for all; `planes` empty (rays without
+  /// end) or one per panel. Counts the rays cast and the centroid rays blocked.
+  struct Exposure {
+    double fraction = 1.0;
+    Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();
+  };
+  std::vector<Exposure> exposure(const Eigen::Isometry3d& front_in_aft, std::span<const std::uint32_t> panels,
+                                 std::span<const Eigen::Vector3f> dirs, std::span<const EdgePlane> planes,
+                                 std::size_t& rays, std::size_t& blocked) const;
   /// out[i] = 1 if the ray (afterbody frame) from origins[i] along dirs[i] (or dirs[0] for all)
   /// hits the front panel at pose front_in_aft or the afterbody within tfar[i] (empty: unlimited);
   /// `panels[i]` selects the self test.

@@ -44,6 +44,11 @@ struct ShadowOptions {
   bool cull_supporting = true;
   void validate() const;
 };
+/// Barycentric (u, v) of the centroids of the k x k congruent sub-triangles of a triangle
+/// (k(k+1)/2 pointing up, k(k-1)/2 pointing down), each carrying 1/k^2 of the area: the
+/// sub-samples of ShadowMode::subsample; a point is c0 + u (c1 - c0) + v (c2 - c0).
+std::vector<Eigen::Vector2d> subsample_pattern(int k);
+
 /// "centroid" or "subsample:K" (K >= 1). Throws capsule::InputError naming --shadow.
 ShadowOptions parse_shadow_options(std::string_view text);
 std::string to_string(const ShadowOptions& options);
