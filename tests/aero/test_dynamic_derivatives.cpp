@@ -54,6 +54,28 @@ TEST_CASE("ericsson: the relations (6.30)-(6.31)", "[ericsson]") {
   CHECK_THROWS_AS(ericsson(none), InputError);
 }
 
+TEST_CASE("ericsson: the lag applied to a coefficient is (6.31) for a fixed arm", "[ericsson]") {
+  // lagged() with X = xi_S C_S (X,aS = xi_S C_S,aS, X,aN = xi_S C_S,aN) must give (6.31)'s C_m
+  // terms; and by hand: X_q = -(xi_S X,aS + xi_N X,aN), X_alphadot = -(xi_N - xi_S)/(V_bar/V) X,aN.
+  EricssonInput in;
+  in.dCS_dalphaS = 0.30;
+  in.dCS_dalphaN = 0.20;
+  in.xi_S = -1.2;
+  in.xi_N = 0.85;
+  in.vbar_ratio = 0.8;
+  const EricssonDerivatives e = ericsson(in);
+  const LaggedCoefficient m = lagged(in.xi_S * in.dCS_dalphaS, in.xi_S * in.dCS_dalphaN, in.xi_S, in.xi_N, 0.8);
+  CHECK(m.alpha == Approx(-1.2 * 0.5).epsilon(1e-15));
+  CHECK(m.alpha == Approx(e.Cm_alpha - in.Cmbar_alpha).epsilon(1e-15));
+  CHECK(m.q_cV == Approx(e.Cmq_cV).epsilon(1e-15));
+  CHECK(m.alphadot_cV == Approx(e.Cmalphadot_cV).epsilon(1e-15));
+  const LaggedCoefficient x = lagged(0.7, -0.3, -0.5, 0.9, 2.0);
+  CHECK(x.alpha == Approx(0.4).epsilon(1e-15));
+  CHECK(x.q_cV == Approx(-(-0.5 * 0.7 + 0.9 * -0.3)).epsilon(1e-15));
+  CHECK(x.alphadot_cV == Approx(-(0.9 + 0.5) / 2.0 * -0.3).epsilon(1e-15));
+  CHECK_THROWS_AS(lagged(1, 1, -1, 1, 0.0), InputError);
+}
+
 TEST_CASE("ericsson: rate conventions", "[ericsson]") {
   // x_2VD = (2V/D) dC/dq over x_cV = (V/c) dC/dq = 2c/D: 1 for D = 2c, 2 for D = c.
   CHECK(force_rate_2VD_from_cV(-1.0, 1.143, 2.286) == Approx(-1.0).epsilon(1e-15));
