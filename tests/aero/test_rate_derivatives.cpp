@@ -1,7 +1,9 @@
 // Quasi-steady pitch-rate derivatives of the panel model (rate_derivatives.hpp) against
 // closed forms (sphere, spherical cap, flat disc) with the error falling at a measured
 // order, against central differences of the pitching body's coefficients (Gemini, and a
-// shadowed stepped Gemini), and the conversion to NASA's convention.
+// shadowed stepped Gemini), and the conversion to NASA's convention; and the error of the
+// fixed shadow mask, against the shadow recomputed at the rate (evaluate_pitching_moving_shadow)
+// and the stepped Gemini's rim-shadow boundary term in closed form.
 //
 // One identity serves the curved bodies: on a sphere of centre O, rotation about O moves no
 // surface point along its normal (n . (omega x (r - O)) = 0), so pitching at q about P is,
@@ -13,8 +15,12 @@
 // with every force through O: C_m_q = (l_z dCF_x - l_x dCF_z) / c.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "capsule/aero/cases.hpp"
@@ -22,6 +28,7 @@
 #include "capsule/aero/reference/newtonian.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../reference/dynamic_references.hpp"
 
 using namespace capsule;
 using namespace capsule::aero;
@@ -50,24 +57,164 @@ constexpr double kOrderLo = 1.7, kOrderHi = 2.3;
 // The faceting scale at n azimuthal segments.
 double faceting(int n) { return std::pow(kPi / n, 2); }
 
-// The closed form of the header comment for a body whose load passes through O: the force
-// coefficient CF_B = (-C_A, 0, -C_N) and its alpha derivative (body axes), l = O - P.
-struct PlungeRate {
-  double Cm_q, CN_q, CA_q;
-};
-PlungeRate plunge_rate(double alpha, double CA, double CN, double CA_a, double CN_a, const Eigen::Vector3d& l,
-                       double c) {
-  const Eigen::Vector3d v(std::cos(alpha), 0, std::sin(alpha)), zW(-std::sin(alpha), 0, std::cos(alpha));
-  const Eigen::Vector3d g = Eigen::Vector3d::UnitY().cross(l) / c;
-  const Eigen::Vector3d CF(-CA, 0, -CN), CF_a(-CA_a, 0, -CN_a);
-  const Eigen::Vector3d dCF = 2 * v.dot(g) * CF + zW.dot(g) * CF_a;
-  return {(l.z() * dCF.x() - l.x() * dCF.z()) / c, -dCF.z(), -dCF.x()};
-}
+using test_reference::sphere_centre_rate;  // identity 1 of tests/reference/dynamic_references.hpp
+using test_reference::SphereCentreRate;
 
 const NewtonianSolver& gemini_solver() {
   static const NewtonianSolver solver(geometry::generate_shape("gemini"));
   return solver;
 }
+
+// The stepped Gemini (180 segments) with 4 x 4 sub-samples: a moving shadow boundary
+// changes the mask by 1/16 of a panel at a time.
+ShadowOptions subsample4() {
+  ShadowOptions o;
+  o.mode = ShadowMode::subsample;
+  o.subsamples = 4;
+  return o;
+}
+const NewtonianSolver& stepped_solver() {
+  static const NewtonianSolver solver(geometry::generate_shape("gemini-stepped"), subsample4());
+  return solver;
+}
+
+// The fixed mask's error measured at step h: the differences of D(q_hat) = C_moving(q_hat) -
+// C_fixed(q_hat) (evaluate_pitching_moving_shadow minus evaluate_pitching on the mask of
+// q = 0), central (D(h) - D(-h)) / 2h and one-sided (D(h) - D(0)) / h, (D(0) - D(-h)) / h.
+// C_fixed is exactly quadratic in q_hat (while no wetted s crosses 0), so D holds the mask's
+// motion alone: the one-sided differences carry no truncation error from the smooth part,
+// and the central one equals (moving-shadow central difference) - rate_derivatives().
+struct MaskError {
+  double Cm_q, CN_q, Cm_q_fwd, CN_q_fwd, Cm_q_bwd, CN_q_bwd;
+};
+MaskError mask_error(const NewtonianSolver& solver, const ShadowMask& mask, const AeroCase& c, double h,
+                     PitchingShadowPath path = PitchingShadowPath::particle_path) {
+  std::array<double, 3> dm{}, dn{};  // D at -h, 0, h
+  for (int k = 0; k < 3; ++k) {
+    const double q = (k - 1) * h;
+    const AeroResult m = evaluate_pitching_moving_shadow(solver, c, mask.attitude, q, solver.options(), path);
+    const AeroResult f = evaluate_pitching(solver, mask, c, q);
+    dm[k] = m.total.Cm - f.total.Cm;
+    dn[k] = m.total.CN - f.total.CN;
+  }
+  return {(dm[2] - dm[0]) / (2 * h), (dn[2] - dn[0]) / (2 * h), (dm[2] - dm[1]) / h,
+          (dn[2] - dn[1]) / h,       (dm[1] - dm[0]) / h,       (dn[1] - dn[0]) / h};
+}
+
+// The fixed mask's error on the stepped Gemini in closed form (up to a quadrature), for
+// 13.2 deg < alpha < 20 deg. On the smooth body the RCS cylinder and R&R frustum are lit
+// where the stream clears the sharp shoulder rim (radius R_max in the plane of station
+// s_sh): every cabin-cone section projects along v_hat inside the rim (r(s) + (s - s_sh)
+// tan(alpha) < R_max while alpha < delta, the cone's half-angle), so the rim is the whole
+// silhouette, and the cone itself faces away from the flow. A surface point X(s, phi) (phi
+// from the windward +z_B) is lit iff g > 0, g = (distance from the axis where its backward
+// path crosses the rim's plane) - R_max. The path of PitchingShadowPath, to first order
+//   x(tau) = X + tau v_hat + q_hat D(tau),  D = y_B x (tau (X - P) + tau^2 v_hat / 2) / c
+// (without the tau^2 term: the tangent), crosses the plane displaced by q_hat (D - (D_x / v_x)
+// v_hat) at tau0 = (x_rim - X_x) / v_x, so dg/dq_hat = e . (D - (D_x / v_x) v_hat), e the unit
+// radial direction of the crossing. A coefficient of the lit surface is the integral of
+// H(g) f ds dphi, f its density (Cp_max s0^2, the area element, the arm); at fixed Cp its
+// q_hat-derivative is the boundary term
+//   dC/dq_hat = integral dphi f(s_b) (dg/dq_hat) / |dg/ds|,   g(s_b, phi) = 0,
+// which is the whole first-order difference between the moving and the fixed mask.
+struct BoundaryTerm {
+  double Cm_q = 0, CN_q = 0;
+};
+BoundaryTerm rim_shadow_boundary_term(double alpha, const AeroCase& c, PitchingShadowPath path) {
+  const auto param = [](const std::string& name) {
+    for (const auto& p : geometry::shape_preset("gemini-stepped").parameters)
+      if (p.name == name) return p.default_value;
+    FAIL("no parameter " << name);
+    return 0.0;
+  };
+  REQUIRE(param("shoulder-radius") == 0.0);  // a sharp rim
+  const double R_n = param("nose-radius"), R = param("max-radius"), delta = param("cone-half-angle-deg") * kDeg;
+  const double r_rcs = param("rcs-radius"), s_rcs = param("rcs-aft-station"), L = param("length");
+  const double r_tail = param("tail-radius");
+  const double s_sh = R_n - std::sqrt(R_n * R_n - R * R);   // the rim's station
+  const double s_c = s_sh + (R - r_rcs) / std::tan(delta);  // the cone's end: the concave corner
+  const double slope = (r_tail - r_rcs) / (L - s_rcs);     // dr/ds of the frustum
+  REQUIRE(alpha < delta);
+  const Eigen::Vector3d v(std::cos(alpha), 0, std::sin(alpha)), y = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d& P = c.ref.point_B;
+  const double bend = path == PitchingShadowPath::particle_path ? 0.5 : 0.0;
+  const double cpm = cp_max(c.flow), S = c.ref.area_m2, cl = c.ref.length_m;
+  const auto r_of = [&](double s) { return s < s_rcs ? r_rcs : r_rcs + (s - s_rcs) * slope; };
+  const auto k_of = [&](double s) { return s < s_rcs ? 0.0 : slope; };
+  const auto X_of = [&](double s, double phi) -> Eigen::Vector3d {
+    return {-s, r_of(s) * std::sin(phi), r_of(s) * std::cos(phi)};
+  };
+  const auto n_of = [&](double s, double phi) -> Eigen::Vector3d {
+    return Eigen::Vector3d(k_of(s), std::sin(phi), std::cos(phi)) / std::hypot(1.0, k_of(s));
+  };
+  const auto crossing = [&](double s, double phi) -> Eigen::Vector3d {
+    const Eigen::Vector3d X = X_of(s, phi);
+    return X + ((-s_sh - X.x()) / v.x()) * v;
+  };
+  const auto g = [&](double s, double phi) {
+    const Eigen::Vector3d x = crossing(s, phi);
+    return std::hypot(x.y(), x.z()) - R;
+  };
+  const auto dg_dq = [&](double s, double phi) {
+    const Eigen::Vector3d X = X_of(s, phi), x = crossing(s, phi);
+    const double tau0 = (-s_sh - X.x()) / v.x();
+    const Eigen::Vector3d D = y.cross(tau0 * (X - P) + bend * tau0 * tau0 * v) / cl;
+    const Eigen::Vector3d Dq = D - (D.x() / v.x()) * v;
+    return (x.y() * Dq.y() + x.z() * Dq.z()) / std::hypot(x.y(), x.z());
+  };
+  // Midpoint rule in phi over the windward-to-leeward half, doubled (the integrands of C_m
+  // and C_N are even in phi); converged to 3e-6 relative at 4000 (against 16000).
+  constexpr int kPhi = 4000;
+  BoundaryTerm out;
+  const double dphi = kPi / kPhi;
+  for (int j = 0; j < kPhi; ++j) {
+    const double phi = (j + 0.5) * dphi;
+    if (!(g(L, phi) > 0.0) || !(g(s_c, phi) < 0.0)) continue;  // no boundary on this generator
+    double a = s_c, b = L;
+    for (int it = 0; it < 60; ++it) (g(0.5 * (a + b), phi) > 0.0 ? b : a) = 0.5 * (a + b);
+    const double sb = 0.5 * (a + b);
+    const Eigen::Vector3d X = X_of(sb, phi), n = n_of(sb, phi);
+    const double s0 = n.dot(v);
+    if (!(s0 > 0.0)) continue;  // a leeward edge carries no pressure
+    constexpr double kDs = 1e-6;  // m; g is smooth in s within a piece
+    const double gs = (g(std::min(sb + kDs, L), phi) - g(std::max(sb - kDs, s_c), phi)) /
+                      (std::min(sb + kDs, L) - std::max(sb - kDs, s_c));
+    const double dA = r_of(sb) * std::hypot(1.0, k_of(sb));  // per ds dphi
+    const double cp = cpm * s0 * s0;
+    const double weight = 2.0 * dphi * dA * dg_dq(sb, phi) / std::abs(gs);
+    out.Cm_q += weight * (X - P).cross(-cp * n).y() / (S * cl);  // M_y of -Cp n dA about P
+    out.CN_q += weight * cp * n.z() / S;                         // C_N = -F_z / (q S)
+  }
+  return out;
+}
+
+// The ladder of steps of the moving-shadow differences. The rim's shadow on the RCS
+// cylinder moves by 1.5 m per unit q_hat at 19 deg (the closed form at phi = 0; 3.7 m along
+// the tangent), so h = 0.005 moves it 7.5 mm, about one row of sub-samples (panels of
+// 4 cm, 4 x 4 sub-samples): at these steps the differences agree with each other and with
+// the boundary term to the tolerances below. At h = 0.002 and 0.001 single rows of
+// sub-samples show (the values scatter by up to 6e-3, measured). Just above 20 deg the
+// steps reach the cabin cone's grazing (at 21 deg the one-sided slopes differ by 7.6e-3 at
+// h = 0.01, 2.5e-4 at 0.002, measured), so 20 deg has checks of its own and 20-21 deg none.
+constexpr std::array<double, 3> kLadder{0.02, 0.01, 0.005};
+
+// The fixed mask's error on the stepped Gemini, bounded: |moving - fixed| of C_m_q and C_N_q.
+// The boundary term above peaks as alpha -> 20 deg from below, at 0.0375 (C_m_q) and 0.049
+// (C_N_q) (over 13.2 < alpha < 20 deg; 0 below 13.2 deg, where the rim's shadow covers
+// the afterbody); the panel model's differences add at most kBoundaryTermTol. Above 20 deg
+// (the cone lit) the error falls steeply (measured 0.019 at 20.2 deg, 0.0024 at 21, -0.0039
+// at 23, -0.0023 at 25, -0.0006 at 30). Bounds of 0.05 and 0.065 leave about 25 % over the
+// largest plus the tolerance; the tests fail if the fixed mask were wrong by more.
+constexpr double kFixedMaskCmqBound = 0.05, kFixedMaskCNqBound = 0.065;
+
+// The panel model's moving-shadow error against the closed-form boundary term. Its error
+// sources: the chords of the curved path (each departs by <= 0.45 % of the path's bending,
+// which is moving-minus-tangent, <= 0.21 in C_m_q at 15-19 deg: <= 1e-3), the 180-segment
+// faceting (the error changes by <= 6e-4 from 180 to 360 segments, measured) and the
+// sub-sample steps of the mask (<= 1e-3 between the ladder's steps, measured): 3e-3 covers
+// their sum 2.6e-3. The largest difference measured is 1.1e-3 (1.9e-3 for the one-sided
+// slope at 20 deg).
+constexpr double kBoundaryTermTol = 3e-3;
 
 }  // namespace
 
@@ -113,8 +260,8 @@ TEST_CASE("rate derivatives: sphere pitching about an off-centre point", "[rate]
     const double sa = std::sin(a * kDeg), ca = std::cos(a * kDeg);
     const double cm = -(cp / 2) * std::pow(L / R, 2) * (1 + sa * sa);
     const double cn = -(cp / 2) * (L / R) * (1 + sa * sa), cax = -(cp / 2) * (L / R) * sa * ca;
-    // The same from the general plunge formula (a check of that formula, used below).
-    const PlungeRate pr = plunge_rate(a * kDeg, cp / 2 * ca, cp / 2 * sa, -cp / 2 * sa, cp / 2 * ca, {L, 0, 0}, R);
+    // The same from the general sphere-centre formula (a check of that formula, used below).
+    const SphereCentreRate pr = sphere_centre_rate(a * kDeg, cp / 2 * ca, cp / 2 * sa, -cp / 2 * sa, cp / 2 * ca, {L, 0, 0}, R);
     CHECK(pr.Cm_q == Approx(cm).epsilon(1e-14));
     CHECK(pr.CN_q == Approx(cn).epsilon(1e-14));
     CHECK(pr.CA_q == Approx(cax).epsilon(0).margin(1e-14));
@@ -161,7 +308,7 @@ TEST_CASE("rate derivatives: spherical cap (the Gemini heat shield alone) about 
     const auto k = reference::spherical_cap(cp, t, al);
     const double CA_a = cp * ca * sa * (st2 / 2 - (1 + std::cos(t) * std::cos(t)));
     const double CN_a = cp * std::cos(2 * al) * st2 / 2;
-    const PlungeRate pr = plunge_rate(al, k.CA * area_ratio, k.CN * area_ratio, CA_a * area_ratio,
+    const SphereCentreRate pr = sphere_centre_rate(al, k.CA * area_ratio, k.CN * area_ratio, CA_a * area_ratio,
                                       CN_a * area_ratio, l, c.ref.length_m);
     std::vector<double> em, en;
     for (int n : {45, 90, 180}) {
@@ -298,6 +445,181 @@ TEST_CASE("rate derivatives: partly shadowed panels use their wetted fraction an
   }
 }
 
+TEST_CASE("rate derivatives: moving shadow = the solver's at q = 0, the fixed mask exact on the convex Gemini",
+          "[rate][gemini]") {
+  // Without culling every facing panel casts its shadow ray (the curved path, 32 chords),
+  // so the moving shadow is traced, not assumed: on the convex Gemini no ray may hit. A
+  // straight ray leaving a facet of a convex polyhedron never meets it again; the path
+  // bends by q_hat tau^2 / (2c), ~1e-2 m over the body (tau ~ 4.7 m) at h = 1e-3, so only a
+  // sample leaving at s < q_hat tau / (2c) ~ 2e-3 could come back across its own plane. Then
+  // the moving-shadow difference is the fixed-mask derivative: the only shadow boundary is
+  // the terminator (s = 0). Centroid mode: the samples are the panels.
+  ShadowOptions o;
+  o.cull_supporting = false;
+  const NewtonianSolver solver(geometry::generate_shape("gemini"), o);
+  const AeroCase c = case_preset("gemini");
+  // h = 1e-3 and 1e-9 as in "analytic = central difference of the pitching body (Gemini)":
+  // no wetted panel's s crosses 0 within the step, rounding ~1e-12 (measured <= 8e-13 in
+  // C_m_q and C_N_q, 5e-12 in C_A_q); one spurious hit on a panel of s > 0.05 would move the
+  // difference by more than 1e-3, and one on a grazing panel of s ~ 2e-3 by ~1e-6.
+  constexpr double kStep = 1e-3, kCentralTol = 1e-9;
+  constexpr double kFloatPassTol = 1e-6;  // the solver's float integration pass (test_newtonian.cpp)
+  for (double a : {0.0, 13.0, 17.0, 25.0, 40.0}) {
+    const Attitude at{a * kDeg, 0.0};
+    const ShadowMask mask = solver.shadow(at);
+    REQUIRE(mask.rays_cast == mask.facing);  // a ray per facing panel
+    CHECK(mask.not_wetted.empty());          // convex: nothing shadowed at q = 0
+    const RateDerivatives d = rate_derivatives(solver, mask, c);
+    const AeroResult e0 = evaluate(solver.integrate(mask), c.flow, c.model, c.ref);
+    const AeroResult r0 = evaluate_pitching_moving_shadow(solver, c, at, 0.0);
+    const AeroResult rp = evaluate_pitching_moving_shadow(solver, c, at, kStep);
+    const AeroResult rm = evaluate_pitching_moving_shadow(solver, c, at, -kStep);
+    CAPTURE(a, d, r0.total, e0.total);
+    CHECK(r0.total.Cm == Approx(e0.total.Cm).epsilon(0).margin(kFloatPassTol));
+    CHECK(r0.total.CN == Approx(e0.total.CN).epsilon(0).margin(kFloatPassTol));
+    CHECK(r0.total.CA == Approx(e0.total.CA).epsilon(0).margin(kFloatPassTol));
+    CHECK(r0.wetted_fraction == Approx(e0.wetted_fraction).epsilon(0).margin(kFloatPassTol));
+    CHECK(d.Cm_q == Approx((rp.total.Cm - rm.total.Cm) / (2 * kStep)).epsilon(0).margin(kCentralTol));
+    CHECK(d.CN_q == Approx((rp.total.CN - rm.total.CN) / (2 * kStep)).epsilon(0).margin(kCentralTol));
+    CHECK(d.CA_q == Approx((rp.total.CA - rm.total.CA) / (2 * kStep)).epsilon(0).margin(kCentralTol));
+  }
+  // With culling (the default) no panel of the convex Gemini casts a ray at all.
+  CHECK(gemini_solver().num_shadow_candidates() == 0);
+}
+
+TEST_CASE("rate derivatives: the fixed mask's error on the stepped Gemini is the rim shadow's boundary term",
+          "[rate]") {
+  // Below the 13.2-deg hull-line angle the shoulder rim's shadow covers the whole afterbody
+  // at any small rate: the moving shadow is the fixed one and so is the derivative. Between
+  // 13.2 and 20 deg the rim's shadow boundary crosses the loaded RCS cylinder and frustum
+  // and moves with q: moving - fixed must be the closed-form boundary term
+  // (rim_shadow_boundary_term) at every step of the ladder for the particle path, and at
+  // its smallest for the tangent (whose boundary moves 2.5 times faster).
+  const NewtonianSolver& solver = stepped_solver();
+  const AeroCase c = case_preset("gemini");
+  constexpr double kFloatPassTol = 1e-6, kCentralTol = 1e-9;  // as for the convex Gemini
+  for (double a : {10.0, 15.0, 19.0}) {
+    const Attitude at{a * kDeg, 0.0};
+    const ShadowMask mask = solver.shadow(at);
+    const RateDerivatives d = rate_derivatives(solver, mask, c);
+    const AeroResult e0 = evaluate(solver.integrate(mask), c.flow, c.model, c.ref);
+    const AeroResult r0 = evaluate_pitching_moving_shadow(solver, c, at, 0.0);
+    CAPTURE(a, d);
+    CHECK(r0.total.Cm == Approx(e0.total.Cm).epsilon(0).margin(kFloatPassTol));
+    CHECK(r0.total.CN == Approx(e0.total.CN).epsilon(0).margin(kFloatPassTol));
+    CHECK(r0.wetted_fraction == Approx(e0.wetted_fraction).epsilon(0).margin(kFloatPassTol));
+    // Not vacuous: the shadow's whole effect on the derivatives (every facing panel
+    // wetted, no rays) is far beyond the comparison's tolerance; a moving shadow that cast
+    // no ray would be off by it.
+    ShadowMask unshadowed = mask;
+    unshadowed.not_wetted.clear();
+    const RateDerivatives u = rate_derivatives(solver, unshadowed, c);
+    CAPTURE(u.Cm_q, u.CN_q);
+    CHECK(std::abs(u.Cm_q - d.Cm_q) > 8 * kBoundaryTermTol);
+    CHECK(std::abs(u.CN_q - d.CN_q) > 8 * kBoundaryTermTol);
+    if (a == 10.0) {
+      const MaskError e = mask_error(solver, mask, c, kLadder[0]);
+      CAPTURE(e.Cm_q, e.CN_q);
+      CHECK(std::abs(e.Cm_q) < kCentralTol);
+      CHECK(std::abs(e.CN_q) < kCentralTol);
+      continue;
+    }
+    const BoundaryTerm b = rim_shadow_boundary_term(a * kDeg, c, PitchingShadowPath::particle_path);
+    const BoundaryTerm bt = rim_shadow_boundary_term(a * kDeg, c, PitchingShadowPath::local_tangent);
+    CAPTURE(b.Cm_q, b.CN_q, bt.Cm_q, bt.CN_q);
+    // The term is resolved (a mask held fixed, error 0, fails the comparison), within the
+    // bound, and the path's bending matters (the tangent's term is 4-22 times larger).
+    CHECK(std::abs(b.Cm_q) > 3 * kBoundaryTermTol);
+    CHECK(std::abs(b.CN_q) > 2 * kBoundaryTermTol);
+    CHECK(std::abs(b.Cm_q) < kFixedMaskCmqBound);
+    CHECK(std::abs(b.CN_q) < kFixedMaskCNqBound);
+    CHECK(std::abs(bt.Cm_q - b.Cm_q) > 30 * kBoundaryTermTol);
+    // No shadow at all is not the moving shadow either.
+    CHECK(std::abs((u.Cm_q - d.Cm_q) - b.Cm_q) > 8 * kBoundaryTermTol);
+    for (double h : kLadder) {
+      const MaskError e = mask_error(solver, mask, c, h);
+      CAPTURE(h, e.Cm_q, e.CN_q);
+      CHECK(e.Cm_q == Approx(b.Cm_q).epsilon(0).margin(kBoundaryTermTol));
+      CHECK(e.CN_q == Approx(b.CN_q).epsilon(0).margin(kBoundaryTermTol));
+      CHECK(std::abs(e.Cm_q) < kFixedMaskCmqBound);
+      CHECK(std::abs(e.CN_q) < kFixedMaskCNqBound);
+    }
+    // The straight tangent rays give the tangent's term (one step): both paths are traced
+    // as modelled, and the comparison tells them apart.
+    const MaskError t = mask_error(solver, mask, c, kLadder[2], PitchingShadowPath::local_tangent);
+    CAPTURE(t.Cm_q, t.CN_q);
+    CHECK(t.Cm_q == Approx(bt.Cm_q).epsilon(0).margin(kBoundaryTermTol));
+    CHECK(t.CN_q == Approx(bt.CN_q).epsilon(0).margin(kBoundaryTermTol));
+  }
+}
+
+TEST_CASE("rate derivatives: the fixed mask's error on the stepped Gemini at the cabin cone's grazing (20 deg) and "
+          "beyond (25 deg)",
+          "[rate]") {
+  // At 20 deg the 20-deg cabin cone's windward generator is parallel to the stream (s0 = 0,
+  // its facets just leeward) and the rim's shadow boundary on the RCS cylinder starts at the
+  // concave corner behind it, so within a step the geometry of the boundary changes. The
+  // slope for q_hat > 0 converges like those below 20 deg, to the closed form's limit from
+  // below; the one for q_hat < 0 approaches the same limit from below only as ~sqrt(h)
+  // (0.007, 0.015, 0.023, 0.029 at h = 0.02, 0.01, 0.005, 0.002, measured), and so does the
+  // central difference. At 25 deg the cone is lit and the error is small.
+  const NewtonianSolver& solver = stepped_solver();
+  const AeroCase c = case_preset("gemini");
+  // At 25 deg the ladder's steps must agree to a third of kBoundaryTermTol: over ten times
+  // the spread measured (7e-5 in C_m_q, 4e-5 in C_N_q), a fiftieth of the bound.
+  constexpr double kLadderTol = 1e-3;
+  // Per halving of h the slow side's distance to the limit must shrink by more than 1.2
+  // (sqrt(2) = 1.41 expected; measured 1.38 and 1.50 at 180 segments, 1.39 at 360).
+  constexpr double kSqrtConvergence = 1.2;
+  {
+    const ShadowMask mask = solver.shadow({20 * kDeg, 0.0});
+    const RateDerivatives d = rate_derivatives(solver, mask, c);
+    ShadowMask unshadowed = mask;
+    unshadowed.not_wetted.clear();
+    const RateDerivatives u = rate_derivatives(solver, unshadowed, c);
+    // The limit from below (the closed form holds for alpha < 20 deg).
+    const BoundaryTerm b = rim_shadow_boundary_term(19.999 * kDeg, c, PitchingShadowPath::particle_path);
+    CAPTURE(d.Cm_q, d.CN_q, u.Cm_q, u.CN_q, b.Cm_q, b.CN_q);
+    CHECK(std::abs((u.Cm_q - d.Cm_q) - b.Cm_q) > 8 * kBoundaryTermTol);  // not vacuous, as above
+    double last_distance = 0.0;
+    for (double h : kLadder) {
+      const MaskError e = mask_error(solver, mask, c, h);
+      CAPTURE(h, e.Cm_q, e.Cm_q_fwd, e.Cm_q_bwd, e.CN_q, e.CN_q_fwd, e.CN_q_bwd);
+      for (double x : {e.Cm_q, e.Cm_q_fwd, e.Cm_q_bwd}) CHECK(std::abs(x) < kFixedMaskCmqBound);
+      for (double x : {e.CN_q, e.CN_q_fwd, e.CN_q_bwd}) CHECK(std::abs(x) < kFixedMaskCNqBound);
+      // q_hat > 0; at h = 0.02 its O(h) term still shows (+2.8e-3 in C_m_q, measured).
+      if (h <= 0.01) {
+        CHECK(e.Cm_q_fwd == Approx(b.Cm_q).epsilon(0).margin(kBoundaryTermTol));
+        CHECK(e.CN_q_fwd == Approx(b.CN_q).epsilon(0).margin(kBoundaryTermTol));
+      }
+      // q_hat < 0: from below the limit, closing in as sqrt(h).
+      const double distance = b.Cm_q - e.Cm_q_bwd;
+      CHECK(distance > 0.0);
+      if (last_distance > 0.0) CHECK(distance * kSqrtConvergence < last_distance);
+      last_distance = distance;
+    }
+  }
+  {
+    const ShadowMask mask = solver.shadow({25 * kDeg, 0.0});
+    const RateDerivatives d = rate_derivatives(solver, mask, c);
+    std::vector<MaskError> ladder;
+    for (double h : kLadder) ladder.push_back(mask_error(solver, mask, c, h));
+    for (std::size_t k = 0; k < kLadder.size(); ++k) {
+      const MaskError& e = ladder[k];
+      CAPTURE(d.Cm_q, d.CN_q, kLadder[k], e.Cm_q, e.CN_q);
+      CHECK(std::abs(e.Cm_q) < kFixedMaskCmqBound);
+      CHECK(std::abs(e.CN_q) < kFixedMaskCNqBound);
+      if (k == 0) continue;
+      CHECK(e.Cm_q == Approx(ladder[k - 1].Cm_q).epsilon(0).margin(kLadderTol));
+      CHECK(e.CN_q == Approx(ladder[k - 1].CN_q).epsilon(0).margin(kLadderTol));
+    }
+    // The shadow hardly matters to the derivatives here (every facing panel wetted moves
+    // C_m_q by 1.1e-3) and the error, 2.3e-3, is of the shadow's own size: what is checked
+    // is that it converges, is resolved (above twice the ladder's tolerance) and is small.
+    CHECK(std::abs(ladder.back().Cm_q) > 2 * kLadderTol);
+  }
+}
+
 TEST_CASE("rate derivatives: conversion to NASA's q D/(2V) convention", "[rate]") {
   // By hand: C_m[D] = M/(q S D) = C_m[c] c/D, and q D/(2V) = (D/(2c)) q c/V, so
   // C_m_q[2V/D] = (c/D)(2c/D) C_m_q[c/V] = 2 c^2/D^2 C_m_q[c/V]: 1/2 for D = 2c.
@@ -325,7 +647,14 @@ TEST_CASE("rate derivatives: invalid inputs throw", "[rate]") {
   AeroCase c = case_preset("gemini");
   const ShadowMask mask = gemini_solver().shadow({13 * kDeg, 0.0});
   CHECK_THROWS_AS(evaluate_pitching(gemini_solver(), mask, c, std::nan("")), InputError);
+  const Attitude at{13 * kDeg, 0.0};
+  CHECK_THROWS_AS(evaluate_pitching_moving_shadow(gemini_solver(), c, at, std::nan("")), InputError);
+  CHECK_THROWS_AS(evaluate_pitching_moving_shadow(gemini_solver(), c, {std::nan(""), 0.0}, 0.01), InputError);
+  ShadowOptions bad = subsample4();
+  bad.subsamples = 0;
+  CHECK_THROWS_AS(evaluate_pitching_moving_shadow(gemini_solver(), c, at, 0.01, bad), InputError);
   c.ref.length_m = 0.0;
+  CHECK_THROWS_AS(evaluate_pitching_moving_shadow(gemini_solver(), c, at, 0.01), InputError);
   CHECK_THROWS_AS(rate_derivatives(gemini_solver(), mask, c), InputError);
 }
 
@@ -338,5 +667,40 @@ TEST_CASE("rate derivatives: Gemini heat-shield C_m_q (report)", "[.][report]") 
                   << part(d, geometry::Part::heat_shield).Cm_q << "; [q D/(2V), D] total "
                   << cmq_2VD_from_cV(d.Cm_q, c.ref.length_m, D) << ", heat shield "
                   << cmq_2VD_from_cV(part(d, geometry::Part::heat_shield).Cm_q, c.ref.length_m, D));
+  }
+}
+
+TEST_CASE("rate derivatives: moving-shadow ladder on the stepped Gemini (report)", "[.][report]") {
+  // The figures of docs/dynamic_stability.md ("The fixed shadow mask on a concave body").
+  const NewtonianSolver& solver = stepped_solver();
+  const AeroCase c = case_preset("gemini");
+  for (double a : {10.0, 13.5, 15.0, 17.0, 19.0, 20.0, 20.2, 21.0, 23.0, 25.0, 30.0}) {
+    const Attitude at{a * kDeg, 0.0};
+    const ShadowMask mask = solver.shadow(at);
+    const RateDerivatives d = rate_derivatives(solver, mask, c);
+    ShadowMask unshadowed = mask;
+    unshadowed.not_wetted.clear();
+    const RateDerivatives u = rate_derivatives(solver, unshadowed, c);
+    const AeroResult r0 = evaluate(solver.integrate(mask), c.flow, c.model, c.ref);
+    const AeroResult u0 = evaluate(solver.integrate(unshadowed), c.flow, c.model, c.ref);
+    std::ostringstream os;
+    os << "alpha " << a << " deg: fixed-mask Cm_q " << d.Cm_q << ", CN_q " << d.CN_q << "; unshadowed Cm_q " << u.Cm_q
+       << ", CN_q " << u.CN_q << "; Cm " << r0.total.Cm << " (unshadowed " << u0.total.Cm << "), CN " << r0.total.CN
+       << " (unshadowed " << u0.total.CN << ")";
+    if (a > 13.2 && a <= 20.0) {  // at 20 deg: the limit from below
+      const double ab = std::min(a, 19.999) * kDeg;
+      const BoundaryTerm b = rim_shadow_boundary_term(ab, c, PitchingShadowPath::particle_path);
+      const BoundaryTerm bt = rim_shadow_boundary_term(ab, c, PitchingShadowPath::local_tangent);
+      os << "\n  boundary term (closed form, alpha " << ab / kDeg << " deg): path Cm_q " << b.Cm_q << ", CN_q " << b.CN_q
+         << "; tangent Cm_q " << bt.Cm_q << ", CN_q " << bt.CN_q;
+    }
+    for (const auto path : {PitchingShadowPath::particle_path, PitchingShadowPath::local_tangent})
+      for (double h : {0.02, 0.01, 0.005, 0.002, 0.001}) {
+        const MaskError e = mask_error(solver, mask, c, h, path);
+        os << "\n  " << (path == PitchingShadowPath::particle_path ? "path   " : "tangent") << " h " << h
+           << ": moving - fixed Cm_q " << e.Cm_q << " (fwd " << e.Cm_q_fwd << ", bwd " << e.Cm_q_bwd << "), CN_q "
+           << e.CN_q << " (fwd " << e.CN_q_fwd << ", bwd " << e.CN_q_bwd << ")";
+      }
+    WARN(os.str());
   }
 }
