@@ -207,7 +207,7 @@ void run_aero(const AeroArgs& a) {
     print_json(j);
     return;
   }
-  fmt::print("{}: {} triangles, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m, afterbody {}\n", a.in.body_name(),
+  fmt::print("{}: {} panels, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m, afterbody {}\n", a.in.body_name(),
              mesh.num_triangles(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
              c.ref.area_m2, c.ref.length_m, model ? aero::to_string(*model) : "newtonian");
   if (a.in.moments_about_nose())

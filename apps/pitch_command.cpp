@@ -225,7 +225,7 @@ void run_pitch(const PitchArgs& a) {
   const bool given =
       a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.cmq_sum_2VD || a.alpha_trim_deg;
   if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
-    throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot and --alpha-trim-deg set the "
+    throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot(-2VD) and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
   if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
     throw InputError(fmt::format("--amplitude0-deg: must lie in [-45, 45], got {}", a.amplitude0_deg));

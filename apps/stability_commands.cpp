@@ -54,8 +54,19 @@ std::vector<double> damping_table_machs(const DerivsArgs& a, const aero::AeroCas
   return machs;
 }
 
+// The split table's offsets from alpha0 (--split-range-deg), which must straddle 0.
+std::vector<double> split_offsets(const DerivsArgs& a) {
+  const std::vector<double> rel = parse_angle_list_deg(a.split_range_deg, "--split-range-deg", 30.0);
+  const auto [lo, hi] = std::minmax_element(rel.begin(), rel.end());
+  if (!(*lo < 0 && *hi > 0))
+    throw InputError(fmt::format("--split-range-deg: the offsets must straddle alpha0 (some below 0, some above), got "
+                                 "{:g} to {:g} deg", *lo / kDeg, *hi / kDeg));
+  return rel;
+}
+
 void run_derivs(const DerivsArgs& a) {
   const aero::AeroCase c = a.in.aero_case();
+  split_offsets(a);  // checked up front, with or without --split-table
   if (a.alpha0_deg.has_value() == a.at_trim) throw UsageError("give exactly one of --alpha0-deg A and --at-trim");
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
   if (!(std::isfinite(a.vbar_ratio) && a.vbar_ratio > 0))
@@ -140,7 +151,11 @@ void run_derivs(const DerivsArgs& a) {
                         {"CL_alpha_CS0_sin_alpha0", dd.dropped.CL_alpha_CS0_sin_alpha0},
                         {"Cm_alpha_per_rad", dd.dropped.Cm_alpha},
                         {"Cmq_cV", dd.dropped.Cmq_cV},
-                        {"Cmalphadot_cV", dd.dropped.Cmalphadot_cV}}},
+                        {"Cmalphadot_cV", dd.dropped.Cmalphadot_cV},
+                        {"CL_alpha_axial_per_rad", dd.dropped.CL_alpha_axial},
+                        {"Cm_alpha_axial_per_rad", dd.dropped.Cm_alpha_axial},
+                        {"Cmq_axial_cV", dd.dropped.Cmq_axial_cV},
+                        {"Cmalphadot_axial_cV", dd.dropped.Cmalphadot_axial_cV}}},
                       {"D_m", D.m},
                       {"D_source", D.source},
                       {"forebody_Cmq_2VD", aero::cmq_2VD_from_cV(forebody_Cmq, cref, D.m)},
@@ -164,11 +179,7 @@ void run_derivs(const DerivsArgs& a) {
                       {"dynamic_stable", p.dynamic_stable}};
   }
   if (!a.split_table.empty()) {
-    std::vector<double> rel = parse_angle_list_deg(a.split_range_deg, "--split-range-deg", 30.0);
-    const auto [lo, hi] = std::minmax_element(rel.begin(), rel.end());
-    if (!(*lo < 0 && *hi > 0))
-      throw InputError(fmt::format("--split-range-deg: the offsets must straddle alpha0 (some below 0, some above), got "
-                                   "{:g} to {:g} deg", *lo / kDeg, *hi / kDeg));
+    const std::vector<double> rel = split_offsets(a);
     std::vector<double> grid;
     for (double r : rel) grid.push_back(a0 + r);
     aero::split_table(body, grid, grid, c.flow, model, c.ref).write(a.split_table);
@@ -191,17 +202,18 @@ void run_derivs(const DerivsArgs& a) {
              std::isinf(c.flow.mach) ? std::string("inf") : fmt::format("{:g}", c.flow.mach));
   fmt::print("  split model: C_S {:.5f}, x_S {:.4f} m (xi_S {:.4f}), x_N {:.4f} m (xi_N {:.4f})\n", s.CS0, s.xS_m, s.xi_S,
              s.x_N_m, s.xi_N);
-  fmt::print("  dC_S/dalpha_S {:.5f} +- {:.5f}, dC_S/dalpha_N {:.5f} +- {:.5f} /rad (step {} deg)\n", s.CS_aS.value,
+  fmt::print("  dC_S/dalpha_S {:.5f} +- {:.2g}, dC_S/dalpha_N {:.5f} +- {:.2g} /rad (step {} deg)\n", s.CS_aS.value,
              s.CS_aS.error, s.CS_aN.value, s.CS_aN.error, a.step_deg);
-  fmt::print("  afterbody C_m about the CG {:.5f}: dC_m/dalpha_S {:.5f} +- {:.5f}, dC_m/dalpha_N {:.5f} +- {:.5f} /rad\n",
+  fmt::print("  afterbody C_m about the CG {:.5f}: dC_m/dalpha_S {:.5f} +- {:.2g}, dC_m/dalpha_N {:.5f} +- {:.2g} /rad\n",
              s.afterbody.Cm, s.Cm_aS.value, s.Cm_aS.error, s.Cm_aN.value, s.Cm_aN.error);
   fmt::print("  C_S_alpha {:.4f}, C_S_q {:.4f}, C_S_alphadot {:.4f} (c/V; V_bar/V {})\n", e.CS_alpha, e.CS_q_cV,
              e.CS_alphadot_cV, a.vbar_ratio);
   fmt::print("  C_L_alpha {:.4f} /rad (front panel {:.4f}), C_m_alpha {:.4f} /rad (front panel {:.4f})\n", dd.CL_alpha,
              CLbar, dd.Cm_alpha, Cmbar);
-  fmt::print("  C_mq {:.4f} (afterbody {:.4f} + forebody {:.4f}), C_malphadot {:.4f}; sum {:.4f} (c/V), {:.4f} (qD/2V, D {:.4g} "
-             "m)\n",
-             Cmq, dd.afterbody_Cm.q_cV, forebody_Cmq, Cmad, Cmq + Cmad, aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D.m), D.m);
+  fmt::print("  C_mq {:.4f} (afterbody {:.4f} + forebody {:.4f}), C_malphadot {:.4f}; sum {:.4f} +- {:.2g} (c/V), {:.4f} "
+             "(qD/2V, D {:.4g} m)\n",
+             Cmq, dd.afterbody_Cm.q_cV, forebody_Cmq, Cmad, Cmq + Cmad, dd.Cmq_plus_Cmalphadot_error_cV,
+             aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D.m), D.m);
   fmt::print("  (6.31) as printed: C_L_alpha {:.4f}, C_m_alpha {:.4f}, C_mq {:.4f}, C_malphadot {:.4f}; it drops {:+.2e}, "
              "{:+.2e}, {:+.2e}, {:+.2e}\n",
              e.CL_alpha, e.Cm_alpha, e.Cmq_cV + forebody_Cmq, e.Cmalphadot_cV, dd.dropped.CL_alpha, dd.dropped.Cm_alpha,

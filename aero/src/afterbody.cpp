@@ -104,6 +104,14 @@ StationBracket bracket_stations(const std::vector<double>& azimuths, double phi)
   return {lo, hi, std::clamp(from / span, 0.0, 1.0)};
 }
 
+// The table model's load, F/q (m^2) and M/q about the nose (m^3): C_S normal to the afterbody's
+// axis (toward -z_B) at x_S on the axis.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> table_load(const AfterbodyTable& t, double aS, double aN, const Reference& ref) {
+  const auto [CS, xS] = t.lookup(aS, aN);
+  const Eigen::Vector3d F(0.0, 0.0, -CS * ref.area_m2);
+  return {F, Eigen::Vector3d(xS, 0.0, 0.0).cross(F)};
+}
+
 }  // namespace
 
 // ---- Prandtl-Meyer ---------------------------------------------------------------------------
@@ -344,7 +352,10 @@ SplitBody::SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B,
   if (rim_.size() < 8)
     throw InputError("the mesh's heat-shield and afterbody parts share no shoulder edge (" + std::to_string(rim_.size()) +
                      " edges; they must share vertices)" + kTagHint);
-  for (const RimStation& s : rim_) x_N_ += s.point_B.x();
+  for (const RimStation& s : rim_) {
+    x_N_ += s.point_B.x();
+    rim_azimuth_.push_back(s.azimuth_rad);
+  }
   x_N_ /= static_cast<double>(rim_.size());
   ShadowOptions whole = shadow;
   whole_ = std::make_unique<NewtonianSolver>(mesh, whole);
@@ -382,9 +393,9 @@ SplitBody::SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B,
   band_subsamples_ = shadow.mode == ShadowMode::subsample ? shadow.subsamples : 4;
 }
 
-std::vector<SplitBody::Exposure> SplitBody::exposure(const Eigen::Isometry3d& front_in_aft,
-                                                     std::span<const std::uint32_t> panels,
+std::vector<SplitBody::Exposure> SplitBody::exposure(std::span<const std::uint32_t> panels,
                                                      std::span<const Eigen::Vector3f> dirs,
+                                                     std::span<const Eigen::Vector3f> front_dirs,
                                                      std::span<const EdgePlane> planes, std::size_t& rays,
                                                      std::size_t& blocked) const {
   const std::size_t n = panels.size();
@@ -402,7 +413,7 @@ std::vector<SplitBody::Exposure> SplitBody::exposure(const Eigen::Isometry3d& fr
     if (!planes.empty()) tfar[k] = far(k, o);
   }
   std::vector<std::uint8_t> hit(n, 0);
-  if (n) occluded(front_in_aft, origins, dirs, panels, hit, tfar);
+  if (n) occluded(origins, dirs, front_dirs, panels, hit, tfar);
   rays += n;
   std::vector<Exposure> out(n);
   std::vector<std::int32_t> slot(aft_.size(), -1);
@@ -427,9 +438,11 @@ std::vector<SplitBody::Exposure> SplitBody::exposure(const Eigen::Isometry3d& fr
   const std::vector<Eigen::Vector2d> pattern = subsample_pattern(band_subsamples_);
   const std::size_t ms = pattern.size();
   std::vector<Eigen::Vector3f> so(band.size() * ms), sd(dirs.size() == 1 ? 1 : band.size() * ms);
+  std::vector<Eigen::Vector3f> sfd(front_dirs.size() == 1 ? 1 : band.size() * ms);
   std::vector<float> sf(planes.empty() ? 0 : so.size());
   std::vector<std::uint32_t> sp(so.size());
   if (dirs.size() == 1) sd[0] = dirs[0];
+  if (front_dirs.size() == 1) sfd[0] = front_dirs[0];
   for (std::size_t b = 0; b < band.size(); ++b) {
     const std::size_t k = band[b];
     const std::uint32_t i = panels[k];
@@ -439,12 +452,13 @@ std::vector<SplitBody::Exposure> SplitBody::exposure(const Eigen::Isometry3d& fr
                                 offset * aft_.normal_B[i];
       so[b * ms + q] = o.cast<float>();
       if (dirs.size() != 1) sd[b * ms + q] = dirs[k];
+      if (front_dirs.size() != 1) sfd[b * ms + q] = front_dirs[k];
       if (!planes.empty()) sf[b * ms + q] = far(k, o);
       sp[b * ms + q] = i;
     }
   }
   std::vector<std::uint8_t> sh(so.size(), 0);
-  occluded(front_in_aft, so, sd, sp, sh, sf);
+  occluded(so, sd, sfd, sp, sh, sf);
   rays += so.size();
   for (std::size_t b = 0; b < band.size(); ++b) {
     const std::size_t k = band[b];
@@ -477,22 +491,17 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> SplitBody::front_load(double alpha_r
   return {F, M};
 }
 
-void SplitBody::occluded(const Eigen::Isometry3d& front_in_aft, std::span<const Eigen::Vector3f> origins,
-                         std::span<const Eigen::Vector3f> dirs, std::span<const std::uint32_t> panels,
+void SplitBody::occluded(std::span<const Eigen::Vector3f> origins, std::span<const Eigen::Vector3f> dirs,
+                         std::span<const Eigen::Vector3f> front_dirs, std::span<const std::uint32_t> panels,
                          std::span<std::uint8_t> out, std::span<const float> tfar) const {
-  const Eigen::Isometry3f aft_to_front = front_in_aft.inverse().cast<float>();
-  const bool shared = dirs.size() == 1;
   const float tnear = static_cast<float>(ray_offset_m_);
   constexpr std::size_t kChunk = 2048;
   tbb::parallel_for(std::size_t(0), (origins.size() + kChunk - 1) / kChunk, [&](std::size_t c) {
     const std::size_t b = c * kChunk, e = std::min(origins.size(), b + kChunk);
     const std::span<const float> far = tfar.empty() ? tfar : tfar.subspan(b, e - b);
-    std::vector<Eigen::Vector3f> o(e - b), d(e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      o[i - b] = aft_to_front * origins[i];
-      d[i - b] = aft_to_front.linear() * dirs[shared ? 0 : i];
-    }
-    front_scene_->occluded(o, d, tnear, out.subspan(b, e - b), far);  // a rigid move keeps lengths
+    std::vector<Eigen::Vector3f> fd(e - b);
+    for (std::size_t i = b; i < e; ++i) fd[i - b] = front_dirs[front_dirs.size() == 1 ? 0 : i];
+    front_scene_->occluded(origins.subspan(b, e - b), fd, tnear, out.subspan(b, e - b), far);
     // The afterbody's own shadow, only where its hull allows one.
     std::vector<Eigen::Vector3f> so, sd;
     std::vector<float> sf;
@@ -500,7 +509,7 @@ void SplitBody::occluded(const Eigen::Isometry3d& front_in_aft, std::span<const 
     for (std::size_t i = b; i < e; ++i)
       if (!out[i] && aft_self_[panels[i]]) {
         so.push_back(origins[i]);
-        sd.push_back(dirs[shared ? 0 : i]);
+        sd.push_back(dirs[dirs.size() == 1 ? 0 : i]);
         if (!tfar.empty()) sf.push_back(tfar[i]);
         at.push_back(i);
       }
@@ -525,10 +534,12 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   L.eta = layer.eta;
   L.turn_rad = layer.turn_rad;
 
-  // The afterbody's frame: the front panel is pitched by alpha_N - alpha_S about the pivot.
-  const geometry::RigidTransform front_in_aft = geometry::pitch_about(alpha_N - alpha_S, pivot_);
+  // Body axes: the afterbody meets the free stream at alpha_S; the front panel, in place, shaped
+  // the flow that reaches it while the body was at alpha_N (see the header).
   const Eigen::Vector3d v = geometry::velocity_direction_B(alpha_S, 0.0);
   const Eigen::Vector3f vf = v.cast<float>();
+  const Eigen::Vector3d vN = geometry::velocity_direction_B(alpha_N, 0.0);
+  const Eigen::Vector3f vNf = vN.cast<float>();
   const double cpm = cp_max(flow);
   const std::size_t n = aft_.size();
 
@@ -537,8 +548,8 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   for (std::uint32_t i = 0; i < n; ++i)
     if (faces_flow(aft_, i, vf)) facing.push_back(i);
   std::size_t free_blocked = 0;
-  const std::vector<Exposure> open =
-      exposure(front_in_aft, facing, std::span<const Eigen::Vector3f>(&vf, 1), {}, L.rays_cast, free_blocked);
+  const std::vector<Exposure> open = exposure(facing, std::span<const Eigen::Vector3f>(&vf, 1),
+                                              std::span<const Eigen::Vector3f>(&vNf, 1), {}, L.rays_cast, free_blocked);
   // Per panel: its free-stream force (for the comparison with the turned stream below).
   std::vector<Eigen::Vector3d> free_dF(n, Eigen::Vector3d::Zero());
   std::vector<Exposure> free_share(n, Exposure{0.0, Eigen::Vector3d::Zero()});
@@ -554,19 +565,16 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   }
   if (!turned) return L;
 
-  // The turned stream. At each rim station (in the afterbody's frame) the free stream that passes
-  // the edge, turned toward the body axis by nu about the station's azimuthal direction.
-  const Eigen::Matrix3d R = front_in_aft.linear();
-  const Eigen::Vector3d u = -v;                       // the air's velocity relative to the body
-  const Eigen::Vector3d axis_front = R * Eigen::Vector3d::UnitX();  // the front panel's x_B here
+  // The turned stream. At each rim station the free stream that passes the edge, turned toward the
+  // body axis by nu about the station's azimuthal direction; its strength is the front panel's
+  // Newtonian pressure ratio at the edge at alpha_N.
+  const Eigen::Vector3d u = -v;  // the air's velocity relative to the body
+  const Eigen::Vector3d axis_front = Eigen::Vector3d::UnitX();
   const std::size_t m = rim_.size();
-  std::vector<double> azimuths(m), edge_s2(m, 0.0);
-  std::vector<Eigen::Vector3d> points(m), dirs(m);
+  std::vector<double> edge_s2(m, 0.0);
+  std::vector<Eigen::Vector3d> dirs(m);
   for (std::size_t k = 0; k < m; ++k) {
-    const Eigen::Vector3d p = front_in_aft * rim_[k].point_B;
-    const Eigen::Vector3d nr = R * rim_[k].normal_B;
-    points[k] = p;
-    azimuths[k] = std::atan2(p.z(), p.y());
+    const Eigen::Vector3d& p = rim_[k].point_B;
     const Eigen::Vector3d e_r = Eigen::Vector3d(0.0, p.y(), p.z()).normalized();
     const Eigen::Vector3d e_phi = Eigen::Vector3d::UnitX().cross(e_r);
     // The turn from the free-stream direction: given, or the Prandtl-Meyer turn from the rim's
@@ -574,18 +582,13 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
     const double psi = std::acos(std::clamp(rim_[k].normal_B.x(), -1.0, 1.0));
     const double nu = layer.from_surface_tangent ? layer.turn_rad - (0.5 * kPi - psi) : layer.turn_rad;
     dirs[k] = Eigen::AngleAxisd(nu, e_phi) * u;  // +nu about e_phi turns -x toward -e_r: inward
-    // A station the free stream does not wet (u . n >= 0) has no attached flow to shed. Its shear
+    // A station the free stream does not wet at alpha_N has no attached flow to shed. Its shear
     // layer's dynamic pressure scales with the front panel's Newtonian pressure there, eta s^2
-    // (s: the front panel's local incidence at the edge, at alpha_N), which goes to 0 continuously
-    // as the station leaves the wetted side.
-    if (u.dot(nr) < 0) edge_s2[k] = u.dot(nr) * u.dot(nr);
+    // (s = v(alpha_N) . n, the front panel's local incidence at the edge), which goes to 0
+    // continuously as the station leaves the wetted side.
+    const double sN = vN.dot(rim_[k].normal_B);
+    if (sN > 0) edge_s2[k] = sN * sN;
   }
-  // The stations in azimuth order (the pitch keeps them sorted up to the seam; re-sort).
-  std::vector<std::size_t> order(m);
-  for (std::size_t k = 0; k < m; ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return azimuths[a] < azimuths[b]; });
-  std::vector<double> az_sorted(m);
-  for (std::size_t k = 0; k < m; ++k) az_sorted[k] = azimuths[order[k]];
 
   // Each afterbody panel meets the stream of the rim between the two stations that bracket its
   // azimuth, interpolated linearly in azimuth (direction, edge pressure and emission point): the
@@ -595,8 +598,7 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
   std::vector<EdgePlane> cand_plane;
   std::vector<double> cand_s2;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const auto [lo, hi, w] = bracket_stations(az_sorted, aft_azimuth_[i]);
-    const std::size_t a = order[lo], b = order[hi];
+    const auto [a, b, w] = bracket_stations(rim_azimuth_, aft_azimuth_[i]);
     const double s2 = (1 - w) * edge_s2[a] + w * edge_s2[b];
     if (!(s2 > 0)) continue;
     const Eigen::Vector3d d = ((1 - w) * dirs[a] + w * dirs[b]).normalized();
@@ -610,11 +612,10 @@ AfterbodyLoad SplitBody::load(double alpha_S, double alpha_N, const FlowConditio
     if (!(closing > 0)) continue;  // a stream that does not leave the edge aft-ward
     cand.push_back(i);
     cand_dir.push_back((-d).cast<float>());
-    cand_plane.push_back({(1 - w) * points[a] + w * points[b], axis_front, closing});
+    cand_plane.push_back({(1 - w) * rim_[a].point_B + w * rim_[b].point_B, axis_front, closing});
     cand_s2.push_back(s2);
   }
-  const std::vector<Exposure> reached =
-      exposure(front_in_aft, cand, cand_dir, cand_plane, L.rays_cast, L.turned_rays_blocked);
+  const std::vector<Exposure> reached = exposure(cand, cand_dir, cand_dir, cand_plane, L.rays_cast, L.turned_rays_blocked);
   // A panel that both streams reach takes the larger of their loads, so the load is continuous
   // where the windward afterbody comes out of the free stream's shadow (the shadow onset). Which
   // one is larger depends on eta: here for the model's eta, the turned part kept per unit eta.
@@ -660,9 +661,7 @@ AeroResult SplitBody::result(double alpha, const FlowCondition& flow, const Afte
   }
   Eigen::Vector3d Fa, Ma;
   if (model.kind == AfterbodyModel::Kind::table) {
-    const auto [CS, xS] = model.table->lookup(alpha, alpha);
-    Fa = Eigen::Vector3d(0.0, 0.0, -CS * ref.area_m2);
-    Ma = Eigen::Vector3d(xS, 0.0, 0.0).cross(Fa);
+    std::tie(Fa, Ma) = table_load(*model.table, alpha, alpha, ref);
   } else {
     const AfterbodyLoad L = load(alpha, alpha, flow, model);
     Fa = L.F_over_q();
@@ -684,20 +683,18 @@ Coefficients SplitBody::coefficients(double alpha, const FlowCondition& flow, co
 
 // ---- the split-model experiment -------------------------------------------------------------------
 
-namespace {
-AfterbodyForce force_at(const SplitBody& body, double aS, double aN, const FlowCondition& flow, const AfterbodyModel& model,
-                        const Reference& ref) {
+AfterbodyForce afterbody_force(const SplitBody& body, double aS, double aN, const FlowCondition& flow,
+                               const AfterbodyModel& model, const Reference& ref) {
   if (model.kind == AfterbodyModel::Kind::table) {
+    const auto [F, M] = table_load(*model.table, aS, aN, ref);
     AfterbodyForce f;
     std::tie(f.CS, f.xS_m) = model.table->lookup(aS, aN);
     f.xi_S = (f.xS_m - ref.point_B.x()) / ref.length_m;
-    const Eigen::Vector3d Fa(0.0, 0.0, -f.CS * ref.area_m2);
-    f.coefficients = make_coefficients(Fa, Eigen::Vector3d(f.xS_m, 0.0, 0.0).cross(Fa), Attitude{aS, 0.0}, ref);
+    f.coefficients = make_coefficients(F, M, Attitude{aS, 0.0}, ref);
     return f;
   }
   return afterbody_force(body.load(aS, aN, flow, model), ref);
 }
-}  // namespace
 
 AfterbodyTable SplitTable::as_table() const {
   AfterbodyTable t;
@@ -732,7 +729,7 @@ SplitTable split_table(const SplitBody& body, const std::vector<double>& aS, con
   flow.validate();
   // Points in parallel (each point's rays run in parallel too; TBB nests).
   tbb::parallel_for(std::size_t(0), t.CS.size(), [&](std::size_t k) {
-    const AfterbodyForce f = force_at(body, aS[k / aN.size()], aN[k % aN.size()], flow, model, ref);
+    const AfterbodyForce f = afterbody_force(body, aS[k / aN.size()], aN[k % aN.size()], flow, model, ref);
     t.CS[k] = f.CS;
     t.xS_m[k] = f.xS_m;
     t.Cm[k] = f.coefficients.Cm;
@@ -763,7 +760,7 @@ SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowC
       }
   std::vector<AfterbodyForce> f(at.size());
   tbb::parallel_for(std::size_t(0), at.size(), [&](std::size_t i) {
-    f[i] = force_at(body, at[i].first, at[i].second, flow, model, ref);
+    f[i] = afterbody_force(body, at[i].first, at[i].second, flow, model, ref);
   });
   const AfterbodyForce& f0 = f[0];
   d.CS0 = f0.CS;

@@ -109,6 +109,12 @@ DampingDerivatives damping_derivatives(const SplitBody& body, double a0, const A
   d.dropped.Cm_alpha = d.Cm_alpha - d.ericsson.Cm_alpha;
   d.dropped.Cmq_cV = d.Cmq_cV - (d.ericsson.Cmq_cV + d.forebody_Cmq_cV);
   d.dropped.Cmalphadot_cV = d.Cmalphadot_cV - d.ericsson.Cmalphadot_cV;
+  const double CA_alpha = s.CA_aS.value + s.CA_aN.value, zc = c.ref.point_B.z() / c.ref.length_m;
+  d.dropped.CL_alpha_axial = -CA_alpha * std::sin(a0) - s.afterbody.CA * std::cos(a0);
+  const LaggedCoefficient axial = lagged(zc * s.CA_aS.value, zc * s.CA_aN.value, ei.xi_S, ei.xi_N, opt.vbar_ratio);
+  d.dropped.Cm_alpha_axial = axial.alpha;
+  d.dropped.Cmq_axial_cV = axial.q_cV;
+  d.dropped.Cmalphadot_axial_cV = axial.alphadot_cV;
   return d;
 }
 

@@ -186,7 +186,10 @@ TEST_CASE("afterbody: a shear layer is not shadowed by the edge it leaves", "[af
 }
 
 TEST_CASE("afterbody: the split model's load is smooth through alpha_N = alpha_S", "[afterbody][split]") {
-  // A fine line across the diagonal along each axis, at 1/16 deg: the slopes from either side
+  // A fine line across the diagonal along each axis, at 1/16 deg, for the calibrated model and the
+  // newtonian afterbody (whose first design also kinked there: a tilted heat shield's overhanging
+  // rim shaded a strip of the cone from the free stream, 0.025 /rad in C_S and ~16 m/rad in x_S on
+  // one side only): the slopes from either side
   // (second-order one-sided differences over 1/8 deg) must agree. Tolerances: a smooth load's
   // slope drifts by ~1e-4 /rad per 1/8 deg along these lines (C_S'' ~ 0.05 /rad^2), and one
   // panel (8e-4 m^2, Cp ~ 0.3) switching within the stencil would move a slope by ~5e-3 /rad; the
@@ -199,14 +202,16 @@ TEST_CASE("afterbody: the split model's load is smooth through alpha_N = alpha_S
   const SplitBody& b = gemini_split();
   const AeroCase c = gemini();
   const double s = kDeg / 16;
-  for (double a0_deg : {14.0, 16.0}) {
+  const AfterbodyModel newtonian = parse_afterbody_model("newtonian");
+  for (const auto& [a0_deg, model] : {std::pair{14.0, calibrated()}, std::pair{16.0, calibrated()},
+                                      std::pair{16.356, newtonian}, std::pair{20.0, newtonian}}) {
     for (bool along_S : {true, false}) {
       const double a0 = a0_deg * kDeg;
-      const Slopes cs = one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.CS; });
-      const Slopes xs = one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.xS_m; });
+      const Slopes cs = one_sided_slopes(b, along_S, a0, s, c, model, [](const AfterbodyForce& f) { return f.CS; });
+      const Slopes xs = one_sided_slopes(b, along_S, a0, s, c, model, [](const AfterbodyForce& f) { return f.xS_m; });
       const Slopes cm =
-          one_sided_slopes(b, along_S, a0, s, c, calibrated(), [](const AfterbodyForce& f) { return f.coefficients.Cm; });
-      CAPTURE(a0_deg, along_S, cs.forward, cs.backward, xs.forward, xs.backward, cm.forward, cm.backward);
+          one_sided_slopes(b, along_S, a0, s, c, model, [](const AfterbodyForce& f) { return f.coefficients.Cm; });
+      CAPTURE(a0_deg, to_string(model), along_S, cs.forward, cs.backward, xs.forward, xs.backward, cm.forward, cm.backward);
       CHECK(std::abs(cs.forward - cs.backward) < kCSJumpTol);
       CHECK(std::abs(xs.forward - xs.backward) < kXSJumpTol);
       CHECK(std::abs(cm.forward - cm.backward) < kCmJumpTol);
@@ -215,62 +220,66 @@ TEST_CASE("afterbody: the split model's load is smooth through alpha_N = alpha_S
 }
 
 TEST_CASE("afterbody: the split-model partials converge as the step shrinks", "[afterbody][split]") {
-  // The calibrated Gemini at its 14-deg trim. Over h = 1, 0.5, 0.25, 0.125 deg: each step halving
-  // moves each partial by no more than the uncertainty reported at the larger step (the bound
-  // split_derivatives states; 1e-9 /rad of rounding allowed); the one-sided values at every step
-  // agree with the finest central value within the uncertainty reported at that step, and their
-  // gap to it shrinks with h (at least halving per halving until it reaches the load's floor below:
-  // a kink at alpha_N = alpha_S would hold it at the slope jump); the damping
-  // sum moves by less than the issue's 0.005 (c/V) over the four steps, within its own propagated
-  // uncertainty.
+  // The calibrated Gemini at its 14-deg trim and the newtonian afterbody at its 16.36-deg trim,
+  // over h = 1, 0.5, 0.25, 0.125 deg. The value at each step, and its one-sided values, lie within
+  // the uncertainty reported at that step of the finest step's central value (which uses loads at
+  // 1/32 to 1/4 deg that the coarser stencils do not contain); the one-sided gap to it shrinks
+  // with h (at least halving per halving until the load's floor below; a kink at alpha_N = alpha_S
+  // would hold it at the slope jump); and the damping sum at each step lies within its propagated
+  // uncertainty of the finest step's, its spread over the four steps under the issue's 0.005 (c/V).
   constexpr double kRounding = 1e-9;
   constexpr double kSumSpreadTol = 5e-3;  // the issue's bound on C_mq + C_malphadot (c/V)
+  // The floor of the one-sided gap. Calibrated: panels whose n . d crosses 0 switch on with C^1
+  // contact (their s^2 starts from 0), each a small jump in the load's second derivative;
+  // measured, they hold the gap along alpha_S at 1.5e-5 of the slope from h = 0.25 deg down (C_S
+  // itself is smooth to 5e-11 over 2e-5-rad steps). Newtonian: the free stream's shadow edge
+  // crosses the windward cone's panels in sub-samples of 1/16 of a panel, each worth Cp A / (16 S)
+  // ~ 0.0056 x 8e-4 / 16 / 4.1 ~ 7e-8 of C_S, ~2e-5 /rad over a 2h = 0.25-deg stencil (measured
+  // 2.2e-5): floor 5e-5 /rad. A kink, 0.07 /rad in the first design, stays far above both.
+  constexpr double kLoadFloorRel = 3e-5, kLoadFloorAbs = 1e-7, kSubsampleFloor = 5e-5;
   const SplitBody& b = gemini_split();
   const AeroCase c = gemini();
-  const double a0 = 14 * kDeg;
-  std::vector<SplitDerivatives> d;
-  std::vector<double> sum, sum_error;
-  for (double h : {1.0, 0.5, 0.25, 0.125}) {
-    d.push_back(split_derivatives(b, a0, c.flow, calibrated(), c.ref, h * kDeg));
-    DampingOptions o;
-    o.step_rad = h * kDeg;
-    const DampingDerivatives dd = damping_derivatives(b, a0, c, calibrated(), o);
-    sum.push_back(dd.Cmq_plus_Cmalphadot_cV());
-    sum_error.push_back(dd.Cmq_plus_Cmalphadot_error_cV);
-  }
-  // The floor of the one-sided gap: panels whose n . d crosses 0 switch on with C^1 contact (their
-  // s^2 starts from 0), each a small jump in the load's second derivative; measured, they hold the
-  // gap along alpha_S at 1.5e-5 of the slope from h = 0.25 deg down (C_S itself is smooth to 5e-11
-  // over 2e-5-rad steps). A kink, 0.07 /rad in the first design, stays far above it.
-  constexpr double kLoadFloorRel = 3e-5, kLoadFloorAbs = 1e-7;
-  auto check = [&](const char* name, SplitPartial SplitDerivatives::*p) {
-    const double finest = (d.back().*p).value;
-    double gap_prev = 0.0;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      const SplitPartial& x = d[i].*p;
-      CAPTURE(name, i, x, finest);
-      CHECK(std::abs(x.forward - finest) <= x.error + kRounding);
-      CHECK(std::abs(x.backward - finest) <= x.error + kRounding);
-      const double gap = std::max(std::abs(x.forward - finest), std::abs(x.backward - finest));
-      if (i > 0) {
-        const SplitPartial& coarse = d[i - 1].*p;
-        CAPTURE(coarse, gap, gap_prev);
-        CHECK(std::abs(x.value - coarse.value) <= coarse.error + kRounding);
-        CHECK((gap <= 0.5 * gap_prev || gap < kLoadFloorRel * std::abs(finest) + kLoadFloorAbs));
-      }
-      gap_prev = gap;
+  for (const auto& [a0_deg, model] : {std::pair{14.0, calibrated()}, std::pair{16.356, parse_afterbody_model("newtonian")}}) {
+    const double floor_abs = model.kind == AfterbodyModel::Kind::newtonian ? kSubsampleFloor : kLoadFloorAbs;
+    const double a0 = a0_deg * kDeg;
+    std::vector<SplitDerivatives> d;
+    std::vector<double> sum, sum_error;
+    for (double h : {1.0, 0.5, 0.25, 0.125}) {
+      d.push_back(split_derivatives(b, a0, c.flow, model, c.ref, h * kDeg));
+      DampingOptions o;
+      o.step_rad = h * kDeg;
+      const DampingDerivatives dd = damping_derivatives(b, a0, c, model, o);
+      sum.push_back(dd.Cmq_plus_Cmalphadot_cV());
+      sum_error.push_back(dd.Cmq_plus_Cmalphadot_error_cV);
     }
-  };
-  check("CS_aS", &SplitDerivatives::CS_aS);
-  check("CS_aN", &SplitDerivatives::CS_aN);
-  check("Cm_aS", &SplitDerivatives::Cm_aS);
-  check("Cm_aN", &SplitDerivatives::Cm_aN);
-  check("CL_aS", &SplitDerivatives::CL_aS);
-  check("CL_aN", &SplitDerivatives::CL_aN);
-  const auto [lo, hi] = std::minmax_element(sum.begin(), sum.end());
-  CAPTURE(sum[0], sum[1], sum[2], sum[3], sum_error[0]);
-  CHECK(*hi - *lo < kSumSpreadTol);
-  for (std::size_t i = 1; i < sum.size(); ++i) CHECK(std::abs(sum[i] - sum[i - 1]) <= sum_error[i - 1] + kRounding);
+    auto check = [&](const char* name, SplitPartial SplitDerivatives::*p) {
+      const double finest = (d.back().*p).value;
+      double gap_prev = 0.0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const SplitPartial& x = d[i].*p;
+        CAPTURE(a0_deg, name, i, x, finest);
+        CHECK(std::abs(x.value - finest) <= x.error + kRounding);
+        CHECK(std::abs(x.forward - finest) <= x.error + kRounding);
+        CHECK(std::abs(x.backward - finest) <= x.error + kRounding);
+        const double gap = std::max(std::abs(x.forward - finest), std::abs(x.backward - finest));
+        if (i > 0) {
+          CAPTURE(gap, gap_prev);
+          CHECK((gap <= 0.5 * gap_prev || gap < kLoadFloorRel * std::abs(finest) + floor_abs));
+        }
+        gap_prev = gap;
+      }
+    };
+    check("CS_aS", &SplitDerivatives::CS_aS);
+    check("CS_aN", &SplitDerivatives::CS_aN);
+    check("Cm_aS", &SplitDerivatives::Cm_aS);
+    check("Cm_aN", &SplitDerivatives::Cm_aN);
+    check("CL_aS", &SplitDerivatives::CL_aS);
+    check("CL_aN", &SplitDerivatives::CL_aN);
+    const auto [lo, hi] = std::minmax_element(sum.begin(), sum.end());
+    CAPTURE(a0_deg, sum[0], sum[1], sum[2], sum[3], sum_error[0]);
+    CHECK(*hi - *lo < kSumSpreadTol);
+    for (std::size_t i = 0; i + 1 < sum.size(); ++i) CHECK(std::abs(sum[i] - sum.back()) <= sum_error[i] + kRounding);
+  }
 }
 
 TEST_CASE("afterbody: with the newtonian model below the shadow onset there is no afterbody force", "[afterbody][split]") {

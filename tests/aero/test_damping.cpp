@@ -116,6 +116,14 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
   // What (6.31) drops is the difference, and -C_S0 sin(alpha0) is one part of it.
   CHECK(d.dropped.Cm_alpha == Approx(d.Cm_alpha - e.Cm_alpha).epsilon(1e-14));
   CHECK(d.dropped.CL_alpha_CS0_sin_alpha0 == Approx(-s.CS0 * std::sin(a0)).epsilon(1e-14));
+  // C_L,aft = C_S cos(alpha) - C_A sin(alpha), so what (6.31)'s C_S_alpha cos(alpha0) leaves out of
+  // C_L_alpha is exactly the tilt term and the axial term, up to the difference of differencing a
+  // product rather than its factors (Richardson's h^4 terms, ~1e-9).
+  CHECK(d.dropped.CL_alpha ==
+        Approx(d.dropped.CL_alpha_CS0_sin_alpha0 + d.dropped.CL_alpha_axial).epsilon(0).margin(1e-8));
+  // The axial force's moment about the CG 0.038 m off the axis, z_CG C_A / c, through the lag.
+  CHECK(d.dropped.Cm_alpha_axial ==
+        Approx(c.ref.point_B.z() / c.ref.length_m * (s.CA_aS.value + s.CA_aN.value)).epsilon(1e-14));
 
   // The front panel's own static derivatives against a plain central difference of its load at
   // a quarter of the library's step (h = 0.125 deg: truncation h^2 f'''/6 ~ 1e-6 /rad; the float
@@ -199,6 +207,8 @@ TEST_CASE("damping: a manufactured afterbody's lag derivatives come back in clos
     CHECK(d.dropped.Cm_alpha == Approx(0.0).epsilon(0).margin(kExact));
     CHECK(d.dropped.Cmq_cV == Approx(0.0).epsilon(0).margin(kExact));
     CHECK(d.dropped.Cmalphadot_cV == Approx(0.0).epsilon(0).margin(kExact));
+    CHECK(d.dropped.CL_alpha_axial == 0.0);  // table data carry no axial force
+    CHECK(d.dropped.Cm_alpha_axial == 0.0);
     // The whole damping sum against the closed forms of both parts, within the cap's faceting error.
     const auto cap = test_reference::spherical_cap_rate(cp_max(c.flow), test_reference::kGeminiRn,
                                                         test_reference::kGeminiRb, lin.alpha0_rad, c.ref.point_B,
@@ -282,7 +292,9 @@ TEST_CASE("damping: with the newtonian afterbody every row scales with Cp_max(M)
   CHECK(m3.CL_alpha == Approx(ratio * m20.CL_alpha).epsilon(kScaleTol));
   CHECK(m3.Cm_alpha == Approx(ratio * m20.Cm_alpha).epsilon(kScaleTol));
   CHECK(m3.Cmq_cV == Approx(ratio * m20.Cmq_cV).epsilon(kScaleTol));
-  CHECK(m3.Cmalphadot_cV == Approx(ratio * m20.Cmalphadot_cV).epsilon(kScaleTol));
+  // The newtonian afterbody's lag term is nil at the trim (the front panel's shadow along
+  // v(alpha_N) does not reach the afterbody there): compare on the scale of the row.
+  CHECK(m3.Cmalphadot_cV == Approx(ratio * m20.Cmalphadot_cV).epsilon(0).margin(kScaleTol * std::abs(m20.Cmq_cV)));
   CHECK(ratio == Approx(0.9555).epsilon(0).margin(1e-4));  // Cp_max 1.7557 at M 3 against 1.8374 at M 20
 }
 

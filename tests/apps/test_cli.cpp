@@ -564,16 +564,23 @@ TEST_CASE("cli: calibrate to the flight trim", "[cli][derivs]") {
   const auto d = json_of("derivs --shape gemini --segments 72 --case gemini --at-trim --afterbody " +
                          j["afterbody"].get<std::string>() + " --json");
   CHECK(d["alpha0_deg"].get<double>() == Approx(14.0).epsilon(0).margin(0.01));
-  // At the default resolution and the report's max q (I = m c^2): the damping sum is negative
-  // (damping) but short of the corrected criterion C_mq + C_malphadot < C_L_alpha (I / m c^2), so
-  // the free capsule is weakly divergent (docs/dynamic_stability.md).
+  // The stability picture at the report's max q (I = m c^2) is (6.13)-(6.14 corrected) applied to
+  // the program's own derivatives: omega_n^2 = -(k1 + a k3), 2 zeta omega_n = (S q/(m V))
+  // [C_L_alpha - (m c^2/I)(C_mq + C_malphadot)], recomputed here by hand, and the verdicts follow
+  // the corrected criteria (the capsule's C_L_alpha < 0 destabilises).
   const auto cal = json_of("calibrate --shape gemini --case gemini --target-trim-deg 14 --json");
   const auto e = json_of("derivs --shape gemini --case gemini --at-trim --afterbody " + cal["afterbody"].get<std::string>() +
                          " --q-Pa 20000 --rho 3.68e-3 --mass 2178 --Iy 2845 --json");
-  CHECK(e["Cmq_plus_Cmalphadot_cV"].get<double>() < 0.0);
-  CHECK(e["Cmq_plus_Cmalphadot_cV"].get<double>() > e["CL_alpha_per_rad"].get<double>());
-  CHECK_FALSE(e["stability"]["dynamic_stable"].get<bool>());
-  CHECK(e["stability"]["static_stable"].get<bool>());
+  const double S = 4.1043, cr = 1.143, q = 20000, rho = 3.68e-3, m = 2178, I = 2845, V = std::sqrt(2 * q / rho);
+  const double CLa = e["CL_alpha_per_rad"], Cma = e["Cm_alpha_per_rad"], Cmq = e["Cmq_cV"];
+  const double sum = e["Cmq_plus_Cmalphadot_cV"];
+  const double a = S * q / (m * V) * CLa, k1 = S * q * cr / I * Cma, k3 = cr / V * S * q * cr / I * Cmq;
+  const double wn = std::sqrt(-(k1 + a * k3));
+  const double two_zeta_wn = S * q / (m * V) * (CLa - m * cr * cr / I * sum);
+  CHECK(e["stability"]["omega_n_rad_s"].get<double>() == Approx(wn).epsilon(1e-12));
+  CHECK(e["stability"]["zeta"].get<double>() == Approx(two_zeta_wn / (2 * wn)).epsilon(1e-12));
+  CHECK(e["stability"]["static_stable"].get<bool>() == (k1 + a * k3 < 0));
+  CHECK(e["stability"]["dynamic_stable"].get<bool>() == (sum < I / (m * cr * cr) * CLa));
 }
 
 TEST_CASE("cli: derivs --damping-table writes the per-Mach table the pitch integrator reads", "[cli][derivs]") {

@@ -6,6 +6,7 @@
 #include <string>
 #include <tuple>
 
+#include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/geometry/error.hpp"
 #include "capsule/windtunnel/delay_integrator.hpp"
@@ -174,10 +175,10 @@ double SeparatedFlowPitchMoment::Cmq_plus_Cmalphadot_cV(double theta0) const {
   const double a = alpha_m_ + theta0;
   auto G = [&](double aS, double aN) { return split(aS, aN); };
   const double dS = (G(a + h, a) - G(a - h, a)) / (2 * h), dN = (G(a, a + h) - G(a, a - h)) / (2 * h);
-  // theta_N(t - dt) = theta - dt theta-dot: the lag in units of c/V is V dt / c; the lag and c
-  // both scale with the model, so V dt / c = (xi_N - xi_S) / (V_bar / V) at any scale.
-  const double V_dt_over_c = (t_.xi_N - t_.xi_S) / vbar_ratio_;
-  return front(a, t_.front_Cmq_cV) - t_.xi_S * dS - t_.xi_N * dN - V_dt_over_c * dN;
+  // theta_N(t - dt) = theta - dt theta-dot: Ericsson's lag on the afterbody's C_m (aero::lagged);
+  // the lag and c both scale with the model, so V dt / c = (xi_N - xi_S) / (V_bar / V) at any scale.
+  const aero::LaggedCoefficient aft = aero::lagged(dS, dN, t_.xi_S, t_.xi_N, vbar_ratio_);
+  return front(a, t_.front_Cmq_cV) + aft.q_cV + aft.alphadot_cV;
 }
 
 LinearResponse SeparatedFlowPitchMoment::linear_response(double theta0, double omega, double c_over_V) const {
@@ -239,13 +240,8 @@ TableCheck check_tables(const aero::SplitBody& body, const aero::AeroCase& c, co
     const auto [F, M] = body.front_load(aS, c.flow);
     const double front = aero::make_coefficients(F, M, aero::Attitude{aS, 0.0}, c.ref).Cm;
     r.max_front_Cm_error = std::max(r.max_front_Cm_error, std::abs(front - interp(t.alpha_rad, t.front_Cm, aS)));
-    double direct = 0.0;
-    if (model.kind == aero::AfterbodyModel::Kind::table) {
-      const auto [CS, xS] = model.table->lookup(aS, aN);  // data: the "direct" value is the data's own
-      direct = (xS - c.ref.point_B.x()) / c.ref.length_m * CS;
-    } else {
-      direct = aero::afterbody_force(body.load(aS, aN, c.flow, model), c.ref).coefficients.Cm;
-    }
+    // For table data the "direct" value is the data's own.
+    const double direct = aero::afterbody_force(body, aS, aN, c.flow, model, c.ref).coefficients.Cm;
     r.max_afterbody_Cm_error = std::max(r.max_afterbody_Cm_error, std::abs(direct - lookup.afterbody_Cm(aS, aN)));
   }
   return r;

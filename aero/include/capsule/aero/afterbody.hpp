@@ -1,6 +1,6 @@
 #pragma once
 // The afterbody's separated flow and the virtual split-model experiment (TR-651 sec. 6.2,
-// Figs. 6.8-6.10 and 6.13; ../shared/reference/dynamics.md; docs/dynamic_stability.md).
+// Figs. 6.8-6.10 and 6.13; docs/dynamic_stability.md).
 //
 // The capsule is split into its front panel F (the heat shield and its shoulder: parts
 // heat_shield and shoulder) and its afterbody A (parts afterbody and base). The front panel
@@ -15,6 +15,23 @@
 //                 the shear layer's dynamic-pressure ratio, Cp_l its stagnation coefficient;
 //   table         C_S and its action point x_S from data (a user's tunnel measurements).
 //
+// The split-model experiment (Fig. 6.13) asks how the afterbody's load depends on its own
+// attitude alpha_S and on the front panel's alpha_N, the attitude of Delta t ago under Ericsson's
+// lag. A real split model gets there by tilting the front panel, which also moves its edge
+// against the afterbody: an overhang one way, a step the other. The report asks to keep that
+// joint out of the experiment ("flow must not enter the gap"). In the flight it stands for, the
+// two parts are one rigid body and the front panel's past attitude survives only in the flow it
+// shaped. So here the front panel stays in place, in body axes, and alpha_N enters through that
+// flow alone:
+// - the shear layer's strength: the front panel's Newtonian pressure ratio at the edge, s^2 with
+//   s = v(alpha_N) . n_edge;
+// - the free stream's shadow: the front panel hides an afterbody panel from the free stream if a
+//   ray toward v(alpha_N) meets it, the direction in which the flow passed the edge.
+// The afterbody meets both streams at alpha_S: the free stream's pressure Cp_max (n . v(alpha_S))^2,
+// the turned stream's direction (the free stream at alpha_S turned by nu), and its own shadow,
+// along v(alpha_S). Nothing in the load is displaced by the tilt, so no joint artefact creates
+// a kink at alpha_N = alpha_S (tests/aero/test_afterbody.cpp scans across it).
+//
 // What may shadow a separated layer (the turned stream's rays, Embree). A shear layer is born at
 // the shoulder edge it separates from and moves aft from there, so only what lies between that
 // edge and an afterbody panel can hide the panel from it: the afterbody itself (a concave
@@ -22,14 +39,13 @@
 // any part of the front panel that reaches aft of its own edge. What lies upstream of the edge,
 // the heat shield's face and the rim the layer leaves, cannot: a ray traced from a panel back
 // along the stream therefore ends at the plane of the shoulder edge (through the emission point,
-// normal to the front panel's axis), two ray offsets short of it. The free stream is different:
-// it comes from infinity, and the front panel shadows it (rays without end). The split model's
-// mis-aligned joint (a tilted front panel's edge overhangs the afterbody's first rows one way
-// and steps inside them the other) is an artefact of the experiment that the report asks to keep
-// out of it ("flow must not enter the gap"), not part of the flow: it neither hides nor exposes a
-// panel. Both choices make the load smooth through alpha_N = alpha_S (tests/aero/test_afterbody.cpp).
+// normal to the axis), two ray offsets short of it. The free stream is different: it comes from
+// infinity, and the front panel shadows it (rays without end).
+//
 // Each afterbody panel meets the stream of the rim between the two edge stations that bracket its
-// azimuth, interpolated in azimuth, so the load is continuous as the stations move past it.
+// azimuth, interpolated in azimuth. Where a shadow edge crosses a panel it carries the share that
+// K x K sub-samples find reached, so the load moves smoothly as an edge sweeps the panel.
+//
 // The afterbody normal-force coefficient is the report's C_S = S_bar / (q S): the afterbody's
 // C_N in its own body axes, positive toward -z_B (it opposes the lift of a capsule trimmed at
 // alpha > 0, and C_S > 0 there restores: C_m += xi_S C_S with xi_S < 0).
@@ -139,13 +155,18 @@ struct AfterbodyForce {
   Coefficients coefficients;  ///< the afterbody's coefficients about the reference point
 };
 AfterbodyForce afterbody_force(const AfterbodyLoad& load, const Reference& ref);
+class SplitBody;
+/// The afterbody's force at (alpha_S, alpha_N) under any model: the table's C_S at x_S (normal to
+/// the afterbody's axis), or the panel load of SplitBody::load.
+AfterbodyForce afterbody_force(const SplitBody& body, double alpha_S_rad, double alpha_N_rad, const FlowCondition& flow,
+                               const AfterbodyModel& model, const Reference& ref);
 
-/// The capsule split into front panel and afterbody, pivoting about `pivot_B` (the CG).
-/// Builds once: the panels of each part, the shoulder edge, one Embree scene per part (the parts
-/// move rigidly relative to each other: per point only the rays are moved into the front
-/// panel's frame), and a Newtonian solver of the whole mesh for the front panel (convex and
-/// ahead of the afterbody, so the afterbody never shadows it at |alpha_N - alpha_S| of a few
-/// degrees). load() is const and its rays run in parallel (TBB).
+/// The capsule split into front panel and afterbody, `pivot_B` its CG (the rotation centre of the
+/// attitudes). Builds once: the panels of each part, the shoulder edge, the afterbody panels' edge
+/// neighbours, one Embree scene per part (the front panel's tests its shadow along v(alpha_N), the
+/// afterbody's its own along v(alpha_S)), and a Newtonian solver of the whole mesh for the front
+/// panel (convex and ahead of the afterbody, so the afterbody never shadows it). load() is const
+/// and its rays run in parallel (TBB).
 class SplitBody {
  public:
   /// Throws capsule::InputError when the mesh has no front panel (heat_shield/shoulder), no
@@ -164,11 +185,11 @@ class SplitBody {
   /// x_N: the station of the front-panel edge along x_B (mean of the rim stations), m.
   double x_N_m() const { return x_N_; }
 
-  /// The afterbody at alpha_S with the front panel at alpha_N (beta 0), each rotated about the
-  /// pivot, under the newtonian or reattachment `model` at `flow`: one ray per afterbody panel
-  /// centroid toward the free stream (facing panels) and one back along the turned stream to the
-  /// shoulder edge (the panels it moves into; see the header). Throws std::invalid_argument for
-  /// the table model (it has no panel load).
+  /// The afterbody at alpha_S with the front panel's flow of alpha_N (beta 0; see the header),
+  /// under the newtonian or reattachment `model` at `flow`: one ray per afterbody panel centroid
+  /// toward the free stream (facing panels) and one back along the turned stream to the shoulder
+  /// edge (the panels it moves into), sub-samples where a shadow edge crosses. Throws
+  /// std::invalid_argument for the table model (it has no panel load).
   AfterbodyLoad load(double alpha_S_rad, double alpha_N_rad, const FlowCondition& flow, const AfterbodyModel& model) const;
 
   /// The front panel alone at alpha (heat_shield + shoulder of the whole-body solver), F/q and
@@ -196,6 +217,7 @@ class SplitBody {
   // convex hull cannot be shadowed by the afterbody itself, so its rays meet only the front
   // panel's scene (for a convex afterbody, every panel).
   std::unique_ptr<geometry::RayScene> front_scene_, aft_scene_;
+  std::vector<double> rim_azimuth_;      ///< of rim_, ascending
   std::vector<std::uint8_t> aft_self_;  ///< per afterbody panel: may be shadowed by the afterbody
   std::vector<double> aft_azimuth_;     ///< per afterbody panel: atan2(z, y) of its centroid
   /// The afterbody panels sharing an edge with panel i: [neighbour_begin_[i], neighbour_begin_[i + 1]).
@@ -217,14 +239,14 @@ class SplitBody {
     double fraction = 1.0;
     Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();
   };
-  std::vector<Exposure> exposure(const Eigen::Isometry3d& front_in_aft, std::span<const std::uint32_t> panels,
-                                 std::span<const Eigen::Vector3f> dirs, std::span<const EdgePlane> planes,
+  std::vector<Exposure> exposure(std::span<const std::uint32_t> panels, std::span<const Eigen::Vector3f> dirs,
+                                 std::span<const Eigen::Vector3f> front_dirs, std::span<const EdgePlane> planes,
                                  std::size_t& rays, std::size_t& blocked) const;
-  /// out[i] = 1 if the ray (afterbody frame) from origins[i] along dirs[i] (or dirs[0] for all)
-  /// hits the front panel at pose front_in_aft or the afterbody within tfar[i] (empty: unlimited);
-  /// `panels[i]` selects the self test.
-  void occluded(const Eigen::Isometry3d& front_in_aft, std::span<const Eigen::Vector3f> origins,
-                std::span<const Eigen::Vector3f> dirs, std::span<const std::uint32_t> panels,
+  /// out[i] = 1 if the ray (body axes) from origins[i] hits the front panel along front_dirs[i]
+  /// or the afterbody along dirs[i] (one element: the same for all) within tfar[i] (empty:
+  /// unlimited); `panels[i]` selects the self test.
+  void occluded(std::span<const Eigen::Vector3f> origins, std::span<const Eigen::Vector3f> dirs,
+                std::span<const Eigen::Vector3f> front_dirs, std::span<const std::uint32_t> panels,
                 std::span<std::uint8_t> out, std::span<const float> tfar = {}) const;
 };
 

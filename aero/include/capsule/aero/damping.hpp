@@ -62,10 +62,13 @@ struct DampingDerivatives {
   /// The uncertainty of that sum from the split partials': |xi_S| err(C_m,aS) + (|xi_N| + V dt/c)
   /// err(C_m,aN) (the forebody's analytic term has none to speak of).
   double Cmq_plus_Cmalphadot_error_cV = 0.0;
-  /// The complete values less (6.31)'s; CL_alpha_CS0_sin_alpha0 = -C_S0 sin(alpha0) is the part of
-  /// CL_alpha from the tilt of the afterbody's normal force (the rest: its axial force).
+  /// The complete values less (6.31)'s, and their parts: CL_alpha_CS0_sin_alpha0 = -C_S0 sin(alpha0)
+  /// (the tilt of the afterbody's normal force); the *_axial terms, the afterbody's axial force
+  /// (its lift -C_A sin(alpha) and its moment z_CG C_A / c about a CG off the axis, through
+  /// lagged()); the rest is the motion of x_S with the attitudes.
   struct Dropped {
     double CL_alpha = 0.0, CL_alpha_CS0_sin_alpha0 = 0.0, Cm_alpha = 0.0, Cmq_cV = 0.0, Cmalphadot_cV = 0.0;
+    double CL_alpha_axial = 0.0, Cm_alpha_axial = 0.0, Cmq_axial_cV = 0.0, Cmalphadot_axial_cV = 0.0;
   } dropped;
 };
 std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d);
