@@ -320,16 +320,16 @@ struct SplitDerivatives {
 
 /// Default step 0.5 deg, from the convergence measured on the calibrated Gemini at its 14-deg trim
 /// (docs/dynamic_stability.md, "Convergence"; tests/aero/test_afterbody.cpp): over h = 1, 0.5,
-/// 0.25, 0.125 deg the partials of C_S move by at most 2e-6 /rad and C_mq + C_malphadot by 1e-6,
-/// each halving within the uncertainty reported at the larger step; at 0.5 deg that uncertainty
-/// is 7e-5 /rad. A smaller step gains nothing there and costs accuracy where single panels make
-/// the load steppy (a Newtonian afterbody's free-stream shadow, a concave afterbody's self-shadow:
-/// a step e costs e/(2h)); the tunnel's tables use the same spacing.
+/// 0.25, 0.125 deg the partials of C_S move by at most 4e-6 /rad and C_mq + C_malphadot by less
+/// than 1e-6, every value within the uncertainty reported at its step of the finest; at 0.5 deg
+/// that uncertainty is 1.1e-4 /rad on dC_S/dalpha_S and 2.5e-6 on the sum. A smaller step gains
+/// nothing there and costs accuracy where single panels make the load steppy (a concave
+/// afterbody's self-shadow: a step e costs e/(2h)); the tunnel's tables use the same spacing.
 inline constexpr double kDefaultSplitStepRad = 0.5 * 3.14159265358979323846 / 180.0;
 /// The smallest step: below it the float rays' rounding (1e-7 of C_S) would dominate the difference.
 inline constexpr double kMinSplitStepRad = 0.01 * 3.14159265358979323846 / 180.0;
 /// Throws InputError (naming --step-deg) for a step outside [0.01, 5] deg, and for a non-finite alpha0
-/// (naming --alpha0-deg). 13 loads (the centre and 4 steps each side on each axis).
+/// (naming --alpha0-deg). 17 loads (the centre and 4 steps each side on each axis).
 SplitDerivatives split_derivatives(const SplitBody& body, double alpha0_rad, const FlowCondition& flow,
                                    const AfterbodyModel& model, const Reference& ref,
                                    double step_rad = kDefaultSplitStepRad);
