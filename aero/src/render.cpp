@@ -7,12 +7,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <random>
+#include <utility>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -21,6 +20,7 @@
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
+#include "png_codec.hpp"
 
 namespace capsule::aero {
 namespace {
@@ -499,15 +499,18 @@ RenderResult render_case(const NewtonianSolver& solver, const ShadowMask& mask, 
 }
 
 // ---- files ---------------------------------------------------------------------------
+// OpenCV's image codecs (cv::imencode / cv::imdecode) live in the capsule_png_codec module,
+// loaded on the first picture written or read (png_codec.hpp): libopencv_imgcodecs brings
+// some 140 shared libraries that commands making no picture should not load.
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-  namespace fs = std::filesystem;
   if (image.width <= 0 || image.height <= 0 ||
       image.bgr.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw InputError(path.string() + ": cannot write an empty or inconsistent image");
-  const cv::Mat mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bgr.data()));
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", mat, png)) throw InputError(path.string() + ": PNG encoding failed");
+  std::string why;
+  if (!detail::encode_png(image.bgr.data(), image.width, image.height, png, why))
+    throw InputError(path.string() + ": PNG encoding failed: " + why);
 
   geometry::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
@@ -515,15 +518,20 @@ void write_png(const std::filesystem::path& path, const Image& image) {
 Image read_png(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string() + ": no such image file");
-  const cv::Mat m = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (m.empty() || m.type() != CV_8UC3) throw InputError(path.string() + ": not a readable 8-bit image");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  in.seekg(0);
+  if (size < 0 || !in) throw InputError(path.string() + ": cannot open the image file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::size_t>(in.gcount()) != bytes.size()) throw InputError(path.string() + ": read error");
+  detail::DecodedImage d;
+  std::string why;
+  if (!detail::decode_image(bytes, d, why)) throw InputError(path.string() + ": not a readable 8-bit image (" + why + ")");
   Image img;
-  img.width = m.cols;
-  img.height = m.rows;
-  img.bgr.resize(static_cast<std::size_t>(m.cols) * m.rows * 3);
-  for (int y = 0; y < m.rows; ++y)
-    std::memcpy(img.bgr.data() + static_cast<std::size_t>(y) * m.cols * 3, m.ptr<std::uint8_t>(y),
-                static_cast<std::size_t>(m.cols) * 3);
+  img.width = d.width;
+  img.height = d.height;
+  img.bgr = std::move(d.bgr);
   return img;
 }
 

@@ -2,10 +2,12 @@
 // bar's range is the case's Cp range, the picture is not uniform, the stagnation point of
 // a sphere seen from the free stream is at the centre, the parts field shows the parts;
 // the VTK files carry the per-cell arrays exactly. Pixel statistics, never file bytes.
+// The program itself (CAPSULE_EXE) loads OpenCV's image codecs only to make a picture.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
@@ -336,6 +339,92 @@ TEST_CASE("render: invalid options and unwritable paths are InputErrors naming t
   CHECK_THROWS_AS(write_png(bad, img), InputError);
   CHECK_THROWS_WITH(write_png(bad, img), Catch::Matchers::Contains(bad.string()));
   CHECK_THROWS_WITH(read_png(scratch_dir() / "missing.png"), Catch::Matchers::Contains("missing.png"));
+  // A file that is there but is no picture: the codec module's refusal, naming the file.
+  const fs::path not_png = scratch_dir() / "not_a_picture.png";
+  std::ofstream(not_png, std::ios::binary) << "this is not an image";
+  CHECK_THROWS_AS(read_png(not_png), InputError);
+  CHECK_THROWS_WITH(read_png(not_png), Catch::Matchers::Contains("not_a_picture.png"));
+}
+
+// ---- the image codecs are loaded only where a picture is made (issue 14) ---------------
+// OpenCV's imgcodecs (and the ~140 shared libraries it brings: GDAL, Poppler, HDF5, ...)
+// is in the capsule_png_codec module that write_png / read_png dlopen() on first use. The
+// program is run with the dynamic loader's own trace (LD_DEBUG=libs, on stderr), which
+// names every shared object it loads. Speed itself is measured outside the tests
+// (scripts/startup-bench).
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+/// Runs the capsule program with `env` (NAME=value words, may be empty) before it.
+Run run_program(const std::string& env, const std::string& args) {
+  static int counter = 0;
+  const fs::path out = scratch_dir() / ("run" + std::to_string(counter) + ".out");
+  const fs::path err = scratch_dir() / ("run" + std::to_string(counter++) + ".err");
+  REQUIRE(fs::exists(CAPSULE_EXE));
+  const std::string cmd =
+      env + " " + CAPSULE_EXE + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("render: commands that make no picture do not load the image codecs", "[render][startup]") {
+  const std::string args = GENERATE(as<std::string>{}, "version", "version --json", "mesh shapes", "atmosphere",
+                                    "aero --shape sphere --segments 16 --mach 10 --ref-area 1 --ref-length 1 "
+                                    "--alpha-deg 0 --json");
+  CAPTURE(args);
+  const Run r = run_program("LD_DEBUG=libs", args);
+  REQUIRE(r.code == 0);
+  // The trace is really there (else the checks below would pass on nothing).
+  REQUIRE(has(r.err, "calling init:"));
+  REQUIRE(has(r.err, "libc.so"));
+  CHECK_FALSE(has(r.err, "libopencv_imgcodecs"));
+  CHECK_FALSE(has(r.err, "capsule_png_codec"));
+  CHECK_FALSE(has(r.err, "libgdal"));
+}
+
+TEST_CASE("render: the program loads the codec module for a picture and writes a PNG", "[render][startup]") {
+  const fs::path png = scratch_dir() / "program_render.png";
+  const Run r = run_program("LD_DEBUG=libs", "render --shape gemini --segments 24 --case gemini --alpha-deg 17 "
+                                             "--size 320x240 -o " + png.string());
+  REQUIRE(r.code == 0);
+  CHECK(has(r.err, "capsule_png_codec"));
+  CHECK(has(r.err, "libopencv_imgcodecs"));
+  REQUIRE(fs::exists(png));
+  const Image back = read_png(png);
+  CHECK(back.width == 320);
+  CHECK(back.height == 240);
+  // A picture, not a blank: the body and the colour bar give many colours.
+  constexpr std::size_t kMinColours = 20;  // far below a rendered Cp map's hundreds
+  CHECK(stats(back, [](int, int) { return true; }).distinct > kMinColours);
+}
+
+TEST_CASE("render: a codec module that cannot be loaded is one clear error naming it", "[render][startup]") {
+  const fs::path missing = scratch_dir() / "no_such_codec.so";
+  const fs::path png = scratch_dir() / "never_written.png";
+  const Run r = run_program("CAPSULE_PNG_CODEC=" + missing.string(),
+                            "render --shape gemini --segments 16 --case gemini --alpha-deg 17 --size 320x240 -o " +
+                                png.string());
+  CAPTURE(r.err);
+  CHECK(r.code == 1);  // not the user's input: an installation fault (internal error)
+  CHECK(has(r.err, missing.string()));
+  CHECK(has(r.err, "CAPSULE_PNG_CODEC"));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(png));
+  // Commands that make no picture do not need it at all.
+  CHECK(run_program("CAPSULE_PNG_CODEC=" + missing.string(), "version").code == 0);
 }
 
 TEST_CASE("render: VTK surface files carry per-cell Cp, wetted fraction, part and normal", "[render][vtk]") {

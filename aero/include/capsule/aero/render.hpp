@@ -161,6 +161,12 @@ RenderResult render_case(const NewtonianSolver& solver, const ShadowMask& mask, 
 
 /// Writes `image` as PNG to a temporary file beside `path`, then renames it into place (no
 /// half-written file). Throws capsule::InputError naming the path if it cannot be written.
+///
+/// write_png and read_png encode and decode with OpenCV's imgcodecs, which is not linked:
+/// it lives in the capsule_png_codec module, dlopen()ed on the first call (the module built
+/// with this library, then one beside the program; the environment variable
+/// CAPSULE_PNG_CODEC names another file instead), so programs start without its ~140 shared
+/// libraries. Both throw std::runtime_error naming the paths tried if it cannot be loaded.
 void write_png(const std::filesystem::path& path, const Image& image);
 /// Reads a PNG (or any image OpenCV reads) as 8-bit BGR. Throws capsule::InputError naming
 /// the path if it is missing or unreadable.
