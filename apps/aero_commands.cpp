@@ -10,6 +10,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/geometry/units.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
@@ -41,8 +42,8 @@ nlohmann::json result_json(const aero::AeroResult& r) {
   nlohmann::json j = coefficients_json(r.total);
   j["mach"] = number_or_null(r.mach);  // null with mach_infinite for M -> infinity
   j["mach_infinite"] = std::isinf(r.mach);
-  j["alpha_deg"] = r.attitude.alpha_rad / kDeg;
-  j["beta_deg"] = r.attitude.beta_rad / kDeg;
+  j["alpha_deg"] = geometry::degrees_as_given(r.attitude.alpha_rad);  // as the user wrote it
+  j["beta_deg"] = geometry::degrees_as_given(r.attitude.beta_rad);
   j["cp_max"] = r.cp_max;
   j["wetted_fraction"] = r.wetted_fraction;
   nlohmann::json parts = nlohmann::json::object();
@@ -103,7 +104,9 @@ void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero
     aero::VtkCaseInfo info;
     info.title = fmt::format("capsule aero: M {} alpha {:g} deg beta {:g} deg Cp_max {}", fmt_mach(c.flow.mach),
                              att.alpha_rad / kDeg, att.beta_rad / kDeg, aero::cp_max(c.flow));
-    info.values = {{"alpha_deg", att.alpha_rad / kDeg}, {"beta_deg", att.beta_rad / kDeg}, {"cp_max", aero::cp_max(c.flow)}};
+    info.values = {{"alpha_deg", geometry::degrees_as_given(att.alpha_rad)},
+                   {"beta_deg", geometry::degrees_as_given(att.beta_rad)},
+                   {"cp_max", aero::cp_max(c.flow)}};
     aero::write_surface_vtk(dir / name, mesh, solver.panels(), cp, w, info);
   }
 }
@@ -114,7 +117,8 @@ void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResu
     out.precision(10);
     out << "mach,alpha_deg,beta_deg,part,CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m,wetted_fraction\n";
     auto row = [&](const aero::AeroResult& r, const std::string& part, const aero::Coefficients& c) {
-      out << fmt_mach(r.mach) << "," << r.attitude.alpha_rad / kDeg << "," << r.attitude.beta_rad / kDeg << "," << part
+      out << fmt_mach(r.mach) << "," << geometry::degrees_as_given(r.attitude.alpha_rad) << ","
+          << geometry::degrees_as_given(r.attitude.beta_rad) << "," << part
           << "," << c.CA << "," << c.CY << "," << c.CN << "," << c.Cl << "," << c.Cm << "," << c.Cn << "," << c.CL << ","
           << c.CD << "," << c.CC << "," << c.L_over_D << "," << c.x_cp_m << "," << r.wetted_fraction << "\n";
     };

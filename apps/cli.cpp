@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include <fmt/core.h>
+#include <tbb/global_control.h>
 
 #include "capsule/geometry/error.hpp"
 #include "capsule/geometry/mesh_io.hpp"
@@ -62,7 +64,42 @@ nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
   return j;
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+namespace {
+std::unique_ptr<tbb::global_control>& thread_limit() {
+  static std::unique_ptr<tbb::global_control> limit;
+  return limit;
+}
+bool& parallel_command() {
+  static bool running = false;
+  return running;
+}
+}  // namespace
+
+void add_threads_option(CLI::App& cmd) {
+  cmd.preparse_callback([](std::size_t) { parallel_command() = true; });
+  cmd.add_option_function<int>(
+         "--threads",
+         [](const int& n) {
+           if (!(n >= 1 && n <= 4096)) throw InputError(fmt::format("--threads: must lie in [1, 4096], got {}", n));
+           thread_limit() = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                                  static_cast<std::size_t>(n));
+         },
+         "worker threads of the parallel loops (default: all cores)");
+}
+
+int active_threads() {
+  return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+void print_json(const nlohmann::json& j) {
+  if (parallel_command() && j.is_object() && !j.contains("threads")) {
+    nlohmann::json k = j;
+    k["threads"] = active_threads();
+    std::cout << k.dump(2) << std::endl;
+    return;
+  }
+  std::cout << j.dump(2) << std::endl;
+}
 
 }  // namespace capsule::cli
 
@@ -71,6 +108,7 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; 
 namespace capsule::cli {
 
 void AeroOptions::add_to(CLI::App& cmd) {
+  add_threads_option(cmd);  // every command on a body runs the panel method's parallel loops
   cmd.add_option("mesh", mesh_file, "mesh file (or --shape)");
   cmd.add_option("--shape", shape, "parametric shape preset instead of a mesh file (see 'capsule mesh shapes')");
   cmd.add_option("--units", units, "unit of the mesh file's coordinates: m, cm, mm, in, ft")->capture_default_str();

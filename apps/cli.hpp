@@ -104,6 +104,15 @@ nlohmann::json vector_json(const Eigen::Vector3d& v);
 nlohmann::json matrix_json(const Eigen::Matrix3d& m);
 
 /// Prints exactly one JSON object on stdout.
+/// Prints one JSON object on stdout; a command that registered --threads also records the number
+/// of threads its parallel loops ran on ("threads").
 void print_json(const nlohmann::json& j);
+
+/// `--threads N` on a command that runs parallel loops (TBB): at most N worker threads (N >= 1,
+/// else InputError naming the flag), by default all cores. The limit holds from the parse to the
+/// program's exit.
+void add_threads_option(CLI::App& cmd);
+/// The threads parallel loops may use now (TBB's max_allowed_parallelism).
+int active_threads();
 
 }  // namespace capsule::cli

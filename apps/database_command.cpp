@@ -489,6 +489,7 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
   put("per_mach.csv", per_mach);
 
   nlohmann::json side = m.sidecar;
+  side["threads"] = active_threads();
   side["grid"] = {{"mach", grid.mach}, {"alpha_deg", nullptr}, {"beta_deg", nullptr}};
   std::vector<double> a_deg, b_deg;
   for (double a : grid.alpha_rad) a_deg.push_back(a / kDeg);
@@ -796,6 +797,7 @@ void add_database_command(CLI::App& app) {
   auto da = std::make_shared<DatabaseArgs>();
   auto ma = std::make_shared<MergeArgs>();
   CLI::App* d = app.add_subcommand("database", "an aerodynamic database over Mach x alpha x beta x CG from a TOML case");
+  add_threads_option(*d);
   d->add_option("case", da->case_file, "the case file (docs/database.md)");
   d->add_option("-o,--output", da->out_dir, "output folder (default: the case file's name without .toml)");
   d->add_flag("--resume", da->resume, "continue an interrupted run in the output folder");

@@ -479,6 +479,7 @@ void run_pitch(const PitchArgs& a) {
 void add_pitch_command(CLI::App& app) {
   auto pa = std::make_shared<PitchArgs>();
   CLI::App* p = app.add_subcommand("pitch", "the pitching motion along the entry, free and controlled (TR-651 sec. 6.3)");
+  add_threads_option(*p);
   p->add_option("--scenario", pa->scenario, "gemini-xii")->capture_default_str();
   p->add_option("--model", pa->model, "linear (6.7)-(6.9) about trim | nonlinear (point mass + (6.3), tables)")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/geometry/units.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/damping.hpp"
@@ -105,7 +106,7 @@ void run_derivs(const DerivsArgs& a) {
   nlohmann::json j = {{"body", a.in.body_name()},
                       {"afterbody", aero::to_string(model)},
                       {"mach", number_or_null(c.flow.mach)},
-                      {"alpha0_deg", a0 / kDeg},
+                      {"alpha0_deg", geometry::degrees_as_given(a0)},
                       {"trim", trim_json},
                       {"vbar_ratio", a.vbar_ratio},
                       {"step_deg", a.step_deg},

@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/geometry/units.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/geometry/atomic_file.hpp"
 #include "capsule/geometry/error.hpp"
@@ -142,7 +143,7 @@ void run_tunnel(const TunnelArgs& a) {
   std::optional<wt::ForcedResult> first_forced;
   for (double amp : amplitudes) {
     std::vector<double> cma, cmq, k;
-    nlohmann::json row = {{"amplitude_deg", amp / kDeg}};
+    nlohmann::json row = {{"amplitude_deg", geometry::degrees_as_given(amp)}};
     for (int r = 0; r < a.runs; ++r) {
       const wt::RunOptions o = run_one(amp, a.seed + static_cast<unsigned>(r));
       if (a.method == "free") {
@@ -188,7 +189,7 @@ void run_tunnel(const TunnelArgs& a) {
   nlohmann::json j = sweep[0];
   j["method"] = a.method;
   j["runs"] = a.runs;
-  j["alpha_spring_neutral_deg"] = alpha_m / kDeg;
+  j["alpha_spring_neutral_deg"] = geometry::degrees_as_given(alpha_m);
   j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;  // the static equilibrium on the sting
   j["afterbody"] = aero::to_string(model);
   j["delay_s"] = pm.delay_s();

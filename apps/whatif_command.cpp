@@ -1080,6 +1080,7 @@ void run_whatif_command(const WhatIfArgs& a) {
   nlohmann::json j;
   j["program"] = "capsule";
   j["version"] = kVersion;
+  j["threads"] = active_threads();
   j["command"] = command_line();
   j["case_file"] = case_path.string();
   j["conventions"] = {{"axes", "body axes B: origin at the nose, x_B forward along the axis, z_B toward the CG offset "
@@ -1243,6 +1244,7 @@ void add_whatif_command(CLI::App& app) {
   auto wa = std::make_shared<WhatIfArgs>();
   CLI::App* w = app.add_subcommand("whatif", "what-if sweeps over shape parameters and CG, and the deorbit's dV and phi "
                                              "(TOML case file; docs/whatif.md)");
+  add_threads_option(*w);
   w->add_option("case", wa->case_file, "the case file (TOML)")->required();
   w->add_option("-o,--output", wa->out_dir, "output folder (default: the case file's name, in the current folder)");
   w->add_flag("--json", wa->json, "one JSON object on stdout (the whatif.json written)");

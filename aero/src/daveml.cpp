@@ -1,4 +1,5 @@
 // DAVE-ML 2.0 (AIAA S-119-2011) and JSBSim output of aerodynamic tables, and the DAVE-ML reader.
+#include "capsule/geometry/units.hpp"
 #include "capsule/aero/daveml.hpp"
 
 #include <algorithm>
@@ -62,9 +63,10 @@ constexpr std::array<const char*, kNumCoefs> kCoefMeanings = {
     "Crosswind-force coefficient C_C = F.y_W/(q S), wind axis y_W = (-cos a sin b, cos b, -sin a sin b) in body "
     "axes."};
 
+// The shortest text that reads back as v exactly (0.3, not 0.29999999999999999).
 std::string num(double v) {
   char buf[48];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 
@@ -381,8 +383,9 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
 
   // Breakpoints (angles in degrees).
   std::vector<double> A_deg(A.size()), B_deg(B.size());
-  std::transform(A.begin(), A.end(), A_deg.begin(), [](double a) { return a / kDeg; });
-  std::transform(B.begin(), B.end(), B_deg.begin(), [](double b) { return b / kDeg; });
+  // As the case gave them (30, not 29.999999999999996); the same radians either way.
+  std::transform(A.begin(), A.end(), A_deg.begin(), [](double a) { return geometry::degrees_as_given(a); });
+  std::transform(B.begin(), B.end(), B_deg.begin(), [](double b) { return geometry::degrees_as_given(b); });
   const std::array<const char*, 3> bp_ids = {"MACH_PTS", "ALPHA_PTS", "BETA_PTS"};
   const std::array<const std::vector<double>*, 3> bp_vals = {&M, &A_deg, &B_deg};
   for (int k = 0; k < 3; ++k) {
@@ -438,7 +441,7 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
     attr(shot, "name", "check " + std::to_string(s + 1) + ": M " + num(m) + ", alpha " + num(a / kDeg) + " deg, beta " +
                            num(b / kDeg) + " deg" + (sample.clamped ? " (outside the table: clamped)" : ""));
     pugi::xml_node in = add(shot, "checkInputs");
-    const std::array<double, 3> values = {m, a / kDeg, b / kDeg};
+    const std::array<double, 3> values = {m, geometry::degrees_as_given(a), geometry::degrees_as_given(b)};
     for (int k = 0; k < 3; ++k) {
       pugi::xml_node sig = add(in, "signal");
       add(sig, "signalName", kInputNames[k]);

@@ -1,3 +1,4 @@
+#include "capsule/geometry/units.hpp"
 #include "capsule/aero/table.hpp"
 
 #include <algorithm>
@@ -171,7 +172,8 @@ void AeroTable::write(const std::filesystem::path& path) const {
         for (std::size_t ib = 0; ib < beta_.size(); ++ib)
           for (int slot = 0; slot < kSlots; ++slot) {
             if (slot > 0 && !parts_[slot - 1]) continue;
-            out << mach_[im] << "," << alpha_[ia] / kDeg << "," << beta_[ib] / kDeg << "," << slot_name(slot);
+            out << mach_[im] << "," << geometry::degrees_text(alpha_[ia]) << "," << geometry::degrees_text(beta_[ib])
+                << "," << slot_name(slot);
             for (std::size_t j = 0; j < kNumCoefs; ++j) out << "," << at(im, ia, ib, slot, static_cast<Coef>(j));
             out << "\n";
           }

@@ -1,5 +1,10 @@
 #include "capsule/geometry/units.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
 #include "capsule/geometry/error.hpp"
 
 namespace capsule::geometry {
@@ -31,6 +36,26 @@ LengthUnit parse_length_unit(std::string_view text, std::string_view what) {
     if (to_string(u) == text) return u;
   throw InputError(std::string(what) + ": unknown length unit '" + std::string(text) +
                    "' (expected one of m, cm, mm, in, ft)");
+}
+
+double degrees_as_given(double rad) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double deg = rad * (180.0 / kPi);
+  if (!std::isfinite(rad) || rad == 0.0) return deg;
+  const double tol = 2.0 * (std::nextafter(std::abs(rad), INFINITY) - std::abs(rad));
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, deg);
+    const double d = std::strtod(buf, nullptr);
+    if (std::abs(d * (kPi / 180.0) - rad) <= tol) return d;
+  }
+  return deg;
+}
+
+std::string degrees_text(double rad) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, degrees_as_given(rad));  // the shortest round trip
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace capsule::geometry

@@ -781,6 +781,56 @@ TEST_CASE("cli: trim and aero under a separated-flow afterbody", "[cli][aero][de
   });
 }
 
+// ---- angles as given, and --threads (issue 14) -----------------------------------------------
+
+TEST_CASE("cli: angles come back as the user wrote them, in JSON, CSV, tables and DAVE-ML", "[cli][aero]") {
+  // 30 deg in radians and back is 29.999999999999996; a range's third step of 0.1 is
+  // 0.30000000000000004. The files must echo the decimals the user wrote.
+  const fs::path csv = scratch_dir() / "angles.csv", table = scratch_dir() / "angles_table.csv";
+  const std::string body = "aero --shape gemini --segments 24 --case gemini --alpha-deg 0:0.5:0.1,30,-12.5 --beta-deg 0,2.2 ";
+  const auto j = json_of(body + "--csv " + csv.string() + " --json");
+  std::set<std::string> alphas, betas;
+  for (const auto& c : j["cases"]) {
+    alphas.insert(c["alpha_deg"].dump());
+    betas.insert(c["beta_deg"].dump());
+  }
+  CHECK(alphas == std::set<std::string>{"0.0", "0.1", "0.2", "0.3", "0.4", "0.5", "30.0", "-12.5"});
+  CHECK(betas == std::set<std::string>{"0.0", "2.2"});
+  std::set<std::string> csv_alphas;
+  std::istringstream rows(slurp(csv));
+  std::string line;
+  std::getline(rows, line);  // header
+  while (std::getline(rows, line)) csv_alphas.insert(line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1));
+  CHECK(csv_alphas == std::set<std::string>{"0", "0.1", "0.2", "0.3", "0.4", "0.5", "30", "-12.5"});
+  // The aerodynamic table (17 significant digits for its data) writes its axes as given too.
+  json_of("aero --shape gemini --segments 24 --case gemini --alpha-deg 0:0.3:0.1,30 --table " + table.string() + " --json");
+  const std::string t = slurp(table);
+  CHECK(t.find(",0.3,0,") != std::string::npos);
+  CHECK(t.find(",30,0,") != std::string::npos);
+  CHECK(t.find("0.30000000000000004") == std::string::npos);
+  CHECK(t.find("29.999999999999996") == std::string::npos);
+}
+
+TEST_CASE("cli: --threads limits the parallel loops and is recorded; the answer does not depend on it", "[cli][aero]") {
+  const std::string body = "aero --shape gemini-stepped --segments 48 --case gemini --alpha-deg 0:30:10 --json";
+  const auto one = json_of(body + " --threads 1"), two = json_of(body + " --threads 2"), all = json_of(body);
+  CHECK(one["threads"].get<int>() == 1);
+  CHECK(two["threads"].get<int>() == 2);
+  CHECK(all["threads"].get<int>() >= 1);  // all cores
+  // The reductions are deterministic (fixed splits), so every coefficient is bitwise the same.
+  for (std::size_t i = 0; i < one["cases"].size(); ++i) {
+    CAPTURE(i);
+    CHECK(one["cases"][i]["Cm"] == two["cases"][i]["Cm"]);
+    CHECK(one["cases"][i]["CN"] == two["cases"][i]["CN"]);
+  }
+  const auto d = json_of("derivs --shape gemini --segments 48 --case gemini --alpha0-deg 14 --threads 1 --json");
+  CHECK(d["threads"].get<int>() == 1);
+  CHECK(d["alpha0_deg"].dump() == "14.0");
+  expect_invalid_input({{body + " --threads 0", "--threads"}, {body + " --threads -3", "--threads"}});
+  // A command without parallel loops has no such option.
+  CHECK(run("deorbit --threads 2").code == 2);
+}
+
 // ---- the pitching motion along the entry (issue 7) -------------------------------------------
 
 TEST_CASE("cli: pitch JSON contract, the report's constants in the run", "[cli][pitch]") {
@@ -988,6 +1038,19 @@ TEST_CASE("cli: a database's rows are single aero runs, its DAVE-ML and JSBSim f
   const auto dave = capsule::aero::DaveMLModel::read(dir / "database_cg1.dml");
   CHECK(dave.check_shots().size() >= 3);
   CHECK(dave.max_check_error() < 1e-12);
+  CHECK(side["threads"].get<int>() >= 1);
+  // The breakpoints as the case wrote them: 0, 10, 20 deg and beta 0, 5 (not 9.9999999999999982).
+  {
+    pugi::xml_document dml;
+    REQUIRE(dml.load_file((dir / "database_cg1.dml").c_str()));
+    std::set<std::string> bps;
+    for (auto bp : dml.child("DAVEfunc").children("breakpointDef")) bps.insert(bp.child_value("bpVals"));
+    std::string all;
+    for (const auto& b : bps) all += b;
+    CHECK(all.find("10,") != std::string::npos);
+    CHECK(all.find("999999") == std::string::npos);
+    CHECK(all.find("000001") == std::string::npos);
+  }
   for (std::size_t r = 1; r < rows.size(); ++r)
     if (rows[r][0] == "1")
       CHECK(dave.evaluate("Cm", std::stod(rows[r][1]), std::stod(rows[r][2]), std::stod(rows[r][3])) ==
