@@ -8,7 +8,7 @@ add_executable(bench_geometry
 target_link_libraries(bench_geometry PRIVATE capsule::geometry benchmark::benchmark benchmark::benchmark_main
                       capsule_warnings)
 
-add_executable(bench_aero bench_aero.cpp bench_split.cpp bench_database.cpp)
+add_executable(bench_aero bench_aero.cpp bench_split.cpp bench_database.cpp bench_file_path.cpp)
 target_link_libraries(bench_aero PRIVATE capsule::aero benchmark::benchmark benchmark::benchmark_main capsule_warnings)
 
 add_executable(bench_dynamics bench_dynamics.cpp)

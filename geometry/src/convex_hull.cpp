@@ -9,12 +9,16 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "capsule/geometry/error.hpp"
+#include "capsule/geometry/units.hpp"
 
 namespace capsule::geometry {
 
@@ -23,11 +27,38 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 
-// Default tolerance of supporting_triangles(), a fraction of the bounding-box diagonal:
-// coplanar neighbours of a revolved mesh differ from their common plane by rounding of
-// cos/sin and of the dot products (~1e-16 of the size), far below this; a real step of the
-// body (millimetres on a metre-size capsule) is far above it.
+// Floor of the lift t0 of supporting_triangles(), a fraction of the bounding-box diagonal,
+// and the whole tolerance for exact (double) coordinates: coplanar neighbours of a revolved
+// mesh differ from their common plane by rounding of cos/sin and of the dot products
+// (~1e-16 of the size), far below this; a real step of the body (millimetres on a
+// metre-size capsule) is far above it.
 constexpr double kDefaultSupportTolRel = 1e-9;
+
+// Caps of the precision-following test, a fraction of the diagonal D: the lift t0 and the
+// tilt's displacement of the panel's farthest point (beta r_f) each stay below a quarter of
+// the ray offset (1e-5 D, ray_scene.hpp), so a culled panel's lifted ray origin stays above
+// every vertex at any incidence beyond beta (convex_hull.hpp).
+constexpr double kMaxLiftRel = 2.5e-6;
+
+// Rounding of a coordinate that went through float32, relative: storing rounds to nearest
+// (half an ulp, <= 2^-24 |y|), and assimp's text parsers (OBJ, ASCII STL) are not correctly
+// rounded: capsule's own 9-digit OBJ read back measured up to 1 ulp off the float it wrote,
+// 1.43e-7 relative in all. 2^-22 (2.4e-7) covers half an ulp plus one.
+constexpr double kFloatRounding = 0x1.0p-22;
+
+// How far (float ulps) assimp's parse of a printed decimal may land from it: measured up to
+// 1.63 ulp ("%e", "%.5e"; 0.73 for "%.6f"), on 8e4 coordinates of a Gemini mesh.
+constexpr double kDecimalParseUlps = 4.0;
+
+// A float32 holds 7.2 significant digits: text of 8 or more is indistinguishable from
+// float storage (and its rounding below the float's own), so only up to 7 is "decimal".
+constexpr int kMaxDecimalDigits = 7;
+
+// Tilt search: support queries after the first (each moves the normal away from the
+// current maximiser until it sits at half the lift). The rounding tilts a panel's normal
+// about one axis, which the first step undoes: one step sufficed for every panel of the
+// presets read back from files (up to 1M triangles), using at most 3.5 % of its tilt.
+constexpr int kMaxTiltSteps = 8;
 
 // Jitter of the vertices for CGAL, a fraction of the diagonal (each coordinate moves by up
 // to this much): it gives formerly coplanar points orientation determinants (~ jitter x
@@ -61,6 +92,47 @@ int affine_dimension(const std::vector<Point>& p) {
   return i3 >= n ? 2 : 3;
 }
 
+/// y rounded to the nearest float32 (ties to even), on its bits: GCC 12 -O2/-O3 compiles
+/// adjacent `a[i] = double(float(a[i]))` to nothing (SLP vectorizer), so the detection
+/// does not lean on that conversion. Normal float range only: 0 stays 0, anything else
+/// outside [2^-126, 2^128) gives NaN (equal to nothing, i.e. "not a float").
+double rounded_to_float32(double y) {
+  if (y == 0.0) return y;
+  std::uint64_t u = std::bit_cast<std::uint64_t>(y);
+  const int exponent = static_cast<int>((u >> 52) & 0x7ff) - 1023;
+  if (exponent < -126 || exponent > 127) return std::numeric_limits<double>::quiet_NaN();
+  constexpr int kDropped = 52 - 23;  // mantissa bits a float does not have
+  constexpr std::uint64_t kLow = (std::uint64_t{1} << kDropped) - 1, kHalf = std::uint64_t{1} << (kDropped - 1);
+  const std::uint64_t rest = u & kLow;
+  u &= ~kLow;
+  if (rest > kHalf || (rest == kHalf && ((u >> kDropped) & 1))) u += std::uint64_t{1} << kDropped;  // carries into the exponent
+  return std::bit_cast<double>(u);
+}
+
+/// True if every coordinate is rounded_to_float32(x / unit) * unit exactly: float32 values
+/// in that unit, multiplied by it in double (read_mesh's units; x / unit is then within two
+/// double ulps of the float, which rounds back to it). A double that is not one fails at
+/// its first coordinate almost surely, so doubles cost O(1) per unit.
+bool all_float_times(const std::vector<Eigen::Vector3d>& vertices, double unit) {
+  for (const Eigen::Vector3d& v : vertices)
+    for (int k = 0; k < 3; ++k)
+      if (rounded_to_float32(v[k] / unit) * unit != v[k]) return false;
+  return true;
+}
+
+/// True if x (a float32 value, != 0) is within kDecimalParseUlps of a decimal of `digits`
+/// significant digits: text printed with that many, parsed by assimp (not correctly rounded).
+bool near_decimal(double x, int digits) {
+  const double ax = std::abs(x);
+  int e = static_cast<int>(std::floor(std::log10(ax)));
+  if (std::pow(10.0, e) > ax) --e;  // log10's rounding at powers of ten
+  if (std::pow(10.0, e + 1) <= ax) ++e;
+  const double q = std::pow(10.0, e - digits + 1);
+  const double nearest = std::nearbyint(ax / q) * q;
+  const double ulp = std::ldexp(1.0, std::ilogb(ax) - 23);  // spacing of float32 values at x
+  return std::abs(nearest - ax) <= kDecimalParseUlps * ulp;
+}
+
 }  // namespace
 
 struct ConvexHull::Impl {
@@ -72,6 +144,8 @@ struct ConvexHull::Impl {
   std::size_t facets = 0;
   bool degenerate = false;
   double diagonal_m = 0.0;
+  CoordinatePrecision precision;
+  double largest_rounding_m = 0.0;  ///< precision.bound_m of the largest coordinate
 
   // Steepest ascent of n . p over the vertex graph. Exact for a convex polytope (and for a
   // convex polygon's boundary cycle): the body lies in the cone spanned at a vertex by its
@@ -105,6 +179,32 @@ struct ConvexHull::Impl {
       v = next;
     }
   }
+
+  // True if some unit m within angle `tilt` of n has h(m) - m . c <= lift (see
+  // supporting_triangles()). Starts at m = n; each step tilts m away from the current
+  // maximiser w, in the plane of m and w - c, until w is at lift / 2.
+  bool supports(const Eigen::Vector3d& n, const Eigen::Vector3d& c, double lift, double tilt, std::uint32_t& warm) const {
+    double rise = climb(n, warm) - n.dot(c);
+    if (rise <= lift) return true;
+    if (!(tilt > 0.0)) return false;
+    const double cos_tilt = std::cos(tilt), sin_tilt = std::sin(tilt);
+    Eigen::Vector3d m = n;
+    for (int step = 0; step < kMaxTiltSteps; ++step) {
+      const Eigen::Vector3d d = points[warm] - c;
+      const Eigen::Vector3d g = d - d.dot(m) * m;  // the maximiser's lever arm in m's plane
+      const double gn = g.norm();
+      // Any unit m' = cos(phi) n + sin(phi) u (u _|_ n, phi <= tilt) has h(m') - m' . c >=
+      // m' . (w - c) >= cos(tilt) rise - sin(tilt) |g|: past the lift, no tilt can help.
+      if (step == 0 && cos_tilt * rise - sin_tilt * gn > lift) return false;
+      if (!(gn > 0.0)) return false;
+      m -= ((rise - 0.5 * lift) / (gn * gn)) * g;
+      m.normalize();
+      if (!(m.dot(n) >= cos_tilt)) return false;
+      rise = climb(m, warm) - m.dot(c);
+      if (rise <= lift) return true;
+    }
+    return false;
+  }
 };
 
 ConvexHull::ConvexHull(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
@@ -123,6 +223,8 @@ ConvexHull::ConvexHull(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   }
   impl_->diagonal_m = (hi - lo).norm();
   Impl& h = *impl_;
+  h.precision = coordinate_precision(mesh);
+  h.largest_rounding_m = h.precision.bound_m(std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
 
   const int dim = affine_dimension(input);
   h.degenerate = dim < 3;
@@ -191,6 +293,7 @@ ConvexHull& ConvexHull::operator=(ConvexHull&&) noexcept = default;
 std::size_t ConvexHull::num_vertices() const { return impl_->points.size(); }
 std::size_t ConvexHull::num_facets() const { return impl_->facets; }
 bool ConvexHull::degenerate() const { return impl_->degenerate; }
+const CoordinatePrecision& ConvexHull::precision() const { return impl_->precision; }
 
 double ConvexHull::support(const Eigen::Vector3d& n_B, std::uint32_t* warm_start) const {
   std::uint32_t v = warm_start ? *warm_start : 0;
@@ -200,7 +303,14 @@ double ConvexHull::support(const Eigen::Vector3d& n_B, std::uint32_t* warm_start
 }
 
 std::vector<std::uint8_t> ConvexHull::supporting_triangles(const Mesh& mesh, double tolerance_m) const {
-  const double tol = tolerance_m < 0.0 ? kDefaultSupportTolRel * impl_->diagonal_m : tolerance_m;
+  const Impl& H = *impl_;
+  const double D = H.diagonal_m;
+  const bool plain = tolerance_m >= 0.0;
+  const bool rounded = !plain && H.precision.kind != CoordinatePrecision::Kind::exact;
+  constexpr double kSqrt3 = std::numbers::sqrt3;
+  // t0: a vertex and the centroid each off by sqrt3 delta, twice that for the search's margin.
+  const double lift = plain ? tolerance_m
+                            : std::max(kDefaultSupportTolRel * D, std::min(4.0 * kSqrt3 * H.largest_rounding_m, kMaxLiftRel * D));
   std::vector<std::uint8_t> out(mesh.num_triangles(), 0);
   // Triangles of a revolved mesh come ring by ring, so the previous maximiser is a step or
   // two from the next one.
@@ -212,13 +322,61 @@ std::vector<std::uint8_t> ConvexHull::supporting_triangles(const Mesh& mesh, dou
     const Eigen::Vector3d& b = mesh.vertices_B[t[1]];
     const Eigen::Vector3d& c = mesh.vertices_B[t[2]];
     Eigen::Vector3d n = (b - a).cross(c - a);
-    const double len = n.norm();
+    const double len = n.norm();  // twice the area
     if (!(len > 0.0) || !std::isfinite(len)) continue;  // degenerate triangle: no plane
     n /= len;
-    const double h = impl_->climb(n, warm);
-    out[f] = h - n.dot((a + b + c) / 3.0) <= tol ? 1 : 0;
+    const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+    double tilt = 0.0;
+    if (rounded) {
+      const double corner_rounding = H.precision.bound_m(
+          std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), c.cwiseAbs().maxCoeff()}));
+      const double perimeter = (b - a).norm() + (c - b).norm() + (a - c).norm();
+      const double reach = std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()});
+      tilt = std::min({2.0 * kSqrt3 * corner_rounding * perimeter / len, kMaxCullTiltRad, kMaxLiftRel * D / reach});
+    }
+    out[f] = H.supports(n, centroid, lift, tilt, warm) ? 1 : 0;
   }
   return out;
+}
+
+double CoordinatePrecision::bound_m(double x) const { return relative * std::abs(x) + absolute_m; }
+
+CoordinatePrecision coordinate_precision(const Mesh& mesh) {
+  CoordinatePrecision p;
+  if (mesh.vertices_B.empty()) return p;
+  // Metres per file unit: 1 first (no scaling), then read_mesh's units.
+  const std::array<double, 5> units = {1.0, metres_per(LengthUnit::mm), metres_per(LengthUnit::cm),
+                                       metres_per(LengthUnit::in), metres_per(LengthUnit::ft)};
+  const auto unit = std::find_if(units.begin(), units.end(), [&](double u) { return all_float_times(mesh.vertices_B, u); });
+  if (unit == units.end()) return p;  // doubles: exact
+  p.kind = CoordinatePrecision::Kind::float32;
+  p.unit_m = *unit;
+  p.relative = kFloatRounding;
+  // The fewest significant digits that every value (in the file's unit) is a parse of: a
+  // float32's own need 8 or 9; text printed with fewer (OBJ or ASCII STL from other tools,
+  // "%.6f", "%e") needs no more than it has. Stops at the first value needing more than
+  // kMaxDecimalDigits, i.e. within a few values on float data.
+  int digits = 1;
+  for (const Eigen::Vector3d& v : mesh.vertices_B) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = rounded_to_float32(v[k] / p.unit_m);  // the file's value
+      if (x == 0.0) continue;
+      while (digits <= kMaxDecimalDigits && !near_decimal(x, digits)) ++digits;
+    }
+    if (digits > kMaxDecimalDigits) break;
+  }
+  if (digits <= kMaxDecimalDigits) {
+    double largest = 0.0;  // in file units
+    for (const Eigen::Vector3d& v : mesh.vertices_B) largest = std::max(largest, v.cwiseAbs().maxCoeff() / p.unit_m);
+    if (largest > 0.0) {
+      p.kind = CoordinatePrecision::Kind::decimal;
+      p.digits = digits;
+      int e = static_cast<int>(std::floor(std::log10(largest)));
+      if (std::pow(10.0, e + 1) <= largest) ++e;
+      p.absolute_m = 0.5 * std::pow(10.0, e - digits + 1) * p.unit_m;
+    }
+  }
+  return p;
 }
 
 }  // namespace capsule::geometry

@@ -1,13 +1,24 @@
 // Shadowing: culling against casting every ray, hidden bodies, a partly shadowed body
-// against its exact wetted area; two paths for integration and moment transfer.
+// against its exact wetted area; two paths for integration and moment transfer; meshes
+// read from files against the in-memory mesh (issue 14).
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <set>
+#include <unordered_map>
 
+#include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
+#include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 
@@ -56,6 +67,114 @@ double exact_cylinder_wetted_area(double R, double r, double L, double g, double
   }
   return sum;
 }
+
+/// A fresh directory under the system temporary directory, removed with its contents.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device random;
+    path_ = std::filesystem::temp_directory_path() /
+            ("capsule_test_shadow_" + std::to_string(random()) + std::to_string(random()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// An ASCII STL with every coordinate printed by printf's `format` (write_mesh writes
+/// binary STL only; CAD tools write ASCII, typically "%e").
+void write_ascii_stl(const geometry::Mesh& mesh, const std::filesystem::path& path, const char* format) {
+  std::ofstream out(path);
+  out << "solid capsule\n";
+  char buf[64];
+  for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
+    out << " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      out << "   vertex";
+      for (int i = 0; i < 3; ++i) {
+        std::snprintf(buf, sizeof buf, format, mesh.corner(f, k)[i]);
+        out << ' ' << buf;
+      }
+      out << '\n';
+    }
+    out << "  endloop\n endfacet\n";
+  }
+  out << "endsolid capsule\n";
+}
+
+/// The mesh written in every format a user's file comes in and read back: write_mesh's
+/// four, and ASCII STL with all of a float's digits and with 7 ("%e").
+std::vector<std::pair<std::string, geometry::Mesh>> written_and_read(const geometry::Mesh& mesh, const TempDir& dir) {
+  std::vector<std::pair<std::string, geometry::Mesh>> out;
+  for (const char* name : {"m.stl", "m.obj", "m.ply", "m.glb"}) {
+    geometry::write_mesh(mesh, dir / name);
+    out.emplace_back(name, geometry::read_mesh(dir / name));
+  }
+  for (const auto& [name, format] : {std::pair{"ascii %.9g.stl", "%.9g"}, std::pair{"ascii %e.stl", "%e"}}) {
+    write_ascii_stl(mesh, dir / name, format);
+    out.emplace_back(name, geometry::read_mesh(dir / name));
+  }
+  return out;
+}
+
+// A re-read panel is the in-memory panel of nearest centroid: rounding moves centroids by
+// at most ~1e-6 m here (5e-7 m for 7-digit text), distinct ones are millimetres apart.
+constexpr double kMatchDistanceM = 1e-5;
+
+/// For each panel of `other`, the index of the panel of `ref` with the nearest centroid
+/// (within kMatchDistanceM; otherwise panels.size()), on a grid of 1-mm cells.
+std::vector<std::uint32_t> match_panels(const Panels& ref, const Panels& other) {
+  constexpr double kCell = 1e-3;
+  const auto cell = [&](const Eigen::Vector3d& c) {
+    return std::array<long, 3>{std::lround(std::floor(c.x() / kCell)), std::lround(std::floor(c.y() / kCell)),
+                               std::lround(std::floor(c.z() / kCell))};
+  };
+  const auto hash = [](const std::array<long, 3>& k) {
+    return static_cast<std::size_t>(k[0] * 73856093L ^ k[1] * 19349663L ^ k[2] * 83492791L);
+  };
+  std::unordered_multimap<std::size_t, std::uint32_t> grid;
+  for (std::uint32_t i = 0; i < ref.size(); ++i) grid.emplace(hash(cell(ref.centroid_B[i])), i);
+  std::vector<std::uint32_t> out(other.size(), static_cast<std::uint32_t>(ref.size()));
+  for (std::size_t i = 0; i < other.size(); ++i) {
+    const Eigen::Vector3d& c = other.centroid_B[i];
+    const auto k = cell(c);
+    double best = kMatchDistanceM;
+    for (long a = -1; a <= 1; ++a)
+      for (long b = -1; b <= 1; ++b)
+        for (long d = -1; d <= 1; ++d) {
+          const auto range = grid.equal_range(hash({k[0] + a, k[1] + b, k[2] + d}));
+          for (auto it = range.first; it != range.second; ++it) {
+            const double dist = (ref.centroid_B[it->second] - c).norm();
+            if (dist < best) {
+              best = dist;
+              out[i] = it->second;
+            }
+          }
+        }
+  }
+  return out;
+}
+
+/// Panels of a mask (facing and not fully wetted), as the reference mesh's panel indices.
+std::set<std::uint32_t> not_wetted_in_ref(const ShadowMask& mask, const std::vector<std::uint32_t>& match) {
+  std::set<std::uint32_t> out;
+  for (const auto& p : mask.not_wetted) out.insert(match[p.panel]);
+  return out;
+}
+
+// Incidence below which a panel's facing test (n . v > 0 on float normals) may differ
+// between a mesh and its rounded copy: rounding the coordinates (2.4e-7 relative, 5e-7 m for
+// 7-digit text) turns a normal by ~1e-7 / edge ~1e-5 rad on these meshes; 1e-4 is a margin of
+// ten. Only such grazing panels may appear in one mask and not the other.
+constexpr double kGrazingFacing = 1e-4;
 
 }  // namespace
 
@@ -178,5 +297,118 @@ TEST_CASE("shadow: C_m_alpha from the derivative routine against central differe
     // Both are O(h^2)-accurate on a smooth C_m; float rounding / (2h) ~ 1e-5 at h = 0.1 deg.
     CHECK(d.Cm_alpha == Approx(Cm_fd).epsilon(2e-3).margin(1e-4));
     CHECK(d.CL_alpha == Approx(CL_fd).epsilon(2e-3).margin(1e-4));
+  }
+}
+
+TEST_CASE("shadow: meshes read from files cull and load like the in-memory mesh (convex Gemini)", "[shadow][files]") {
+  // The convex Gemini casts no ray (its every panel supports it): the same from every file.
+  // The coefficients differ only by the coordinates' rounding: 2.4e-7 relative (float32
+  // plus parsing) or 5e-7 m (7-digit text) moves each panel's area and normal by about that
+  // over its size, and the fast pass sums in float (~1e-7 relative per term, kFloatPassTol
+  // of the tests above): 2e-6 on coefficients of order 1 leaves a margin of three over the
+  // largest difference measured (7e-7, the 7-digit text).
+  constexpr double kRoundingTol = 2e-6;
+  const AeroCase c = case_preset("gemini");
+  TempDir dir;
+  for (const int segments : {48, 160}) {
+    const geometry::Mesh mesh = geometry::generate_shape("gemini", {}, geometry::Resolution{segments, 0.0});
+    const NewtonianSolver memory(mesh);
+    REQUIRE(memory.num_shadow_candidates() == 0);
+    for (const auto& [format, read] : written_and_read(mesh, dir)) {
+      const NewtonianSolver file(read);
+      CAPTURE(segments, format);
+      CHECK(file.num_shadow_candidates() == 0);
+      for (double a = 0.0; a <= 180.0; a += 10.0)
+        for (double b : {0.0, 10.0}) {
+          const Attitude att{a * kDeg, b * kDeg};
+          const AttitudeGeometry gm = memory.geometry(att), gf = file.geometry(att);
+          CAPTURE(a, b);
+          CHECK(gf.rays_cast == 0);
+          CHECK(gm.rays_cast == 0);
+          const AeroResult rm = evaluate(gm, c.flow, c.model, c.ref), rf = evaluate(gf, c.flow, c.model, c.ref);
+          CHECK(std::abs(rf.total.CD - rm.total.CD) < kRoundingTol);
+          CHECK(std::abs(rf.total.CL - rm.total.CL) < kRoundingTol);
+          CHECK(std::abs(rf.total.Cm - rm.total.Cm) < kRoundingTol);
+        }
+    }
+  }
+}
+
+TEST_CASE("shadow: gemini-stepped read from a file keeps its shadows (RCS cylinder, R&R frustum)", "[shadow][files]") {
+  // The concave Gemini from every file: the same shadow candidates as in memory, and at
+  // alpha 10 and 20 deg the same panels shadowed, the windward RCS cylinder and R&R frustum
+  // among them; the file's culled mask equals casting every ray on the file's mesh.
+  const geometry::Mesh mesh = geometry::generate_shape("gemini-stepped", {}, geometry::Resolution{64, 0.0});
+  const NewtonianSolver memory(mesh);
+  const Panels& P = memory.panels();
+  // The RCS cylinder (normal _|_ x_B, aft of the heat shield) and the R&R frustum (aft of
+  // the cylinder's end at 2.74 m, ahead of the tail at 3.35 m, normal tilted aft), by their
+  // profile (docs/shapes.md).
+  std::vector<std::uint8_t> rcs_or_frustum(P.size(), 0);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Eigen::Vector3d& cen = P.centroid_B[i];
+    const Eigen::Vector3d& n = P.normal_B[i];
+    const bool cylinder = std::abs(n.x()) < 1e-9 && cen.x() < -1.0;
+    const bool frustum = cen.x() < -2.74 && cen.x() > -3.35 && n.x() > -0.5 && n.x() < -0.01;
+    rcs_or_frustum[i] = cylinder || frustum;
+  }
+  REQUIRE(std::count(rcs_or_frustum.begin(), rcs_or_frustum.end(), 1) > 0);
+  const std::set<std::uint32_t> memory_candidates(memory.shadow_candidates().begin(), memory.shadow_candidates().end());
+
+  TempDir dir;
+  for (const auto& [format, read] : written_and_read(mesh, dir)) {
+    CAPTURE(format);
+    const NewtonianSolver file(read);
+    const std::vector<std::uint32_t> match = match_panels(P, file.panels());
+    REQUIRE(std::count(match.begin(), match.end(), static_cast<std::uint32_t>(P.size())) == 0);
+    std::set<std::uint32_t> file_candidates;
+    for (const std::uint32_t i : file.shadow_candidates()) file_candidates.insert(match[i]);
+    CHECK(file_candidates == memory_candidates);
+
+    for (const ShadowMode mode : {ShadowMode::centroid, ShadowMode::subsample}) {
+      const NewtonianSolver file_culled(read, ShadowOptions{mode, 3, true}), file_every(read, ShadowOptions{mode, 3, false});
+      const NewtonianSolver memory_mode(mesh, ShadowOptions{mode, 3, true});
+      for (const double a : {10.0, 20.0}) {
+        CAPTURE(mode == ShadowMode::centroid, a);
+        const Attitude att{a * kDeg, 0.0};
+        const Eigen::Vector3d v = geometry::velocity_direction_B(att.alpha_rad, att.beta_rad);
+        const ShadowMask mm = memory_mode.shadow(att), mf = file_culled.shadow(att), me = file_every.shadow(att);
+        // The file's cull against every ray on the same mesh: the same mask.
+        REQUIRE(mf.not_wetted.size() == me.not_wetted.size());
+        for (std::size_t k = 0; k < mf.not_wetted.size(); ++k) {
+          CHECK(mf.not_wetted[k].panel == me.not_wetted[k].panel);
+          CHECK(mf.not_wetted[k].wetted == me.not_wetted[k].wetted);
+        }
+        // Against the in-memory mesh: only grazing panels may differ (their facing test).
+        std::set<std::uint32_t> shadowed_memory;
+        for (const auto& p : mm.not_wetted) shadowed_memory.insert(p.panel);
+        const std::set<std::uint32_t> shadowed_file = not_wetted_in_ref(mf, match);
+        std::size_t differ = 0, rcs_frustum_memory = 0, rcs_frustum_file = 0, rcs_frustum_facing = 0;
+        for (std::uint32_t i = 0; i < P.size(); ++i) {
+          const bool in_memory = shadowed_memory.count(i) > 0, in_file = shadowed_file.count(i) > 0;
+          const bool clearly_facing = P.normal_B[i].dot(v) > kGrazingFacing;
+          if (in_memory != in_file && std::abs(P.normal_B[i].dot(v)) > kGrazingFacing) ++differ;
+          if (!rcs_or_frustum[i] || !clearly_facing) continue;
+          ++rcs_frustum_facing;
+          rcs_frustum_memory += in_memory;
+          rcs_frustum_file += in_file;
+        }
+        CAPTURE(rcs_frustum_facing, rcs_frustum_memory, rcs_frustum_file);
+        CHECK(differ == 0);
+        // The windward RCS cylinder and frustum stay shadowed: as many of their facing panels
+        // as in memory (the same ones: differ == 0). At 10 deg all of them, by geometry: an
+        // upstream ray from r <= 0.5 m at s <= 3.35 m crosses the heat shield's rim station
+        // (s < 0.5 m) at r <= 0.5 + 3.35 tan(10 deg) = 1.09 m, inside the rim's 1.143 m.
+        CHECK(rcs_frustum_memory > 0);
+        CHECK(rcs_frustum_file == rcs_frustum_memory);
+        if (a == 10.0) CHECK(rcs_frustum_file == rcs_frustum_facing);
+        // Rays: the same candidates, so the same count but for candidates at grazing
+        // incidence, whose facing test rounding may flip.
+        std::size_t grazing = 0;
+        for (const std::uint32_t i : memory_candidates) grazing += std::abs(P.normal_B[i].dot(v)) <= kGrazingFacing;
+        const std::size_t per_panel = mode == ShadowMode::centroid ? 1 : 9;
+        CHECK(std::max(mm.rays_cast, mf.rays_cast) - std::min(mm.rays_cast, mf.rays_cast) <= grazing * per_panel);
+      }
+    }
   }
 }
