@@ -19,15 +19,3 @@ target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # their headers only.
 target_link_libraries(capsule PRIVATE capsule::studies capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       assimp::assimp capsule_warnings)
-
-# tests/aero/test_render.cpp runs the program too (which shared libraries a command loads:
-# the image codecs only where a picture is made), so test_aero is told the program's path
-# and built after it. tests/ is added after apps/: deferred to the end of the top level.
-function(capsule_give_test_render_the_program)
-  if(TARGET test_aero)
-    set_property(SOURCE ${PROJECT_SOURCE_DIR}/tests/aero/test_render.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/tests
-                 APPEND PROPERTY COMPILE_DEFINITIONS "CAPSULE_EXE=\"$<TARGET_FILE:capsule>\"")
-    add_dependencies(test_aero capsule)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL capsule_give_test_render_the_program)

@@ -46,6 +46,10 @@ add_executable(test_aero
   aero/test_daveml.cpp
 )
 target_link_libraries(test_aero PRIVATE capsule::aero pugixml::pugixml capsule_catch_main capsule_warnings)
+# test_render.cpp runs the program too: which shared libraries a command loads (the image codecs
+# only where a picture is made).
+set_property(SOURCE aero/test_render.cpp APPEND PROPERTY COMPILE_DEFINITIONS "CAPSULE_EXE=\"$<TARGET_FILE:capsule>\"")
+add_dependencies(test_aero capsule)
 catch_discover_tests(test_aero ${CAPSULE_CATCH_PROPERTIES})
 
 add_executable(test_dynamics
