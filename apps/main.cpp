@@ -6,6 +6,9 @@
 #include <CGAL/version.h>
 #include <Eigen/Core>
 #include <exception>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <iostream>
 
 #include <fmt/core.h>
@@ -41,6 +44,16 @@ void add_version_command(CLI::App& app) {
 
 int main(int argc, char** argv) {
   using namespace capsule::cli;
+#ifdef __GLIBC__
+  // Large buffers from the heap, kept there, in one arena: a run then reuses the memory the mesh
+  // import frees (assimp's scene) for its panels and hull instead of faulting in fresh pages, each
+  // first touch a page fault (about 5 us on this VM; a quarter of reading a 1M-triangle STL).
+  // Measured on the 1.09M-triangle Gemini sweep: 2.2 -> 1.8 s on one thread, 1.85 -> 1.67 s on
+  // two, the same peak memory (docs/aero.md).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_ARENA_MAX, 1);
+#endif
   CLI::App app{"capsule: hypersonic aerodynamics and flight dynamics of blunt re-entry capsules"};
   app.require_subcommand(1);
   app.set_config("--config", "", "read flags from a TOML file (flags on the command line override it)");

@@ -446,7 +446,7 @@ std::vector<SplitBody::Exposure> SplitBody::exposure(std::span<const std::uint32
   for (std::size_t b = 0; b < band.size(); ++b) {
     const std::size_t k = band[b];
     const std::uint32_t i = panels[k];
-    const auto& c = aft_.corners_B[i];
+    const auto c = aft_.corners_B(i);
     for (std::size_t q = 0; q < ms; ++q) {
       const Eigen::Vector3d o = c[0] + pattern[q].x() * (c[1] - c[0]) + pattern[q].y() * (c[2] - c[0]) +
                                 offset * aft_.normal_B[i];

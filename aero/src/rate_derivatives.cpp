@@ -275,7 +275,7 @@ AeroResult evaluate_pitching_moving_shadow(const NewtonianSolver& solver, const 
         std::vector<std::uint32_t> ray_sample;  // the sample (k * m + s) of each ray
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           const std::size_t k = i - range.begin();
-          const auto& cn = P.corners_B[i];
+          const auto cn = P.corners_B(i);
           const Eigen::Vector3d lift = offset * P.normal_B[i];
           for (std::size_t s = 0; s < m; ++s) {
             // The solver's sample point (lifted), and in centroid mode its centroid for u.
@@ -316,7 +316,7 @@ AeroResult evaluate_pitching_moving_shadow(const NewtonianSolver& solver, const 
         // samples (or in centroid mode) are wetted.
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           const std::size_t k = i - range.begin();
-          const auto& cn = P.corners_B[i];
+          const auto cn = P.corners_B(i);
           const Eigen::Vector3d lift = offset * P.normal_B[i];
           std::size_t wet = 0;
           Eigen::Vector3d sum = Eigen::Vector3d::Zero();

@@ -291,7 +291,10 @@ RenderResult render_field(const Panels& panels, const geometry::RayScene& scene,
 
   std::vector<Eigen::Vector3d> points;
   points.reserve(3 * n);
-  for (const auto& c : panels.corners_B) points.insert(points.end(), c.begin(), c.end());
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const auto c = panels.corners_B(i);
+    points.insert(points.end(), c.begin(), c.end());
+  }
   if (points.empty()) points = panels.centroid_B;
   res.camera = frame_camera(points, options.view, options.projection, attitude,
                             static_cast<double>(vp.width) / vp.height);

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_for.h>
 
 #include "capsule/geometry/convex_hull.hpp"
@@ -150,19 +151,49 @@ double AttitudeGeometry::area_m2() const {
   return a;
 }
 
-NewtonianSolver::NewtonianSolver(const geometry::Mesh& mesh, const ShadowOptions& options)
-    : panels_(make_panels(mesh)), options_(options) {
+NewtonianSolver::NewtonianSolver(const geometry::Mesh& mesh, const ShadowOptions& options) : options_(options) {
   options_.validate();
-  scene_ = std::make_unique<geometry::RayScene>(mesh);
+  ray_offset_m_ = geometry::ray_offset_m(geometry::bounds(mesh));
+  // The panels and the hull's cull at once (the hull is CGAL's, one thread).
+  std::vector<std::uint8_t> supporting;
+  tbb::parallel_invoke([&] { panels_ = make_panels(mesh); },
+                       [&] {
+                         if (options_.cull_supporting) supporting = geometry::ConvexHull(mesh).supporting_triangles(mesh);
+                       });
   if (options_.cull_supporting) {
-    const geometry::ConvexHull hull(mesh);
-    const std::vector<std::uint8_t> supporting = hull.supporting_triangles(mesh);
     for (std::uint32_t i = 0; i < panels_.size(); ++i)
       if (!supporting[panels_.triangle[i]]) candidates_.push_back(i);
   } else {
     candidates_.resize(panels_.size());
     for (std::uint32_t i = 0; i < panels_.size(); ++i) candidates_[i] = i;
   }
+  if (!candidates_.empty()) std::call_once(*scene_once_, [&] { scene_ = std::make_unique<geometry::RayScene>(mesh); });
+}
+
+namespace {
+// The triangles of `panels` from their corners, in the mesh's triangle order (a hit's triangle
+// index is the mesh's), unwelded: rays do not care.
+geometry::Mesh triangle_soup(const Panels& panels) {
+  const std::size_t n = panels.size();
+  std::vector<std::uint32_t> panel_of(n);
+  for (std::uint32_t i = 0; i < n; ++i) panel_of[panels.triangle[i]] = i;
+  geometry::Mesh soup;
+  soup.vertices_B.reserve(3 * n);
+  soup.triangles.reserve(n);
+  soup.parts.reserve(n);
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const std::uint32_t i = panel_of[t];
+    for (const Eigen::Vector3d& c : panels.corners_B(i)) soup.vertices_B.push_back(c);
+    soup.triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+    soup.parts.push_back(panels.part[i]);
+  }
+  return soup;
+}
+}  // namespace
+
+const geometry::RayScene& NewtonianSolver::scene() const {
+  std::call_once(*scene_once_, [this] { scene_ = std::make_unique<geometry::RayScene>(triangle_soup(panels_)); });
+  return *scene_;
 }
 
 NewtonianSolver::~NewtonianSolver() = default;
@@ -174,7 +205,7 @@ ShadowMask NewtonianSolver::shadow(const Attitude& attitude) const {
   mask.attitude = attitude;
   const Eigen::Vector3d v = geometry::velocity_direction_B(attitude.alpha_rad, attitude.beta_rad);
   const Eigen::Vector3f vf = v.cast<float>();
-  const double offset = scene_->ray_offset_m();
+  const double offset = ray_offset_m_;
   const bool sub = options_.mode == ShadowMode::subsample;
   const std::vector<Eigen::Vector2d> pattern = sub ? subsample_pattern(options_.subsamples)
                                                    : std::vector<Eigen::Vector2d>{{1.0 / 3, 1.0 / 3}};
@@ -196,14 +227,14 @@ ShadowMask NewtonianSolver::shadow(const Attitude& attitude) const {
     hit.resize(count * m);
     for (std::size_t k = 0; k < count; ++k) {
       const std::uint32_t i = facing[first + k];
-      const auto& c = panels_.corners_B[i];
+      const auto c = panels_.corners_B(i);
       const Eigen::Vector3d lift = offset * panels_.normal_B[i];
       for (std::size_t s = 0; s < m; ++s) {
         const Eigen::Vector3d p = c[0] + pattern[s].x() * (c[1] - c[0]) + pattern[s].y() * (c[2] - c[0]) + lift;
         origins[k * m + s] = p.cast<float>();
       }
     }
-    scene_->occluded(origins, vf, static_cast<float>(offset), hit);
+    scene().occluded(origins, vf, static_cast<float>(offset), hit);
     mask.rays_cast += origins.size();
 
     for (std::size_t k = 0; k < count; ++k) {

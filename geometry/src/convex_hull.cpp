@@ -1,6 +1,9 @@
 #include "capsule/geometry/convex_hull.hpp"
 
 // CGAL stays in this translation unit (it is slow to compile).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Convex_hull_traits_3.h>
 #include <CGAL/Extreme_points_traits_adapter_3.h>
@@ -264,11 +267,15 @@ ConvexHull::ConvexHull(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   std::vector<std::uint32_t> ids(n);
   for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::uint32_t>(i);
   // Hull over indices (CGAL's extreme-point adapter), written as an indexed triangle set.
+  const auto traits = CGAL::make_extreme_points_traits_adapter(CGAL::make_property_map(jittered), HullTraits());
+  auto hull_of = [&](auto first, auto last, std::vector<std::uint32_t>& hull_ids, std::vector<std::array<std::uint32_t, 3>>& faces) {
+    CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<std::uint32_t>, std::vector<std::array<std::uint32_t, 3>>> its(
+        hull_ids, faces);
+    CGAL::convex_hull_3(first, last, its, traits);
+  };
   std::vector<std::uint32_t> hull_ids;
   std::vector<std::array<std::uint32_t, 3>> faces;
-  CGAL::Convex_hull_3::internal::Indexed_triangle_set<decltype(hull_ids), decltype(faces)> its(hull_ids, faces);
-  CGAL::convex_hull_3(ids.begin(), ids.end(), its,
-                      CGAL::make_extreme_points_traits_adapter(CGAL::make_property_map(jittered), HullTraits()));
+  hull_of(ids.begin(), ids.end(), hull_ids, faces);
   h.facets = faces.size();
 
   const std::size_t m = hull_ids.size();
@@ -313,9 +320,11 @@ std::vector<std::uint8_t> ConvexHull::supporting_triangles(const Mesh& mesh, dou
                             : std::max(kDefaultSupportTolRel * D, std::min(4.0 * kSqrt3 * H.largest_rounding_m, kMaxLiftRel * D));
   std::vector<std::uint8_t> out(mesh.num_triangles(), 0);
   // Triangles of a revolved mesh come ring by ring, so the previous maximiser is a step or
-  // two from the next one.
+  // two from the next one: each task climbs from its own previous one.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.num_triangles(), 1 << 13),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
   std::uint32_t warm = 0;
-  for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
+  for (std::size_t f = range.begin(); f != range.end(); ++f) {
     const Triangle& t = mesh.triangles[f];
     assert(t[0] < mesh.num_vertices() && t[1] < mesh.num_vertices() && t[2] < mesh.num_vertices());
     const Eigen::Vector3d& a = mesh.vertices_B[t[0]];
@@ -336,6 +345,7 @@ std::vector<std::uint8_t> ConvexHull::supporting_triangles(const Mesh& mesh, dou
     }
     out[f] = H.supports(n, centroid, lift, tilt, warm) ? 1 : 0;
   }
+  });
   return out;
 }
 

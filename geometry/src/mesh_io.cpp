@@ -716,6 +716,13 @@ std::uint64_t hash_of(const PositionKey& k) {
 class PositionIndex {
  public:
   /// Index of `p` in `positions`, appending it if no bit-identical position is there.
+  /// Room for `slots` table entries (rounded up to a power of two) before the first growth.
+  void reserve(std::size_t slots) {
+    std::size_t size = 64;
+    while (size < slots) size *= 2;
+    if (size > slots_.size()) slots_.assign(size, kEmpty);
+  }
+
   std::uint32_t find_or_add(const Eigen::Vector3d& p, std::vector<Eigen::Vector3d>& positions) {
     if (2 * (positions.size() + 1) > slots_.size()) rehash(positions, std::max<std::size_t>(64, 2 * slots_.size()));
     const PositionKey key = key_of(p);
@@ -759,7 +766,21 @@ class SceneCollector {
   SceneCollector(const aiScene& scene, const fs::path& path, bool parts_in_format)
       : scene_(scene), path_(path), parts_in_format_(parts_in_format) {}
 
-  void collect() { visit(*scene_.mRootNode, Eigen::Matrix4d::Identity(), true, 0); }
+  void collect() {
+    // Sizes up front, so the arrays and the weld's table grow once: a triangle soup (STL) shares
+    // each position among ~6 records, so a table of twice records/6 slots rarely grows.
+    std::size_t records = 0, faces = 0;
+    for (unsigned i = 0; i < scene_.mNumMeshes; ++i)
+      if (scene_.mMeshes[i] != nullptr) {
+        records += scene_.mMeshes[i]->mNumVertices;
+        faces += scene_.mMeshes[i]->mNumFaces;
+      }
+    mesh.triangles.reserve(faces);
+    mesh.parts.reserve(faces);
+    mesh.vertices_B.reserve(records / 6 + 16);
+    index_.reserve(records / 3 + 64);
+    visit(*scene_.mRootNode, Eigen::Matrix4d::Identity(), true, 0);
+  }
 
   Mesh mesh;
   bool all_tagged = true;

@@ -167,6 +167,8 @@ RayScene& RayScene::operator=(RayScene&&) noexcept = default;
 double RayScene::scale_m() const { return impl_->scale_m; }
 double RayScene::ray_offset_m() const { return kRayOffsetRel * impl_->scale_m; }
 
+double ray_offset_m(const Bounds& b) { return kRayOffsetRel * (b.max_B - b.min_B).norm(); }
+
 bool RayScene::occluded(const Eigen::Vector3d& origin_B, const Eigen::Vector3d& dir_B, double tnear_m) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

@@ -811,7 +811,7 @@ TEST_CASE("cli: angles come back as the user wrote them, in JSON, CSV, tables an
   CHECK(t.find("29.999999999999996") == std::string::npos);
 }
 
-TEST_CASE("cli: --threads limits the parallel loops and is recorded; the answer does not depend on it", "[cli][aero]") {
+TEST_CASE("cli: --threads limits the parallel loops and is recorded, and the answer does not depend on it", "[cli][aero]") {
   const std::string body = "aero --shape gemini-stepped --segments 48 --case gemini --alpha-deg 0:30:10 --json";
   const auto one = json_of(body + " --threads 1"), two = json_of(body + " --threads 2"), all = json_of(body);
   CHECK(one["threads"].get<int>() == 1);

@@ -24,7 +24,14 @@ struct Panels {
   std::vector<double> area_m2;
   std::vector<Part> part;
   std::vector<std::uint32_t> triangle;       ///< index of the mesh triangle of each panel
-  std::vector<std::array<Eigen::Vector3d, 3>> corners_B;  ///< for sub-sampling
+  /// The corners of each panel, for sub-sampling: the mesh's vertices (m) and each panel's three
+  /// indices into them (12 bytes a panel instead of three stored corners' 72).
+  std::vector<Eigen::Vector3d> vertices_B;
+  std::vector<std::array<std::uint32_t, 3>> corner_index;
+  std::array<Eigen::Vector3d, 3> corners_B(std::size_t i) const {
+    const auto& t = corner_index[i];
+    return {vertices_B[t[0]], vertices_B[t[1]], vertices_B[t[2]]};
+  }
 
   /// Panels [part_begin[p], part_begin[p+1]) belong to part p (index of geometry::kAllParts).
   std::array<std::uint32_t, geometry::kAllParts.size() + 1> part_begin{};

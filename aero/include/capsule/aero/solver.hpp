@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <ostream>
 #include <span>
@@ -109,7 +110,12 @@ class NewtonianSolver {
   NewtonianSolver& operator=(NewtonianSolver&&) noexcept;
 
   const Panels& panels() const { return panels_; }
-  const geometry::RayScene& scene() const { return *scene_; }
+  /// The mesh's Embree scene: built with the solver when some panel can be shadowed, otherwise
+  /// on first use (a convex body's sweep casts no ray and needs none; a picture's primary rays
+  /// do), from the panels' corners in the mesh's triangle order. Thread-safe.
+  const geometry::RayScene& scene() const;
+  /// The offset of shadow-ray origins and tnear, m (RayScene::ray_offset_m of this mesh).
+  double ray_offset_m() const { return ray_offset_m_; }
   const ShadowOptions& options() const { return options_; }
   /// Panels that need a ray when they face the flow (all, without culling).
   std::size_t num_shadow_candidates() const { return candidates_.size(); }
@@ -124,7 +130,9 @@ class NewtonianSolver {
  private:
   Panels panels_;
   ShadowOptions options_;
-  std::unique_ptr<geometry::RayScene> scene_;
+  mutable std::unique_ptr<geometry::RayScene> scene_;
+  std::unique_ptr<std::once_flag> scene_once_ = std::make_unique<std::once_flag>();
+  double ray_offset_m_ = 0.0;
   std::vector<std::uint32_t> candidates_;
 };
 

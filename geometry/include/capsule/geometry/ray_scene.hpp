@@ -38,6 +38,9 @@ struct RaySceneOptions {
   bool robust = true;
 };
 
+/// The ray offset a RayScene of a mesh with these bounds uses (ray_offset_m()), m.
+double ray_offset_m(const Bounds& bounds);
+
 class RayScene {
  public:
   /// Builds the BVH over `mesh` (copied to float buffers). Throws capsule::InputError for
