@@ -8,6 +8,11 @@
 #include <exception>
 #ifdef __GLIBC__
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
 #endif
 #include <iostream>
 
@@ -42,17 +47,53 @@ void add_version_command(CLI::App& app) {
 
 }  // namespace capsule::cli
 
-int main(int argc, char** argv) {
-  using namespace capsule::cli;
 #ifdef __GLIBC__
-  // Large buffers from the heap, kept there, in one arena: a run then reuses the memory the mesh
-  // import frees (assimp's scene) for its panels and hull instead of faulting in fresh pages, each
-  // first touch a page fault (about 5 us on this VM; a quarter of reading a 1M-triangle STL).
-  // Measured on the 1.09M-triangle Gemini sweep: 2.2 -> 1.8 s on one thread, 1.85 -> 1.67 s on
-  // two, the same peak memory (docs/aero.md).
+namespace {
+
+// Large buffers from the heap, kept there, in one arena: a run then reuses the memory the mesh
+// import frees (assimp's scene) for its panels and hull instead of faulting in fresh pages, each
+// first touch a page fault (about 5 us on this VM; a quarter of reading a 1M-triangle STL).
+// Measured on the 1.09M-triangle Gemini sweep: 2.2 -> 1.8 s on one thread, 1.85 -> 1.67 s on
+// two, the same peak memory (docs/aero.md).
+// Then the heap is grown once by kHugeHeapBytes of address space (not memory: untouched pages
+// cost nothing) and marked for transparent huge pages (the kernel's "madvise" mode, Debian's
+// default), so the pages a large mesh touches fault in 2 MiB at a time: 1.8 -> 1.5 s for the
+// same sweep, +2 MiB peak. glibc's own switch for this (the glibc.malloc.hugetlb tunable) is
+// read from the environment only. Where the heap cannot grow (sbrk refused, a sanitizer's
+// allocator) nothing is marked and everything works as before.
+// The probe that grows the heap; volatile, so the compiler keeps the malloc/free pair it would
+// otherwise elide.
+void* volatile heap_probe = nullptr;
+
+void tune_heap() {
+  constexpr std::size_t kHugeHeapBytes = std::size_t{512} << 20;
+  constexpr std::size_t kDefaultTopPad = std::size_t{128} << 10;  // glibc's DEFAULT_TOP_PAD
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_ARENA_MAX, 1);
+  mallopt(M_TOP_PAD, static_cast<int>(kHugeHeapBytes));
+  char* const before = static_cast<char*>(sbrk(0));
+  heap_probe = std::malloc(std::size_t{1} << 20);
+  char* const after = static_cast<char*>(sbrk(0));
+  const long page = sysconf(_SC_PAGESIZE);
+  if (before != reinterpret_cast<char*>(-1) && after > before && page > 0) {
+    const auto first = (reinterpret_cast<std::uintptr_t>(before) + static_cast<std::uintptr_t>(page) - 1) &
+                       ~(static_cast<std::uintptr_t>(page) - 1);
+    const auto last = reinterpret_cast<std::uintptr_t>(after);
+    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  }
+  std::free(heap_probe);
+  heap_probe = nullptr;
+  mallopt(M_TOP_PAD, static_cast<int>(kDefaultTopPad));
+}
+
+}  // namespace
+#endif
+
+int main(int argc, char** argv) {
+  using namespace capsule::cli;
+#ifdef __GLIBC__
+  tune_heap();
 #endif
   CLI::App app{"capsule: hypersonic aerodynamics and flight dynamics of blunt re-entry capsules"};
   app.require_subcommand(1);
