@@ -134,8 +134,9 @@ std::optional<double> parse_number(std::string_view token) {
 }
 
 /// Tokens separated by the whitespace assimp's text parsers skip: space, tab, CR.
-std::vector<std::string_view> split_tokens(std::string_view line) {
-  std::vector<std::string_view> tokens;
+/// Into `tokens` (cleared first), so a loop over lines reuses one vector's storage.
+void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
   std::size_t i = 0;
   const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
   while (i < line.size()) {
@@ -144,6 +145,11 @@ std::vector<std::string_view> split_tokens(std::string_view line) {
     while (i < line.size() && !is_space(line[i])) ++i;
     if (i > start) tokens.push_back(line.substr(start, i - start));
   }
+}
+
+std::vector<std::string_view> split_tokens(std::string_view line) {
+  std::vector<std::string_view> tokens;
+  split_tokens(line, tokens);
   return tokens;
 }
 
@@ -161,6 +167,7 @@ void for_each_line(std::string_view text, char comment, bool continuations, Visi
   std::size_t first_line = 0;
   bool pending = false;
   std::string joined;
+  std::vector<std::string_view> tokens;
   while (!text.empty()) {
     ++line_number;
     const std::size_t eol = text.find('\n');
@@ -177,15 +184,20 @@ void for_each_line(std::string_view text, char comment, bool continuations, Visi
       }
       if (pending) {
         joined += line;
-        visit(first_line, split_tokens(joined));
+        split_tokens(joined, tokens);
+        visit(first_line, tokens);
         joined.clear();
         pending = false;
         continue;
       }
     }
-    visit(line_number, split_tokens(line));
+    split_tokens(line, tokens);
+    visit(line_number, tokens);
   }
-  if (pending) visit(first_line, split_tokens(joined));
+  if (pending) {
+    split_tokens(joined, tokens);
+    visit(first_line, tokens);
+  }
 }
 
 std::string at_line(std::size_t line_number) { return "line " + std::to_string(line_number) + ": "; }
@@ -243,14 +255,15 @@ class TokenCursor {
 /// (CR not followed by LF, form feed, NUL), which would make it read other values than these
 /// checks see.
 void check_line_ends(const fs::path& path, std::string_view text) {
-  std::size_t line_number = 1;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (c == '\n') ++line_number;
+    if (static_cast<unsigned char>(c) > '\r') continue;  // every offending byte is at most CR
     const bool stray_cr = c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n');
-    if (stray_cr || c == '\f' || c == '\0')
+    if (stray_cr || c == '\f' || c == '\0') {
+      const auto line_number = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + i, '\n'));
       fail(path, at_line(line_number) + (c == '\0' ? "NUL byte" : c == '\f' ? "form feed" : "carriage return") +
                      " inside a line (not a text file?)");
+    }
   }
 }
 
@@ -552,7 +565,7 @@ class PlyReader {
       if (rest_.empty()) fail(path_, "truncated: the PLY data ends before the header's element counts are met");
       ++line_;
       const std::size_t eol = rest_.find('\n');
-      tokens_ = split_tokens(rest_.substr(0, eol));
+      split_tokens(rest_.substr(0, eol), tokens_);
       rest_ = eol == std::string_view::npos ? std::string_view{} : rest_.substr(eol + 1);
     } while (tokens_.empty());
     next_token_ = 0;
