@@ -19,8 +19,8 @@ double rayleigh_pitot_cp_max(double mach, double gamma) {
     return (2.0 / g) * std::pow((g + 1) * (g + 1) / (4 * g), g / (g - 1)) * (2 * g / (g + 1));
   }
   const double g = gamma, M2 = mach * mach;
-  // newtonian_references.md: Cp_max = 2/(g M^2) ( [ (g+1)^2 M^2 / (4 g M^2 - 2(g-1)) ]^(g/(g-1))
-  //                                              * (1 - g + 2 g M^2)/(g+1) - 1 )
+  // Rayleigh pitot: Cp_max = 2/(g M^2) ( [ (g+1)^2 M^2 / (4 g M^2 - 2(g-1)) ]^(g/(g-1))
+  //                                 * (1 - g + 2 g M^2)/(g+1) - 1 )
   const double bracket = std::pow((g + 1) * (g + 1) * M2 / (4 * g * M2 - 2 * (g - 1)), g / (g - 1));
   return 2.0 / (g * M2) * (bracket * (1 - g + 2 * g * M2) / (g + 1) - 1);
 }

@@ -156,7 +156,7 @@ KeplerArc::KeplerArc(double radius_m, double speed_m_s, double flight_path_rad, 
     throw InputError("Kepler arc: the state is not bound (V " + num(speed_m_s) + " m/s at r " + num(radius_m) +
                      " m is at or above escape speed)");
   p_ = K2_ * K2_ / mu;
-  // Stable eccentricity (digest, numerical note to (4.7)): the radial and horizontal
+  // Stable eccentricity (docs/tr651.md, item 10: (4.7) cancels): the radial and horizontal
   // components of the eccentricity vector.
   const double ec = p_ / radius_m - 1.0;
   const double es = std::tan(flight_path_rad) * p_ / radius_m;

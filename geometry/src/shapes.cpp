@@ -63,7 +63,7 @@ ProfileSegment arc(MeridianPoint centre, double radius, double psi0, double psi1
 }
 
 // Heat-shield cap of radius R_n and a shoulder torus of radius r_sh tangent to it
-// (sin phi_t = (R_max - r_sh) / (R_n - r_sh), gemini_geometry.md 2.1), reaching R_max at
+// (sin phi_t = (R_max - r_sh) / (R_n - r_sh), docs/shapes.md), reaching R_max at
 // psi = 90 deg. The torus ends where its outward normal is at psi_end; with r_sh = 0 the
 // shoulder is a sharp corner at (sag, R_max). `psi_end_of` gives psi_end from the torus.
 struct Forebody {
@@ -227,23 +227,23 @@ struct Builder {
 
 const std::vector<Builder>& builders() {
   static const std::vector<Builder> all = [] {
-    const ShapeParameter gem_nose{"nose-radius", 3.658, "heat-shield sphere radius R_n (R_n/D = 1.60) [derived, gemini_geometry.md 2.1]"};
+    const ShapeParameter gem_nose{"nose-radius", 3.658, "heat-shield sphere radius R_n (R_n/D = 1.60) [derived, docs/shapes.md]"};
     const ShapeParameter gem_max{"max-radius", 1.143, "maximum (heat-shield) radius, D = 2.286 m [TR-651 5.2, 6.1]"};
-    const ShapeParameter gem_sh{"shoulder-radius", 0.0, "shoulder torus radius; 0 = sharp [assumed, gemini_geometry.md 2.1]"};
+    const ShapeParameter gem_sh{"shoulder-radius", 0.0, "shoulder torus radius; 0 = sharp [assumed, docs/shapes.md]"};
     const ShapeParameter gem_len{"length", 3.35, "nose to tail, re-entry module length [astronautix; NASA fact sheet 291]"};
-    const ShapeParameter gem_tail{"tail-radius", 0.40, "radius of the flat tail disc [derived, gemini_geometry.md 2.2]"};
+    const ShapeParameter gem_tail{"tail-radius", 0.40, "radius of the flat tail disc [derived, docs/shapes.md]"};
     std::vector<Builder> b;
-    b.push_back({{"gemini", "Gemini re-entry module, variant B of gemini_geometry.md: spherical heat shield, one hull cone to the tail, flat tail",
+    b.push_back({{"gemini", "Gemini re-entry module, variant B of docs/shapes.md: spherical heat shield, one hull cone to the tail, flat tail",
                   {gem_nose, gem_max, gem_sh, gem_len, gem_tail}},
                  gemini});
-    b.push_back({{"gemini-stepped", "Gemini re-entry module, variant A of gemini_geometry.md: 20-deg cabin cone, RCS cylinder, R&R frustum, flat tail",
+    b.push_back({{"gemini-stepped", "Gemini re-entry module, variant A of docs/shapes.md: 20-deg cabin cone, RCS cylinder, R&R frustum, flat tail",
                   {gem_nose, gem_max, gem_sh,
-                   {"cone-half-angle-deg", 20.0, "cabin-section cone half-angle [assumed, gemini_geometry.md 2.2]"},
+                   {"cone-half-angle-deg", 20.0, "cabin-section cone half-angle [assumed, docs/shapes.md]"},
                    {"rcs-radius", 0.50, "RCS-section cylinder radius (39.4 in diameter) [assumed]"},
                    {"rcs-aft-station", 2.74, "aft end of the RCS cylinder, the 9-ft length at landing [NASM]"},
                    gem_len, gem_tail}},
                  gemini_stepped});
-    b.push_back({{"apollo", "Apollo command module as Tudat's Capsule defines it (newtonian_references.md)",
+    b.push_back({{"apollo", "Apollo command module as Tudat's Capsule defines it",
                   {{"nose-radius", 4.694, "heat-shield sphere radius [Tudat Apollo]"},
                    {"max-radius", 1.956, "maximum radius, D = 3.912 m [Tudat Apollo]"},
                    {"shoulder-radius", 0.196, "shoulder torus radius [Tudat Apollo]"},
@@ -251,10 +251,10 @@ const std::vector<Builder>& builders() {
                    {"afterbody-length", 2.662, "axial length of the afterbody cone [Tudat Apollo]"}}},
                  apollo_type});
     b.push_back({{"orion", "Orion-type: the Apollo forebody scaled to D = 5.029 m, 32.5-deg afterbody",
-                  {{"nose-radius", 6.0348, "heat-shield sphere radius, 1.2 D [newtonian_references.md]"},
-                   {"max-radius", 2.5145, "maximum radius, D = 5.029 m [newtonian_references.md]"},
-                   {"shoulder-radius", 0.25145, "shoulder torus radius, 0.05 D [newtonian_references.md]"},
-                   {"afterbody-half-angle-deg", 32.5, "afterbody cone half-angle [newtonian_references.md]"},
+                  {{"nose-radius", 6.0348, "heat-shield sphere radius, 1.2 D [docs/shapes.md]"},
+                   {"max-radius", 2.5145, "maximum radius, D = 5.029 m [docs/shapes.md]"},
+                   {"shoulder-radius", 0.25145, "shoulder torus radius, 0.05 D [docs/shapes.md]"},
+                   {"afterbody-half-angle-deg", 32.5, "afterbody cone half-angle [docs/shapes.md]"},
                    {"afterbody-length", 2.4, "axial length of the afterbody cone [assumed; 3.77 m overall]"}}},
                  apollo_type});
     b.push_back({{"sphere", "sphere (front hemisphere tagged heat_shield, rear afterbody)",

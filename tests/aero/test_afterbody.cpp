@@ -1,5 +1,5 @@
 // The afterbody's separated-flow models and the virtual split-model experiment (TR-651 sec.
-// 6.2 and 6.4, Fig. 6.13; ../shared/reference/dynamics.md), against closed forms, symmetry, the
+// 6.2 and 6.4, Fig. 6.13; docs/dynamic_stability.md), against closed forms, symmetry, the
 // whole-body Newtonian solver (a second path), and central differences.
 #include <catch2/catch.hpp>
 
@@ -69,7 +69,7 @@ TEST_CASE("afterbody: the shear layer of the expansion to the base pressure", "[
 TEST_CASE("afterbody: the shoulder edge of the Gemini preset", "[afterbody]") {
   const SplitBody& b = gemini_split();
   // One edge per azimuthal segment (180 by default), all at the sphere segment's rim:
-  // x_N = -(R_s - sqrt(R_s^2 - 1.143^2)) = -0.1824 m (gemini_geometry.md), radius 1.143 m
+  // x_N = -(R_s - sqrt(R_s^2 - 1.143^2)) = -0.1832 m (docs/shapes.md), radius 1.143 m
   // (edge midpoints of a 180-gon lie at cos(1 deg) of it: 2e-4 m).
   CHECK(b.rim().size() == 180);
   const double Rs = 3.658;

@@ -1,5 +1,5 @@
 // Ericsson's relations (6.30)-(6.31), the stability picture (6.11)'-(6.14) with the corrected
-// signs, and the rate conventions (../shared/reference/dynamics.md).
+// signs, and the rate conventions (TR-651 secs. 6.3-6.4; docs/tr651.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -9,8 +9,8 @@
 
 using namespace capsule::aero;
 
-TEST_CASE("flow: Rayleigh pitot Cp_max matches newtonian_references.md", "[flow]") {
-  // The digest prints 14 digits at M = 10 and 5 at M -> infinity.
+TEST_CASE("flow: Rayleigh pitot Cp_max matches its reference values", "[flow]") {
+  // The reference values carry 14 digits at M = 10 and 5 at M -> infinity.
   CHECK(rayleigh_pitot_cp_max(10.0, 1.4) == Approx(1.8316709773875).epsilon(1e-13));
   CHECK(rayleigh_pitot_cp_max(std::numeric_limits<double>::infinity(), 1.4) == Approx(1.8394).margin(5e-5));
   // Large M approaches the limit (the bracket minus 1 over gamma M^2 -> 0 as 1/M^2).

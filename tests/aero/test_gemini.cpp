@@ -1,5 +1,5 @@
 // The Gemini preset against the report's Newtonian results (TR-651 sec. 6.2, Fig. 6.9;
-// ../shared/reference/dynamics.md): trim 17 deg; at 13 deg L/D = 0.22 (magnitude),
+// docs/tr651.md): trim 17 deg; at 13 deg L/D = 0.22 (magnitude),
 // C_D = 1.63, C_L_alpha = -1.4 /rad, C_m_alpha = -0.2 /rad. The geometry is the prescribed
 // `gemini` preset; it is not tuned toward these numbers.
 #include <catch2/catch.hpp>
@@ -37,7 +37,7 @@ TEST_CASE("gemini: trim within 1 deg of the report's 17 deg, stable", "[gemini]"
   REQUIRE(t.primary);
   const TrimPoint& p = t.trims[*t.primary];
   CAPTURE(p.alpha_rad / kDeg, p.result.total, p.derivatives);
-  constexpr double kTrimTolDeg = 1.0;  // issue 3: the afterbody is derived, not drawn (gemini_geometry.md 3)
+  constexpr double kTrimTolDeg = 1.0;  // issue 3: the afterbody is derived, not drawn (docs/shapes.md)
   CHECK(std::abs(p.alpha_rad / kDeg - 17.0) < kTrimTolDeg);
   CHECK(p.stable);
   CHECK(p.result.total.CL < 0.0);  // CG at +z, trimmed at alpha > 0: C_L < 0 (DESIGN.md)

@@ -320,7 +320,7 @@ nlohmann::json json_of(const std::string& args) {
   REQUIRE(r.code == 0);
   return nlohmann::json::parse(r.out);
 }
-// Print precision of the digest's values (orbit_entry.md): half a unit of the last digit.
+// Print precision of the recomputed values (docs/tr651.md): half a unit of the last digit.
 Approx within(double v, double margin) { return Approx(v).epsilon(0).margin(margin); }
 }  // namespace
 
@@ -370,7 +370,7 @@ TEST_CASE("cli: coast rows and the two-burn case", "[cli][flight]") {
   for (const char* key : {"H_km", "V_kmps", "Vc_kmps", "w_kmps", "V_over_Vc", "Vrel_over_Vc", "gamma_deg", "gamma_rel_deg",
                           "t_min", "range_km"})
     CHECK(r90.contains(key));
-  // Table 4.1, 90 km column (corrected where the digest says so).
+  // Table 4.1, 90 km column (corrected where docs/tr651.md says so).
   CHECK(r90["V_kmps"].get<double>() == within(7.8661, 5e-5));
   CHECK(r90["Vc_kmps"].get<double>() == within(7.8502, 5e-5));
   CHECK(r90["w_kmps"].get<double>() == within(0.4085, 5e-5));
@@ -417,8 +417,8 @@ TEST_CASE("cli: entry JSON contract, CSV and plot", "[cli][flight]") {
   const auto rot = json_of("entry --model chapman-rotating --json");
   CHECK(rot["range_90_15_inertial_km"].get<double>() > rot["range_90_15_km"].get<double>() + 150);
   const auto pm = json_of("entry --model point-mass --entry-altitude-km 120 --atmosphere us76 --ld 0 --json");
-  // The digest's planar simulation with a rotating US76-like atmosphere: Earth-relative range
-  // 1587 km for L/D 0 (sec. 5.2, [Finding]); 1 %: its atmosphere was a proxy.
+  // The recomputation's planar simulation with a rotating US76-like atmosphere: Earth-relative
+  // range 1587 km for L/D 0 (sec. 5.2; docs/tr651.md, item 34); 1 %: its atmosphere was a proxy.
   CHECK(pm["range_90_15_km"].get<double>() == Approx(1587).epsilon(0.01));
   CHECK(pm["h_junction_km"].is_null());
 }

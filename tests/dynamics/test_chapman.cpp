@@ -1,5 +1,5 @@
 // Chapman's entry equations and the Earth-rotation-corrected form against TR-651 sec. 5
-// (../shared/reference/orbit_entry.md): Table 5.1, the digest's recomputation, the numerical
+// (docs/tr651.md): Table 5.1, its recomputation, the numerical
 // forms (5.16')-(5.24'), the conclusions of ch. 7, and Chapman's second-order form (5.14) as a
 // second path.
 #include <catch2/catch.hpp>
@@ -61,7 +61,7 @@ TEST_CASE("chapman: the numerical forms of (5.16')-(5.24')", "[chapman]") {
 
 TEST_CASE("chapman: Table 5.1, H_i = 90 km, both L/D", "[chapman][table51]") {
   struct Row { double ld, q_printed, q_ours, Hq_printed, Hq_ours, Hm_printed, Hm_ours, t_printed, t_ours, R_printed, R_ours; };
-  // Printed Chapman columns of Table 5.1 and the digest's independent recomputation.
+  // Printed Chapman columns of Table 5.1 and their independent recomputation (docs/tr651.md).
   const Row rows[] = {{0.19, 10842, 10842.9, 44.106, 44.134, 81.396, 81.398, 8.2236, 8.2969, 2322.5, 2371.7},
                       {0.0, 27624, 27628.0, 41.093, 41.083, 81.296, 81.298, 5.1416, 5.2191, 1577.4, 1626.9}};
   for (const Row& r : rows) {
@@ -73,14 +73,14 @@ TEST_CASE("chapman: Table 5.1, H_i = 90 km, both L/D", "[chapman][table51]") {
     CHECK(c.junction.altitude_m / km == Approx(r.Hm_printed).epsilon(0).margin(0.02));
     CHECK(c.time_s / 60 == Approx(r.t_printed).epsilon(0.03));
     CHECK(c.range_report_m() / km == Approx(r.R_printed).epsilon(0.05));
-    // The digest's recomputation carries 5-6 digits; t and R within 1e-4 relative (its junction
+    // The recomputation carries 5-6 digits; t and R within 1e-4 relative (its junction
     // arc was integrated separately, we take the Kepler arc in closed form).
     CHECK(c.max_q.dynamic_pressure_Pa == Approx(r.q_ours).epsilon(0).margin(0.05));
     CHECK(c.max_q.altitude_m / km == Approx(r.Hq_ours).epsilon(0).margin(5e-4));
     CHECK(c.junction.altitude_m / km == Approx(r.Hm_ours).epsilon(0).margin(5e-4));
     CHECK(c.time_s / 60 == Approx(r.t_ours).epsilon(1e-4));
     CHECK(c.range_inertial_m / km == Approx(r.R_ours).epsilon(1e-4));
-    // The initial z of the digest's numerical note: 1.528e-3 at 90 km.
+    // The physical initial z (docs/tr651.md, sec. 5.1): 1.528e-3 at 90 km.
     CHECK(c.z_i == Approx(1.528e-3).epsilon(0).margin(5e-7));
     // The end is at 15 km, and the report's sample there is consistent: q = rho V^2 / 2.
     CHECK(c.end.altitude_m == Approx(15 * km).epsilon(0).margin(1e-3));
@@ -95,7 +95,7 @@ TEST_CASE("chapman: the junction rules (5.27)-(5.29)", "[chapman]") {
   const double br = k.sqrt_beta_r() * k.sqrt_beta_r();
   CHECK(1 - 1 / (br * 0.2) == Approx(0.99445).epsilon(0).margin(5e-6));
   CHECK(1 - 1 / (br * 0.1) == Approx(0.98889).epsilon(0).margin(5e-6));
-  // At the author's u-offset junction the exact r-tilde is only 0.15 (digest, key finding); the
+  // At the author's u-offset junction the exact r-tilde is only 0.15 (docs/tr651.md, item 32); the
   // exact r-tilde = 0.2 point lies at 83.26 and 83.07 km for L/D 0.19 and 0.
   for (auto [ld, Hm] : {std::pair{0.19, 83.26}, std::pair{0.0, 83.07}}) {
     CAPTURE(ld);
@@ -116,18 +116,18 @@ TEST_CASE("chapman: the rotating form (5.30)-(5.32) and the conclusions of ch. 7
   const ChapmanResult org19 = solve_chapman(report_input(0.19, ChapmanForm::original));
   const ChapmanResult org0 = solve_chapman(report_input(0.0, ChapmanForm::original));
   // Inertial minus Earth-relative range is the ground's motion r_E omega cos(i) t: "about 200 km
-  // for L/D 0.19 (recomputed 200.3) and 120 km for L/D 0 (127.1)". 1 km: the digest's t is not given.
+  // for L/D 0.19 (recomputed 200.3) and 120 km for L/D 0 (127.1)". 1 km: the recomputation's t is not given.
   const double wg = kReportEarth.radius_m * kReportEarth.omega_rad_s * std::cos(30 * kDeg);
   CHECK(mod19.range_inertial_m - mod19.range_earth_m == Approx(wg * mod19.time_s).epsilon(1e-9));
   CHECK((mod19.range_inertial_m - mod19.range_earth_m) / km == Approx(200.3).epsilon(0).margin(1.5));
   CHECK((mod0.range_inertial_m - mod0.range_earth_m) / km == Approx(127.1).epsilon(0).margin(1.0));
-  // The digest's Q ratios with u^{3/2} in (5.23) ([SLIP] 29): L/D 0.19 over 0: 1.29 (original),
+  // The recomputed Q ratios with u^{3/2} in (5.23) ([SLIP] 29): L/D 0.19 over 0: 1.29 (original),
   // 1.28 (modified); original over modified 1.147 (L/D 0.19). Two digits as printed.
   CHECK(org19.end.heat_load_J_m2 / org0.end.heat_load_J_m2 == Approx(1.29).epsilon(0).margin(5e-3));
   CHECK(mod19.end.heat_load_J_m2 / mod0.end.heat_load_J_m2 == Approx(1.28).epsilon(0).margin(5e-3));
   CHECK(org19.end.heat_load_J_m2 / mod19.end.heat_load_J_m2 == Approx(1.147).epsilon(0).margin(5e-4));
   // Conclusion 7: at 90 km q_s is 16-22 % of its maximum and T_ws 0.63-0.68 of its maximum (the
-  // digest's recomputed ranges over the four cases; bounds widened by half a unit of the last digit).
+  // recomputed ranges over the four cases; bounds widened by half a unit of the last digit).
   for (const ChapmanResult* c : {&org19, &org0, &mod19, &mod0}) {
     const ChapmanSample& s0 = c->history.front();
     CHECK(s0.altitude_m == Approx(90 * km).epsilon(0).margin(1e-6));
@@ -177,7 +177,7 @@ TEST_CASE("chapman: the first-order system agrees with Chapman's second-order fo
       if (q > best_q) best_q = q, best_u = u;
     }
     // RK4 at du = 2e-6 resolves the maximum to ~du^2 q'' in u: 1e-6 relative covers it, and the
-    // digest's own two-path agreement was 3e-8.
+    // recomputation's own two-path agreement was 3e-8.
     CHECK(best_q == Approx(c.max_q.dynamic_pressure_Pa).epsilon(1e-6));
     CHECK(best_u == Approx(c.max_q.u_bar).epsilon(0).margin(5e-6));
   }
@@ -228,7 +228,7 @@ TEST_CASE("chapman: from 120 km the report's quantities still start at 90 km", "
     in.gamma_i_rad = (form == ChapmanForm::original ? -1.3987 : -1.4761) * kDeg;
     in.upper_arc = arc_through_entry_point(120 * km, in.u_bar_i, in.gamma_i_rad, form, in.inclination_rad);
     const ChapmanResult c = solve_chapman(in);
-    // The digest's numerical note: z_i = 2.313e-5 at 120 km (original form, u_i = 0.9997).
+    // The physical initial z (docs/tr651.md): z_i = 2.313e-5 at 120 km (original form, u_i = 0.9997).
     if (form == ChapmanForm::original) CHECK(c.z_i == Approx(2.313e-5).epsilon(0).margin(5e-9));
     CHECK(c.start.altitude_m == Approx(90 * km).epsilon(0).margin(1e-3));
     REQUIRE(c.junction.altitude_m < 90 * km);  // the u-offset junction lies near 83 km

@@ -1,7 +1,7 @@
 // Two paths that must agree: the point-mass simulation against Kepler's closed form with the
 // atmosphere switched off, and against Chapman's solution in the same exponential atmosphere
 // with the point mass flying Chapman's own model (constant r and g), where only Chapman's
-// approximations I and II separate them (orbit_entry.md sec. 5.1).
+// approximations I and II separate them (TR-651 sec. 5.1).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -90,7 +90,7 @@ TEST_CASE("entry models: Table 4.2, Kepler and the spherical-Earth simulation fr
   const ReferenceOrbit orbit = orbit_from_apsides(287.06 * km, 260.76 * km);
   const KeplerArc arc = kepler_after_burn(orbit, {97.6, *optimal_phi_rad(orbit, 97.6)});
   const double inc = 30 * kDeg;
-  // The digest's correct Kepler solution at 120 km: V 7.82984, V~ (= V - w) 7.41948 km/s,
+  // The correct Kepler solution at 120 km (recomputed, docs/tr651.md): V 7.82984, V~ (= V - w) 7.41948 km/s,
   // Hdot -191.545 m/s, gamma -1.4018, gamma~ -1.4793 deg, t 19.878 min.
   const auto k120 = arc.at_altitude(120 * km);
   REQUIRE(k120);
@@ -116,7 +116,7 @@ TEST_CASE("entry models: Table 4.2, Kepler and the spherical-Earth simulation fr
     REQUIRE(r.reached_end_altitude);
     REQUIRE(r.altitude_crossings.size() == 1);
     const EntrySample& s120 = r.altitude_crossings[0].at;
-    // Above 120 km drag is invisible at table precision (the digest: the spherical-Earth column
+    // Above 120 km drag is invisible at table precision (docs/tr651.md: the spherical-Earth column
     // equals the correct Kepler one to 1e-5): V 7.8297, V~ 7.4196 km/s, gamma -1.4019 deg, t 19.878 min.
     CHECK(s120.speed_m_s / km == Approx(7.8297).epsilon(0).margin(1e-4));
     CHECK(s120.flight_path_rad / kDeg == Approx(-1.4019).epsilon(0).margin(5e-4));

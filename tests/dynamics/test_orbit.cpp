@@ -1,6 +1,6 @@
 // Deorbit, Kepler coast, two burns and the J2 correction against the worked numbers of
-// TR-651 chapters 3-4 (../shared/reference/orbit_entry.md). Where the digest marks a slip, the
-// test asserts the corrected value and, where it can, shows how the printed one arose.
+// TR-651 chapters 3-4. Where docs/tr651.md lists a slip, the test asserts the corrected value
+// and, where it can, shows how the printed one arose.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -16,7 +16,7 @@ constexpr double km = 1e3;
 // Gemini XII (sec. 3a): H_a, H_p and the retro dV.
 const ReferenceOrbit kGemini = orbit_from_apsides(287.06 * km, 260.76 * km);
 constexpr double kGeminiDv = 97.6;
-// The digest's "recomputed" values carry 5-6 digits; half a unit of the last printed digit is
+// The recomputed values (docs/tr651.md) carry 5-6 digits; half a unit of the last printed digit is
 // the tolerance unless a line says otherwise.
 }  // namespace
 
@@ -161,7 +161,7 @@ TEST_CASE("coast: Kepler motion after the Gemini burn (sec. 4.1a)", "[orbit][kep
   CHECK(ground->time_since_periapsis_s == Approx(4601.18).epsilon(0).margin(5e-3));
   CHECK(ground->time_s / 60 == Approx(31.437).epsilon(0).margin(5e-4));
   CHECK(ground->range_m / km == Approx(14339.1).epsilon(0).margin(0.05));
-  // Euler-Hill is within 0.17 % (T*) and 0.19 % (R_a) of Kepler, as the digest says.
+  // Euler-Hill is within 0.17 % (T*) and 0.19 % (R_a) of Kepler, as recomputed (docs/tr651.md).
   const auto eh = euler_hill_arrival(kGemini, {kGeminiDv, phi});
   CHECK(std::abs(eh.T_s / ground->time_s - 1) == Approx(0.0017).epsilon(0).margin(5e-5));
   CHECK(std::abs(eh.range_m / ground->range_m - 1) == Approx(0.0019).epsilon(0).margin(5e-5));
@@ -174,8 +174,8 @@ TEST_CASE("coast: Kepler state at 90 km and the air-relative velocity (4.14)-(4.
   REQUIRE(p);
   const double r = kReportEarth.radius_m + 90 * km;
   const double vc = std::sqrt(kReportEarth.mu_m3_s2 / r);
-  // The digest prints 7.866064, but its own r1 and V1 in the energy equation (4.5) give 7.866096,
-  // and so does its V~ = V - w = 7.45762 below: a digit slip in the digest.
+  // The recomputation prints 7.866064, but its own r1 and V1 in the energy equation (4.5) give
+  // 7.866096, and so does its V~ = V - w = 7.45762 below: a digit slip there (docs/tr651.md).
   CHECK(p->speed_m_s / km == Approx(7.866096).epsilon(0).margin(5e-7));
   // Energy (4.5) gives the same speed: an independent path.
   const double V1 = arc.start().speed_m_s;
@@ -211,7 +211,7 @@ TEST_CASE("coast: Table 4.1 columns 274, 120 and 90 km", "[orbit][kepler]") {
   const double phi = *optimal_phi_rad(kGemini, kGeminiDv);
   const KeplerArc arc = kepler_after_burn(kGemini, {kGeminiDv, phi});
   struct Column { double H_km, Vc, V, w, V_Vc, Vrel_Vc, gamma_deg, gamma_rel_deg, t_min; };
-  // Printed values, with the digest's corrections in place (gamma, gamma-tilde and t at 120 and
+  // Printed values, with the corrections of docs/tr651.md in place (gamma, gamma-tilde and t at 120 and
   // 90 km: the printed t follows the e slip). 274 km is the burn point itself (273.91 km).
   const Column cols[] = {
       {273.91, 7.7409, 7.6464, 0.4201, 0.9878, 0.9335, -0.1822, -0.1928, 0.0},
@@ -225,7 +225,7 @@ TEST_CASE("coast: Table 4.1 columns 274, 120 and 90 km", "[orbit][kepler]") {
     const double r = kReportEarth.radius_m + c.H_km * km;
     const double vc = std::sqrt(kReportEarth.mu_m3_s2 / r);
     const auto rel = relative_velocity(r, p->speed_m_s, p->flight_path_rad, 30 * kDeg);
-    // Half a unit of the 4th decimal (5th for t), with 1e-5 for the printed rounding of the digest.
+    // Half a unit of the 4th decimal (5th for t), with 1e-5 for the printed rounding of the recomputation.
     CHECK(vc / km == Approx(c.Vc).epsilon(0).margin(6e-5));
     CHECK(p->speed_m_s / km == Approx(c.V).epsilon(0).margin(6e-5));
     CHECK(rel.air_speed_m_s / km == Approx(c.w).epsilon(0).margin(6e-5));
@@ -248,9 +248,9 @@ TEST_CASE("coast: the two-burn scheme of sec. 4.1b cannot reach the ground", "[o
   CHECK(r.retro_pack_mass_kg == Approx(411.20).epsilon(0).margin(5e-3));
   CHECK(r.dv1_m_s == Approx(48.800).epsilon(0).margin(5e-4));
   CHECK(r.dv2_m_s == Approx(49.761).epsilon(0).margin(5e-4));
-  // [SLIP] 15: printed 0.012599; the digest's 0.012573 rounds V_a (see the perigee below): 1e-5.
+  // [SLIP] 15: printed 0.012599; the recomputed 0.012573 rounds V_a (see the perigee below): 1e-5.
   CHECK(r.eccentricity == Approx(0.012573).epsilon(0).margin(1e-5));
-  // Printed 108.38 (from the K2 slip). The digest's 108.7 rounds V_a to 7.6921 (1.7e-5 km/s low),
+  // Printed 108.38 (from the K2 slip). The recomputed 108.7 rounds V_a to 7.6921 (1.7e-5 km/s low),
   // which moves r_p by about 4 r dV/V = 0.06 km: hence 0.1 km.
   CHECK(r.perigee_height_m / km == Approx(108.7).epsilon(0).margin(0.1));
   CHECK(r.perigee_speed_m_s / km == Approx(7.8879).epsilon(0).margin(5e-5));

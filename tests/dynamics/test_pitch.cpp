@@ -1,4 +1,4 @@
-// The pitching motion along the entry (TR-651 sec. 6.3, ../shared/reference/dynamics.md):
+// The pitching motion along the entry (TR-651 sec. 6.3; docs/pitch.md):
 // the report's constants (6.15)-(6.24), the corrected sign of (6.8) against the integrated
 // equations, the time-varying frequency (6.22) against its asymptotic solution (6.23), the
 // linear model against the nonlinear one, the control laws, the energy check, bad input.
@@ -23,8 +23,8 @@ namespace {
 
 constexpr double kDeg = kPi / 180.0;
 
-// Report values of sec. 6.3 at maximum q: q = 20 000 Pa, rho = 3.68e-3 kg/m^3 (the digest's
-// density implied by zeta = 4.45e-3), V = sqrt(2 q / rho).
+// Report values of sec. 6.3 at maximum q: q = 20 000 Pa, rho = 3.68e-3 kg/m^3 (the
+// density implied by zeta = 4.45e-3; docs/tr651.md), V = sqrt(2 q / rho).
 constexpr double kMaxQ_Pa = 20000.0;
 constexpr double kRhoMaxQ = 3.68e-3;
 const double kVMaxQ = std::sqrt(2 * kMaxQ_Pa / kRhoMaxQ);
@@ -119,7 +119,7 @@ TEST_CASE("pitch: the control ratios of the text, (6.17)-(6.19)", "[pitch][repor
   CHECK(change * 100 == Approx(3.8).epsilon(0).margin(0.05));
 }
 
-TEST_CASE("pitch: the equivalent damping (6.24) of the digest's 280-360 s fit", "[pitch][report]") {
+TEST_CASE("pitch: the equivalent damping (6.24) of the corrected 280-360 s fit", "[pitch][report]") {
   const PitchVehicle v;
   const PitchDerivatives d = report_gemini_derivatives(v);
   // sqrt(q) = 139.6 - 0.627 t gives omega_n = 2.535 - 0.01139 t through (6.15) (printed digits).
@@ -143,8 +143,8 @@ TEST_CASE("pitch: the equivalent damping (6.24) of the digest's 280-360 s fit", 
 
 TEST_CASE("pitch: the time-varying frequency (6.22) integrated against (6.23) and the slowly-varying envelope",
           "[pitch][6.22]") {
-  // Delta alpha-ddot + (omega + s t)^2 Delta alpha = 0, Delta alpha(0) = A, with the digest's
-  // Gemini numbers omega = 2.535, s = eps omega_0 = -0.01139: q(t) = (omega + s t)^2 / K^2 with
+  // Delta alpha-ddot + (omega + s t)^2 Delta alpha = 0, Delta alpha(0) = A, with the
+  // report's Gemini numbers omega = 2.535, s = eps omega_0 = -0.01139: q(t) = (omega + s t)^2 / K^2 with
   // K the (6.15) constant, no lift slope, no rate damping.
   const PitchVehicle v;
   const PitchDerivatives d = undamped();

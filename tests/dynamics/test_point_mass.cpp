@@ -19,10 +19,10 @@ using namespace capsule::dynamics;
 namespace {
 
 constexpr double kDeg = kPi / 180.0;
-constexpr double kGeminiB_m2_kg = 1.46045e-3;  // orbit_entry.md table C
+constexpr double kGeminiB_m2_kg = 1.46045e-3;  // TR-651 sec. 5.2
 const Planet kEarth = kReportEarth;
 
-// Gemini XII just after the retro burn (orbit_entry.md sec. 4.1a).
+// Gemini XII just after the retro burn (TR-651 sec. 4.1a).
 constexpr double kR1_m = 6652.07e3;
 constexpr double kV1_m_s = 7646.433;
 constexpr double kGamma1_rad = -3.17985e-3;
@@ -40,7 +40,7 @@ const ExponentialAtmosphere& report_exponential() {
 
 PlanarState gemini_post_burn() { return planar_state_from(kR1_m - kEarth.radius_m, kV1_m_s, kGamma1_rad); }
 
-// Kepler's closed form for the coast (orbit_entry.md (4.3)-(4.11)), with the stable
+// Kepler's closed form for the coast (TR-651 (4.3)-(4.11)), with the stable
 // eccentricity e cos th = p/r1 - 1, e sin th = tan(gamma1) p/r1 in place of (4.7)-(4.8).
 struct Kepler {
   double p, e, a, n, theta1, mean1;
@@ -118,11 +118,11 @@ TEST_CASE("point mass: vacuum coast to 90 km is Kepler's closed form", "[point_m
   const double gamma_ref = k.flight_path_at_radius(r2);
   const double range_ref = kEarth.radius_m * (k.true_anomaly_at_radius(r2) - k.theta1);
 
-  // The closed form itself against the digest's correct values (sec. 4.1a), at their print
-  // precision. V(90 km): the digest prints 7.866064 km/s, but (4.5) with its own r1, V1 gives
-  // 7.8660960 (a 0.032 m/s, 4e-6 gap no rounding of r1 or V1 explains). The digest's own
+  // The closed form itself against the recomputed correct values (sec. 4.1a, docs/tr651.md), at
+  // their print precision. V(90 km): the recomputation prints 7.866064 km/s, but (4.5) with its
+  // own r1, V1 gives 7.8660960 (a 0.032 m/s, 4e-6 gap no rounding of r1 or V1 explains). Its own
   // V_rel = V - w = 7.45762 (w = 0.408474) needs V = 7.866096, so 7.866064 is a digit slip
-  // in the digest; we keep a 0.05 m/s margin against it.
+  // of the recomputation; we keep a 0.05 m/s margin against it.
   CHECK(k.e == Approx(0.024470).epsilon(0).margin(5e-7));
   CHECK(t_ref / 60 == Approx(22.4926).epsilon(0).margin(5e-5));
   CHECK(range_ref / 1e3 == Approx(10115.5).epsilon(0).margin(0.05));
@@ -260,7 +260,7 @@ TEST_CASE("point mass: Gemini entry from 90 km against the report's Table 5.1 si
       CHECK(std::abs(res->max_q.altitude_m - c.h_max_q_m) < kHeightTol_m);
       CHECK(res->final.time_s / 60 == Approx(c.t_min).epsilon(kTimeRelTol));
       CHECK(res->final.range_earth_m / 1e3 == Approx(c.range_km).epsilon(kRangeRelTol));
-      // orbit_entry.md 5.2 [Finding]: the table's R is Earth-relative; the inertial range is
+      // TR-651 sec. 5.2 (docs/tr651.md, item 34): the table's R is Earth-relative; the inertial range is
       // larger by about w t (~200 and ~127 km) and does not match it.
       CHECK(res->final.range_inertial_m / 1e3 - c.range_km > 100.0);
     }

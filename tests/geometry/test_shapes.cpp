@@ -82,14 +82,13 @@ TEST_CASE("shapes: exact properties of simple solids match textbook closed forms
   }
 }
 
-TEST_CASE("shapes: Gemini preset has the dimensions of gemini_geometry.md", "[shapes][gemini]") {
+TEST_CASE("shapes: Gemini preset has the dimensions derived in docs/shapes.md", "[shapes][gemini]") {
   const Profile gem = make_profile("gemini");
   const auto& segs = gem.segments();
   REQUIRE(segs.size() == 3);  // cap, hull cone, flat tail (sharp shoulder)
-  constexpr double kDigestTol = 5e-4;  // the digest prints 3-4 significant digits
-  // Shoulder plane at the cap's sag R_s - sqrt(R_s^2 - 1.143^2). The digest's text prints
-  // 0.1824 m, but the formula with its own R_s = 3.658 m gives 0.18316 m, and its table
-  // prints s = 0.182: the closed form is the reference, the table's 3 digits a check.
+  constexpr double kPrintTol = 5e-4;  // the derivation prints 3-4 significant digits
+  // Shoulder plane at the cap's sag R_s - sqrt(R_s^2 - 1.143^2) = 0.18316 m for R_s = 3.658 m
+  // (docs/shapes.md): the closed form is the reference, a 3-digit s = 0.182 a check.
   const double sag = 3.658 - std::sqrt(3.658 * 3.658 - 1.143 * 1.143);
   CHECK(segs[0].end().s_m == Approx(sag).epsilon(1e-14));
   CHECK(segs[0].end().s_m == Approx(0.182).margin(1.5e-3));
@@ -104,8 +103,8 @@ TEST_CASE("shapes: Gemini preset has the dimensions of gemini_geometry.md", "[sh
   CHECK(b.r_m == 0.40);
   CHECK(gem.max_radius_m() == Approx(1.143).margin(1e-12));
   CHECK(gem.length_m() == Approx(3.35).margin(1e-12));
-  // The cap's centre of curvature lies 0.308 m behind the tail (gemini_geometry.md 2.3).
-  CHECK(cap.centre.s_m - 3.35 == Approx(0.308).margin(kDigestTol));
+  // The cap's centre of curvature lies 0.308 m behind the tail (docs/shapes.md).
+  CHECK(cap.centre.s_m - 3.35 == Approx(0.308).margin(kPrintTol));
 }
 
 TEST_CASE("shapes: a shoulder torus is tangent to its neighbours", "[shapes]") {

@@ -15,7 +15,7 @@
 //
 // 2. A manufactured afterbody: C_S(alpha_S, alpha_N) = C_S0 + a (alpha_S - alpha0) + b (alpha_N -
 //    alpha0), a normal force at a fixed station x_S (a bilinear table reproduces it exactly). By
-//    hand, with the lumped hypothesis (TR-651 (6.26)-(6.29) with the digest's sign of (6.26)):
+//    hand, with the lumped hypothesis (TR-651 (6.26)-(6.29) with the corrected sign of (6.26), docs/tr651.md):
 //    the afterbody's moment about the CG is C_m = xi_S C_S, xi = (x - x_CG)/c; its local incidence
 //    now is alpha_S = alpha - xi_S q_hat, and the front panel's edge, Delta t = (x_N - x_S)/V_bar
 //    ago, was at alpha_N = alpha - (V Delta t/c) alphadot_hat - xi_N q_hat (theta'' ~ 0). So

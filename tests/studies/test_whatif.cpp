@@ -243,7 +243,7 @@ TEST_CASE("whatif: the heat shield CG sensitivity equals the closed form", "[wha
 // (sec. 6.2, read off its Fig. 6.9: one significant digit). Measured: 3.82 deg/cm (180 segments;
 // the 72-segment mesh agrees to 1 %). The closed form of the report's own picture, the heat
 // shield alone with its resultant through the centre of curvature, gives 4.11 deg/cm for the
-// digest's R_n = 3.658 m (test above); above 13 deg the afterbody's restoring force stiffens the
+// derived R_n = 3.658 m (docs/shapes.md; test above); above 13 deg the afterbody's restoring force stiffens the
 // trim further, to 3.8. Even the closed form's small-alpha limit, (2 - s^2) / (s^2 (x_cg + R_n))
 // with s = R_max / R_n, is 4.4 deg/cm; the closed form reaches 4.9 only for a flatter shield
 // (R_n = 5 m). The band [3.5, 5.0] holds the measured value and the closed form, and excludes a
@@ -262,7 +262,7 @@ TEST_CASE("whatif: the Gemini CG-bias sensitivity against the 5 deg per cm of th
 }
 
 // TR-651 chapter 3 through the study: the Gemini XII orbit with dV 97.6 m/s at phi* reproduces
-// the digest's verified sec. 3a and 4.1a values (to their printed digits), and phi = 0 and 2 phi*
+// the verified sec. 3a and 4.1a values of docs/tr651.md (to their printed digits), and phi = 0 and 2 phi*
 // the sec. 3b exact nT (2.25611, 2.28703 rad).
 TEST_CASE("whatif: the deorbit study reproduces the optimal-phi example of the report", "[whatif]") {
   capsule::studies::DeorbitStudy s;

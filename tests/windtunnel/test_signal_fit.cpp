@@ -1,4 +1,4 @@
-// Signal analysis for the dynamic tests of ../shared/reference/dynamics.md sec. 6.4 against closed
+// Signal analysis for the dynamic tests of TR-651 sec. 6.4 against closed
 // forms: damped sinusoids (6.33) for the free-oscillation fit, sinusoids and the steady response
 // of a linear oscillator (6.36) for the demodulation and the forced-oscillation measurement.
 #include <catch2/catch.hpp>

@@ -1,8 +1,8 @@
 #pragma once
 // Dynamic derivatives by Ericsson's lumped time-lag model (TR-651 sec. 6.4, (6.26)-(6.31), with
-// the digest's corrections: the minus sign of (6.26), the partial of C_S_q, the V/V_bar of
-// C_S_alphadot), the capsule's stability at a flight condition (sec. 6.3, (6.9)-(6.14) with the
-// corrected sign of (6.8)), and the rate conventions. ../shared/reference/dynamics.md.
+// the corrections of docs/tr651.md: the minus sign of (6.26), the partial of C_S_q, the V/V_bar
+// of C_S_alphadot), the capsule's stability at a flight condition (sec. 6.3, (6.9)-(6.14) with
+// the corrected sign of (6.8)), and the rate conventions (docs/dynamic_stability.md).
 //
 // Rates are non-dimensional with c/V (the report: C_m_q = (V/c) dC_m/d(theta-dot)); names
 // ending in _cV carry that convention, _2VD NASA's (moment reference length D, rate q D/(2V)).
@@ -65,7 +65,7 @@ struct FlightCondition {
   void validate() const;
 };
 
-/// The pitching motion about trim at one flight condition, with the digest's corrected signs:
+/// The pitching motion about trim at one flight condition, with the corrected signs (docs/tr651.md):
 ///   Delta alpha'' + (a - k2 - k3) Delta alpha' - (k1 + a k3) Delta alpha = 0,
 ///   a = (S q/(m V)) C_L_alpha, k1 = (S q c/I) C_m_alpha, k2 = (c/V)(S q c/I) C_m_alphadot,
 ///   k3 = (c/V)(S q c/I) C_m_q;

@@ -29,7 +29,7 @@ struct FlowCondition {
 };
 
 /// Stagnation-pressure coefficient behind a normal shock (Rayleigh pitot formula;
-/// newtonian_references.md): 1.8316709773875 at M = 10, gamma = 1.4; 1.8394 as M -> inf.
+/// Lees' modified Newtonian): 1.8316709773875 at M = 10, gamma = 1.4; 1.8394 as M -> inf.
 /// Throws capsule::InputError for M <= 1 or gamma <= 1. `mach` may be +infinity.
 double rayleigh_pitot_cp_max(double mach, double gamma);
 

@@ -3,7 +3,7 @@
 // corrected form (5.30)-(5.32), with u-bar (horizontal speed over the circular speed sqrt(g r))
 // as the independent variable and Chapman's z as the dependent one, the derived quantities
 // (5.16)-(5.24), and the Kepler/Chapman junction (5.27)-(5.29).
-// Equation numbers are those of ../shared/reference/orbit_entry.md. SI inside.
+// Equation numbers are the report's; the corrections applied are listed in docs/tr651.md. SI inside.
 #include <optional>
 #include <ostream>
 #include <vector>
@@ -36,7 +36,7 @@ enum class ChapmanForm {
 };
 enum class JunctionRule {
   r_tilde,  ///< the stated rule (5.27)-(5.29): r-tilde = -u sin(g) / (sqrt(beta r) z) falls to r_m
-  u_offset  ///< the rule the author's tables follow: u_m = u_i - 0.005 (digest, key finding)
+  u_offset  ///< the rule the author's tables follow: u_m = u_i - 0.005 (docs/tr651.md, item 32)
 };
 
 struct ChapmanInput {

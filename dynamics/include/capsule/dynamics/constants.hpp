@@ -1,6 +1,6 @@
 #pragma once
 // The Earth and the physical constants of the flight models, SI. The values are the report's
-// (TR-651; ../shared/reference/orbit_entry.md, table C) so that its worked numbers can be
+// (TR-651 chs. 3-5; docs/tr651.md, "The report's constants") so that its worked numbers can be
 // reproduced; a study that wants WGS-84 passes its own Planet.
 namespace capsule::dynamics {
 

@@ -2,7 +2,8 @@
 // Deorbit and coast where the atmosphere can be neglected: the Euler-Hill (Clohessy-Wiltshire)
 // deorbit of TR-651 chapter 3, Kepler motion after the burn (4.1)-(4.15), the two-burn scheme of
 // sec. 4.1b, and the J2 correction by the Euler-Hill equations (4.16)-(4.17).
-// Equation numbers are those of ../shared/reference/orbit_entry.md. SI: m, s, m/s, rad.
+// Equation numbers are the report's; the corrections applied are listed in docs/tr651.md.
+// SI: m, s, m/s, rad.
 //
 // Euler-Hill frame H: origin on the circular reference orbit, x_H radially outward, y_H
 // along-track in the direction of motion. The retro increment dV is applied phi below the
@@ -171,7 +172,7 @@ struct HillState {
 std::ostream& operator<<(std::ostream& os, const HillState& s);
 
 /// The forced (non-drifting) J2 perturbation of a near-circular orbit of radius a and mean
-/// motion n at argument of latitude theta, (4.16), with the digest's 1/8 on y (OCR prints 1/2).
+/// motion n at argument of latitude theta, (4.16), with 1/8 on y (the copy prints 1/2; docs/tr651.md, item 18).
 /// K = J2 a (r_E / a)^2.
 HillState j2_forced_perturbation(double a_m, double n_rad_s, double inclination_rad, double argument_of_latitude_rad,
                                  const Planet& planet = kReportEarth);

@@ -1,6 +1,6 @@
 #pragma once
 // The capsule's pitching motion along its entry, free and controlled (TR-651 sec. 6.3,
-// ../shared/reference/dynamics.md, eqs. (6.1)-(6.24) with the corrected sign of (6.8)).
+// eqs. (6.1)-(6.24) with the corrected sign of (6.8): docs/tr651.md, docs/pitch.md).
 //
 // Two models share one integrator (Dormand-Prince 5(4) with dense output, Boost.Odeint):
 //
@@ -64,7 +64,7 @@ struct PitchDerivatives {
 /// alpha0 = 13 deg, and the damping bracket fixed at -2. The report writes the bracket as
 /// C_L_alpha + (m c^2/I_y)(C_m_q + C_m_alphadot) and damps with 2 zeta omega_n = -(S q/(m V))
 /// x bracket; the corrected sign of (6.8) makes the damping (S q/(m V))[C_L_alpha - (m c^2/I_y)
-/// (C_m_q + C_m_alphadot)] (the digest's (6.14 corrected)). The report's numbers (6.16), (6.21)
+/// (C_m_q + C_m_alphadot)] ((6.14 corrected) of docs/tr651.md). The report's numbers (6.16), (6.21)
 /// and (6.24) come from the value of that damping, so the scenario keeps it: the corrected
 /// bracket is +2, which with C_L_alpha = -1.4 and I_y = m c^2 needs C_m_q + C_m_alphadot =
 /// -3.4 (all of it put in C_m_q). `damping_bracket` = -2 reproduces the report; another value

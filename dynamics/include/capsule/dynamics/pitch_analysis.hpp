@@ -2,7 +2,7 @@
 // Analysis of a pitch-motion run (pitch.hpp): the oscillation's extrema and amplitude envelope,
 // the measured frequency, the equivalent damping of a decreasing omega_n (TR-651 (6.22)-(6.24)),
 // and the slowly-varying (WKB) envelope that Sommer and Tobak's solution reduces to.
-// ../shared/reference/dynamics.md sec. 6.3. Angles in rad, times in s.
+// TR-651 sec. 6.3; docs/pitch.md. Angles in rad, times in s.
 #include <optional>
 #include <vector>
 

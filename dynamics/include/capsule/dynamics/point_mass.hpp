@@ -1,7 +1,7 @@
 #pragma once
 // Planar point-mass entry simulation over a spherical, rotating Earth (Boost.Odeint).
 //
-// Model (../shared/reference/orbit_entry.md secs. 4.1, 5.1-5.2). Motion in the orbit plane,
+// Model (TR-651 secs. 4.1, 5.1-5.2; docs/flight.md). Motion in the orbit plane,
 // inertial polar coordinates: radius r, central angle theta travelled since t = 0, radial and
 // along-track inertial velocity v_r, v_t, and the stagnation heat load Q:
 //

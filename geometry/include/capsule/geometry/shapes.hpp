@@ -2,9 +2,8 @@
 // Parametric capsule shapes (presets) and their parameters.
 //
 // Every preset is an axisymmetric Profile (profile.hpp) built from named parameters with
-// documented defaults and sources (docs/shapes.md, ../shared/reference/gemini_geometry.md,
-// newtonian_references.md). Lengths are metres; angles are degrees at this edge (the
-// parameter name ends in "-deg") and radians inside.
+// documented defaults and sources (docs/shapes.md). Lengths are metres; angles are degrees at
+// this edge (the parameter name ends in "-deg") and radians inside.
 #include <map>
 #include <string>
 #include <string_view>

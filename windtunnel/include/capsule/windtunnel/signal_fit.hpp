@@ -1,5 +1,5 @@
 #pragma once
-// Signal analysis for the dynamic wind-tunnel tests of ../shared/reference/dynamics.md sec. 6.4:
+// Signal analysis for the dynamic wind-tunnel tests of TR-651 sec. 6.4 (docs/windtunnel.md):
 // the free oscillation (6.33)-(6.35), theta = Theta e^((mu + j omega) t), read as a decay rate
 // mu and a frequency omega; and the forced oscillation (6.36)-(6.38), torque T e^(j omega t)
 // leading theta = Theta e^(j omega t) by eta, read as T/Theta and eta. SI: s, rad, rad/s; the

@@ -2,7 +2,7 @@
 // The virtual wind tunnel: a model pivoting about its CG on a sting (spring K_y, mechanical
 // damping C_y, inertia I_y) in a test section, driven by an aerodynamic pitching moment computed
 // in the time domain, and the free- and forced-oscillation procedures reduced as TR-651 sec. 6.4
-// does ((6.32)-(6.38), with the digest's corrections; ../shared/reference/dynamics.md).
+// does ((6.32)-(6.38), with the corrections listed in docs/tr651.md).
 //
 // theta is the model's pitch from the mean attitude alpha_m at which the spring is neutral; in
 // the tunnel V Gamma-dot = 0, so alpha = alpha_m + theta and alpha-dot = theta-dot.

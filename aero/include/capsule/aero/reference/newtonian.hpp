@@ -1,5 +1,5 @@
 #pragma once
-// Closed-form Newtonian results (../shared/reference/newtonian_references.md), as library
+// Closed-form Newtonian results (sphere, flat disc, spherical cap, sharp cone), as library
 // code shared by tests, apps and docs. All use Cp = Cp_max sin^2(theta) and Cp = 0 where
 // the surface is hidden from the flow; coefficients in the body axes of docs/notation.md
 // (C_A along -x_B, C_N along -z_B; positive C_N at positive alpha).
