@@ -36,6 +36,7 @@ find_package(Boost 1.74 REQUIRED)
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/capsule/version.hpp @ONLY)
 
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(aero)
 add_subdirectory(dynamics)

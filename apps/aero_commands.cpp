@@ -10,7 +10,8 @@
 
 #include <fmt/core.h>
 
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
@@ -19,8 +20,8 @@
 #include "capsule/aero/table.hpp"
 #include "capsule/aero/trim.hpp"
 #include "capsule/aero/vtk.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -28,7 +29,6 @@ namespace capsule::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
@@ -42,8 +42,8 @@ nlohmann::json result_json(const aero::AeroResult& r) {
   nlohmann::json j = coefficients_json(r.total);
   j["mach"] = number_or_null(r.mach);  // null with mach_infinite for M -> infinity
   j["mach_infinite"] = std::isinf(r.mach);
-  j["alpha_deg"] = geometry::degrees_as_given(r.attitude.alpha_rad);  // as the user wrote it
-  j["beta_deg"] = geometry::degrees_as_given(r.attitude.beta_rad);
+  j["alpha_deg"] = capsule::degrees_as_given(r.attitude.alpha_rad);  // as the user wrote it
+  j["beta_deg"] = capsule::degrees_as_given(r.attitude.beta_rad);
   j["cp_max"] = r.cp_max;
   j["wetted_fraction"] = r.wetted_fraction;
   nlohmann::json parts = nlohmann::json::object();
@@ -104,8 +104,8 @@ void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero
     aero::VtkCaseInfo info;
     info.title = fmt::format("capsule aero: M {} alpha {:g} deg beta {:g} deg Cp_max {}", fmt_mach(c.flow.mach),
                              att.alpha_rad / kDeg, att.beta_rad / kDeg, aero::cp_max(c.flow));
-    info.values = {{"alpha_deg", geometry::degrees_as_given(att.alpha_rad)},
-                   {"beta_deg", geometry::degrees_as_given(att.beta_rad)},
+    info.values = {{"alpha_deg", capsule::degrees_as_given(att.alpha_rad)},
+                   {"beta_deg", capsule::degrees_as_given(att.beta_rad)},
                    {"cp_max", aero::cp_max(c.flow)}};
     aero::write_surface_vtk(dir / name, mesh, solver.panels(), cp, w, info);
   }
@@ -117,8 +117,8 @@ void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResu
     out.precision(10);
     out << "mach,alpha_deg,beta_deg,part,CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m,wetted_fraction\n";
     auto row = [&](const aero::AeroResult& r, const std::string& part, const aero::Coefficients& c) {
-      out << fmt_mach(r.mach) << "," << geometry::degrees_as_given(r.attitude.alpha_rad) << ","
-          << geometry::degrees_as_given(r.attitude.beta_rad) << "," << part
+      out << fmt_mach(r.mach) << "," << capsule::degrees_as_given(r.attitude.alpha_rad) << ","
+          << capsule::degrees_as_given(r.attitude.beta_rad) << "," << part
           << "," << c.CA << "," << c.CY << "," << c.CN << "," << c.Cl << "," << c.Cm << "," << c.Cn << "," << c.CL << ","
           << c.CD << "," << c.CC << "," << c.L_over_D << "," << c.x_cp_m << "," << r.wetted_fraction << "\n";
     };
@@ -127,7 +127,7 @@ void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResu
       for (std::size_t k = 0; k < aero::kNumParts; ++k)
         if (r.parts[k]) row(r, std::string(geometry::to_string(geometry::kAllParts[k])), *r.parts[k]);
     }
-    geometry::write_file_atomically(path, out.str());
+    capsule::write_file_atomically(path, out.str());
   }
 }
 

@@ -8,7 +8,8 @@
 #include <fmt/core.h>
 #include <tbb/global_control.h>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 
 namespace capsule::cli {
@@ -134,7 +135,7 @@ geometry::Mesh AeroOptions::mesh() const {
     if (value) throw UsageError("--" + name + " only applies with --shape");
   if (shape_options.segments || shape_options.max_edge_m) throw UsageError("--segments/--max-edge only apply with --shape");
   geometry::ReadOptions ro;
-  ro.units = geometry::parse_length_unit(units, "--units");
+  ro.units = capsule::parse_length_unit(units, "--units");
   return geometry::read_mesh(mesh_file, ro);
 }
 
@@ -237,7 +238,7 @@ std::vector<double> parse_angle_list_deg(const std::string& text, const std::str
     if (std::abs(d) > limit_deg)
       throw InputError(flag + ": " + std::to_string(d) + " deg is outside -" + std::to_string(int(limit_deg)) + ".." +
                        std::to_string(int(limit_deg)));
-    rad.push_back(d * 3.14159265358979323846 / 180.0);
+    rad.push_back(d * kDeg);
   }
   return rad;
 }

@@ -23,12 +23,13 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/database.hpp"
 #include "capsule/aero/daveml.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
@@ -38,7 +39,6 @@ namespace capsule::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -415,7 +415,7 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
   const nlohmann::json& out = m.outputs;
   std::vector<std::string> files;
   auto put = [&](const std::string& name, const std::string& bytes) {
-    geometry::write_file_atomically(dir / name, bytes);
+    capsule::write_file_atomically(dir / name, bytes);
     files.push_back(name);
   };
   const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
@@ -504,7 +504,7 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m) {
   side["damping_missing"] = missing;
   files.push_back("database.json");
   side["files"] = files;
-  geometry::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
+  capsule::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
   return side;
 }
 
@@ -667,7 +667,7 @@ void run_database(const DatabaseArgs& a) {
   }
   nlohmann::json mj = m.json();
   mj["shard"] = fmt::format("{}/{}", shard_i, shard_n);
-  geometry::write_file_atomically(mpath, mj.dump(2) + "\n");
+  capsule::write_file_atomically(mpath, mj.dump(2) + "\n");
 
   // The tasks of this shard still to do.
   std::vector<std::size_t> todo;
@@ -684,7 +684,7 @@ void run_database(const DatabaseArgs& a) {
     std::string bytes;
     if (k < m.attitude_chunks) {
       bytes = aero::database_chunk_csv(solver, c.grid, k);
-      geometry::write_file_atomically(dir / "chunks" / task_file(m, k), bytes);
+      capsule::write_file_atomically(dir / "chunks" / task_file(m, k), bytes);
     } else {
       const std::size_t i = k - m.attitude_chunks;
       aero::AeroCase ac{c.grid.flow, c.grid.model, c.grid.refs[i]};
@@ -698,7 +698,7 @@ void run_database(const DatabaseArgs& a) {
         const Eigen::Vector3d& p = c.grid.refs[i].point_B;
         const std::string why = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
         fmt::print(stderr, "warning: laws.damping: no damping table for {}\n", why);
-        geometry::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + why + "\n");
+        capsule::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + why + "\n");
       }
     }
     ++computed;
@@ -768,7 +768,7 @@ void run_merge(const MergeArgs& a) {
     for (const auto& d : a.dirs) {
       const fs::path src = fs::path(d) / "chunks" / name;
       if (fs::exists(src, ec)) {
-        geometry::write_file_atomically(out / "chunks" / name, slurp(src));
+        capsule::write_file_atomically(out / "chunks" / name, slurp(src));
         ++copied;
         break;
       }
@@ -780,7 +780,7 @@ void run_merge(const MergeArgs& a) {
   m.sidecar["command"] = "capsule database merge -o " + a.out_dir;
   nlohmann::json mj = m.json();
   mj["shard"] = "merged";
-  geometry::write_file_atomically(out / "manifest.json", mj.dump(2) + "\n");
+  capsule::write_file_atomically(out / "manifest.json", mj.dump(2) + "\n");
   const nlohmann::json side = finalize(out, m);
   if (a.json) {
     print_json({{"output_dir", out.string()}, {"complete", true}, {"tasks_total", m.tasks()}, {"copied", copied},

@@ -7,14 +7,15 @@
 
 #include <fmt/core.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/chapman.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/dynamics/point_mass.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
@@ -23,7 +24,6 @@ namespace capsule::cli {
 namespace {
 
 using namespace capsule::dynamics;
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -319,7 +319,7 @@ void write_history_csv(const std::string& path, const std::vector<HistoryRow>& r
     out << r.t_s << ',' << r.H_m / km << ',' << r.V_m_s << ',' << r.gamma_rad / kDeg << ',' << r.q_Pa << ','
         << r.decel_m_s2 / kStandardGravity_m_s2 << ',' << r.Re_per_m << ',' << r.qs_W_m2 / kJoulePerKcal << ','
         << r.Tws_K << ',' << r.range_m / km << ',' << r.Q_J_m2 / kJoulePerKcal << '\n';
-  geometry::write_file_atomically(path, out.str());
+  capsule::write_file_atomically(path, out.str());
 }
 
 void plot_history(const std::string& path, const std::vector<HistoryRow>& rows, const std::string& title) {

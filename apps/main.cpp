@@ -18,7 +18,7 @@
 
 #include <fmt/core.h>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
 #include "commands.hpp"

@@ -7,14 +7,15 @@
 
 #include <fmt/core.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
@@ -23,7 +24,6 @@ namespace capsule::cli {
 namespace {
 
 using namespace capsule::dynamics;
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -141,7 +141,7 @@ void write_csv(const std::string& path, const PitchRun& run) {
         << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
         << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ','
         << std::remainder(s.bank_rad, 2 * kPi) / kDeg << '\n';
-  geometry::write_file_atomically(path, out.str());
+  capsule::write_file_atomically(path, out.str());
 }
 
 void plot_run(const std::string& path, const PitchRun& run, const std::vector<AmplitudePoint>& env,

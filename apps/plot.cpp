@@ -5,8 +5,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -30,7 +30,7 @@ void render_gnuplot_png(const std::filesystem::path& png, const std::vector<Plot
   const fs::path dir = png.has_parent_path() ? png.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(flag + ": the folder of '" + png.string() + "' does not exist");
-  const fs::path tmp = geometry::temporary_beside(png);
+  const fs::path tmp = capsule::temporary_beside(png);
 
   std::ostringstream s;
   s.precision(10);

@@ -9,11 +9,12 @@
 
 #include <fmt/core.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/render.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/vtk.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -21,7 +22,6 @@ namespace capsule::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct RenderArgs {
   AeroOptions aero;

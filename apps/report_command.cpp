@@ -10,7 +10,7 @@
 
 #include <fmt/core.h>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/studies/report.hpp"
 #include "cli.hpp"
 #include "commands.hpp"

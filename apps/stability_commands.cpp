@@ -8,20 +8,20 @@
 
 #include <fmt/core.h>
 
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
 namespace capsule::cli {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
@@ -106,7 +106,7 @@ void run_derivs(const DerivsArgs& a) {
   nlohmann::json j = {{"body", a.in.body_name()},
                       {"afterbody", aero::to_string(model)},
                       {"mach", number_or_null(c.flow.mach)},
-                      {"alpha0_deg", geometry::degrees_as_given(a0)},
+                      {"alpha0_deg", capsule::degrees_as_given(a0)},
                       {"trim", trim_json},
                       {"vbar_ratio", a.vbar_ratio},
                       {"step_deg", a.step_deg},

@@ -7,10 +7,11 @@
 
 #include <fmt/core.h>
 
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/aero/calibration.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
@@ -21,7 +22,6 @@
 namespace capsule::cli {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 namespace wt = capsule::windtunnel;
 
 struct TunnelArgs {
@@ -143,7 +143,7 @@ void run_tunnel(const TunnelArgs& a) {
   std::optional<wt::ForcedResult> first_forced;
   for (double amp : amplitudes) {
     std::vector<double> cma, cmq, k;
-    nlohmann::json row = {{"amplitude_deg", geometry::degrees_as_given(amp)}};
+    nlohmann::json row = {{"amplitude_deg", capsule::degrees_as_given(amp)}};
     for (int r = 0; r < a.runs; ++r) {
       const wt::RunOptions o = run_one(amp, a.seed + static_cast<unsigned>(r));
       if (a.method == "free") {
@@ -189,7 +189,7 @@ void run_tunnel(const TunnelArgs& a) {
   nlohmann::json j = sweep[0];
   j["method"] = a.method;
   j["runs"] = a.runs;
-  j["alpha_spring_neutral_deg"] = geometry::degrees_as_given(alpha_m);
+  j["alpha_spring_neutral_deg"] = capsule::degrees_as_given(alpha_m);
   j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;  // the static equilibrium on the sting
   j["afterbody"] = aero::to_string(model);
   j["delay_s"] = pm.delay_s();
@@ -241,7 +241,7 @@ void run_tunnel(const TunnelArgs& a) {
       if (first_forced) out << ',' << first_forced->torque_on.values[i];
       out << '\n';
     }
-    geometry::write_file_atomically(a.csv, out.str());
+    capsule::write_file_atomically(a.csv, out.str());
   }
   if (!a.plot.empty()) {
     PlotData d{"r", {}};

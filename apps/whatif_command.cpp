@@ -21,10 +21,11 @@
 #include <fmt/core.h>
 #include <toml++/toml.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/studies/whatif.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
@@ -36,8 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using studies::SweepAxis;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -237,7 +236,7 @@ ParsedCase read_case(const fs::path& path) {
       c.body.mesh_file = m;
       if (auto u = R.string(*body, "units", "[body]")) {
         try {
-          c.body.read.units = geometry::parse_length_unit(*u, "[body] units");
+          c.body.read.units = capsule::parse_length_unit(*u, "[body] units");
         } catch (const InputError& e) {
           R.fail(body->get("units")->source(), e.what());
         }
@@ -1021,7 +1020,7 @@ void prepare_output_dir(const fs::path& dir) {
     throw InputError("-o: '" + dir.string() + "' exists and is not a folder");
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw InputError("-o: cannot create the folder '" + dir.string() + "': " + ec.message());
-  const fs::path probe = geometry::temporary_beside(dir / "whatif.csv");
+  const fs::path probe = capsule::temporary_beside(dir / "whatif.csv");
   {
     std::ofstream f(probe, std::ios::binary);
     if (!f || !(f << "probe") || !f.flush()) {
@@ -1121,15 +1120,15 @@ void run_whatif_command(const WhatIfArgs& a) {
 
   // Data first, then the figures (each file complete or absent: temporary and rename).
   if (res) {
-    geometry::write_file_atomically(dir / "whatif.csv", csv_text(*res, pc.whatif));
+    capsule::write_file_atomically(dir / "whatif.csv", csv_text(*res, pc.whatif));
     outputs.push_back("whatif.csv");
     if (!res->curve_alpha_rad.empty()) {
-      geometry::write_file_atomically(dir / "whatif_cm_alpha.csv", curves_csv_text(*res));
+      capsule::write_file_atomically(dir / "whatif_cm_alpha.csv", curves_csv_text(*res));
       outputs.push_back("whatif_cm_alpha.csv");
     }
   }
   if (pc.deorbit) {
-    geometry::write_file_atomically(dir / "whatif_deorbit.csv", deorbit_csv_text(deorbit, pc.deorbit->interface_altitude_m / km));
+    capsule::write_file_atomically(dir / "whatif_deorbit.csv", deorbit_csv_text(deorbit, pc.deorbit->interface_altitude_m / km));
     outputs.push_back("whatif_deorbit.csv");
   }
   std::vector<std::string> figures;
@@ -1184,7 +1183,7 @@ void run_whatif_command(const WhatIfArgs& a) {
   outputs.push_back("whatif.json");
   j["outputs"] = outputs;
   j["output_dir"] = dir.string();
-  geometry::write_file_atomically(dir / "whatif.json", j.dump(2) + "\n");
+  capsule::write_file_atomically(dir / "whatif.json", j.dump(2) + "\n");
 
   if (a.json) {
     print_json(j);

@@ -9,6 +9,7 @@
 
 #include <tbb/global_control.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
@@ -16,10 +17,10 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 
+using capsule::kDeg;
 namespace {
 
 using namespace capsule;
-constexpr double kDeg = std::numbers::pi / 180;
 
 // Azimuthal segments giving ~10k, 50k, 200k, 1M triangles per shape.
 int segments_for(const std::string& shape, int target) {

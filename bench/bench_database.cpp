@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/database.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 namespace {
 using namespace capsule;
-constexpr double kDeg = std::numbers::pi / 180;
 
 const aero::NewtonianSolver& gemini_50k() {
   static const geometry::Mesh mesh = geometry::generate_shape("gemini", {}, geometry::Resolution{191, 0.0});

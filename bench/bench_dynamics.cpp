@@ -2,15 +2,16 @@
 // one point-mass entry from 120 km to 15 km under 50 ms, so that studies can run thousands.
 #include <benchmark/benchmark.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/chapman.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/dynamics/point_mass.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 ChapmanInput gemini_chapman(ChapmanForm form, double ld) {
   ChapmanInput in;

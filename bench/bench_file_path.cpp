@@ -24,19 +24,20 @@
 #include <system_error>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 namespace {
 
 using namespace capsule;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDeg = std::numbers::pi / 180;
 
 // Azimuthal segments for ~target triangles of the gemini preset (1.367 segments^2).
 int gemini_segments(int target) { return static_cast<int>(std::round(std::sqrt(target / 1.367))); }

@@ -5,6 +5,7 @@
 // on 7 Mach x 56 alpha (-10..45 deg), the damping table on the same Mach numbers.
 #include <benchmark/benchmark.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/table.hpp"
@@ -12,11 +13,11 @@
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::dynamics;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 const PitchTables& gemini_tables() {
   static const PitchTables t = [] {

@@ -6,13 +6,14 @@
 
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 namespace {
 using namespace capsule;
-constexpr double kDeg = std::numbers::pi / 180;
 
 aero::SplitBody& gemini_50k() {
   static aero::SplitBody body(geometry::generate_shape("gemini", {}, geometry::Resolution{191, 0.0}),

@@ -6,13 +6,14 @@
 
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
 
+using capsule::kDeg;
 namespace {
 using namespace capsule;
-constexpr double kDeg = std::numbers::pi / 180;
 
 void BM_FreeOscillation20Cycles(benchmark::State& state) {
   const aero::AeroCase c = [] {

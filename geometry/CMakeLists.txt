@@ -8,18 +8,16 @@ add_library(capsule_geometry_cgal OBJECT
   src/mesh_check.cpp
   src/convex_hull.cpp
 )
-target_include_directories(capsule_geometry_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(capsule_geometry_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(capsule_geometry_cgal PRIVATE Eigen3::Eigen CGAL::CGAL CGAL::TBB_support capsule_warnings)
 set_target_properties(capsule_geometry_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(capsule_geometry
   src/mesh.cpp
-  src/units.cpp
   src/transform.cpp
   src/profile.cpp
   src/shapes.cpp
   src/mass_properties.cpp
-  src/atomic_file.cpp
   src/mesh_io.cpp
   src/ray_scene.cpp
   $<TARGET_OBJECTS:capsule_geometry_cgal>
@@ -29,7 +27,7 @@ target_include_directories(capsule_geometry PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(capsule_geometry
-  PUBLIC Eigen3::Eigen
+  PUBLIC capsule::common Eigen3::Eigen
   PRIVATE capsule_warnings assimp::assimp embree
   # What the CGAL objects need at link time (GMP, MPFR, TBB), without its compile flags.
   $<LINK_ONLY:CGAL::CGAL> $<LINK_ONLY:CGAL::TBB_support>)

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 
 #include <algorithm>
@@ -12,8 +13,8 @@
 #include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/convex_hull.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
@@ -21,8 +22,6 @@
 namespace capsule::aero {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 bool is_front(Part p) { return p == Part::heat_shield || p == Part::shoulder; }
 bool is_aft(Part p) { return p == Part::afterbody || p == Part::base; }
@@ -715,7 +714,7 @@ void SplitTable::write(const std::filesystem::path& path) const {
       const std::size_t k = i * alpha_N_rad.size() + j;
       out << alpha_S_rad[i] / kDeg << ',' << alpha_N_rad[j] / kDeg << ',' << CS[k] << ',' << xS_m[k] << '\n';
     }
-  geometry::write_file_atomically(path, out.str());
+  capsule::write_file_atomically(path, out.str());
 }
 
 SplitTable split_table(const SplitBody& body, const std::vector<double>& aS, const std::vector<double>& aN,

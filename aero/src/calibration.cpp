@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/calibration.hpp"
 
 #include <boost/math/tools/roots.hpp>
@@ -8,11 +9,10 @@
 #include <limits>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::string deg(double rad) {
   char buf[32];

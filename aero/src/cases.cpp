@@ -1,6 +1,6 @@
 #include "capsule/aero/cases.hpp"
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 

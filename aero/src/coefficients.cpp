@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/transform.hpp"
 
 namespace capsule::aero {

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 
 #include <algorithm>
@@ -13,13 +14,12 @@
 
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kMagic = "# capsule damping table 1";
 constexpr const char* kHeader =
     "mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV";
@@ -198,7 +198,7 @@ void DampingTable::write(const std::filesystem::path& path) const {
   for (const DampingRow& r : rows_)
     out << r.mach << "," << r.alpha_trim_rad / kDeg << "," << r.CL_alpha << "," << r.Cm_alpha << "," << r.Cmq_cV << ","
         << r.Cmalphadot_cV << "," << r.Cmq_plus_Cmalphadot_cV() << "\n";
-  geometry::write_file_atomically(path, out.str());
+  capsule::write_file_atomically(path, out.str());
 }
 
 DampingTable DampingTable::read(const std::filesystem::path& path) {

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/database.hpp"
 
 #include <algorithm>
@@ -11,12 +12,11 @@
 
 #include <fmt/format.h>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 void check_axis(const std::vector<double>& axis, const char* key) {
   if (axis.empty()) throw InputError(fmt::format("{}: the range is empty", key));

@@ -1,5 +1,6 @@
 // DAVE-ML 2.0 (AIAA S-119-2011) and JSBSim output of aerodynamic tables, and the DAVE-ML reader.
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/aero/daveml.hpp"
 
 #include <algorithm>
@@ -15,8 +16,8 @@
 
 #include <pugixml.hpp>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh.hpp"
 
 namespace capsule::aero {
@@ -24,7 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kFoot_m = 0.3048;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSlots = 1 + static_cast<int>(kNumParts);
@@ -384,8 +384,8 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
   // Breakpoints (angles in degrees).
   std::vector<double> A_deg(A.size()), B_deg(B.size());
   // As the case gave them (30, not 29.999999999999996); the same radians either way.
-  std::transform(A.begin(), A.end(), A_deg.begin(), [](double a) { return geometry::degrees_as_given(a); });
-  std::transform(B.begin(), B.end(), B_deg.begin(), [](double b) { return geometry::degrees_as_given(b); });
+  std::transform(A.begin(), A.end(), A_deg.begin(), [](double a) { return capsule::degrees_as_given(a); });
+  std::transform(B.begin(), B.end(), B_deg.begin(), [](double b) { return capsule::degrees_as_given(b); });
   const std::array<const char*, 3> bp_ids = {"MACH_PTS", "ALPHA_PTS", "BETA_PTS"};
   const std::array<const std::vector<double>*, 3> bp_vals = {&M, &A_deg, &B_deg};
   for (int k = 0; k < 3; ++k) {
@@ -441,7 +441,7 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
     attr(shot, "name", "check " + std::to_string(s + 1) + ": M " + num(m) + ", alpha " + num(a / kDeg) + " deg, beta " +
                            num(b / kDeg) + " deg" + (sample.clamped ? " (outside the table: clamped)" : ""));
     pugi::xml_node in = add(shot, "checkInputs");
-    const std::array<double, 3> values = {m, geometry::degrees_as_given(a), geometry::degrees_as_given(b)};
+    const std::array<double, 3> values = {m, capsule::degrees_as_given(a), capsule::degrees_as_given(b)};
     for (int k = 0; k < 3; ++k) {
       pugi::xml_node sig = add(in, "signal");
       add(sig, "signalName", kInputNames[k]);
@@ -459,7 +459,7 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
     }
   }
 
-  geometry::write_file_atomically(path, to_xml(doc));
+  capsule::write_file_atomically(path, to_xml(doc));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1026,7 +1026,7 @@ void write_jsbsim_aerodynamics(const AeroTable& t, const fs::path& path, const J
       }
     }
   }
-  geometry::write_file_atomically(path, to_xml(doc));
+  capsule::write_file_atomically(path, to_xml(doc));
 }
 
 }  // namespace capsule::aero

@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 

@@ -1,10 +1,11 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/flow.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 
@@ -83,8 +84,8 @@ std::ostream& operator<<(std::ostream& os, const FlowCondition& f) {
 }
 
 std::ostream& operator<<(std::ostream& os, const Attitude& a) {
-  return os << "Attitude{alpha " << a.alpha_rad * 180 / 3.14159265358979323846 << " deg, beta "
-            << a.beta_rad * 180 / 3.14159265358979323846 << " deg}";
+  return os << "Attitude{alpha " << a.alpha_rad / kDeg << " deg, beta "
+            << a.beta_rad / kDeg << " deg}";
 }
 
 }  // namespace capsule::aero

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/render.hpp"
 
 #include <algorithm>
@@ -16,8 +17,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "png_codec.hpp"
@@ -25,7 +26,6 @@
 namespace capsule::aero {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /// Perspective: 30 deg vertical field of view, a moderate lens (little distortion, still
 /// visibly perspective).
 constexpr double kPerspectiveHalfFovRad = 15.0 * kPi / 180.0;
@@ -515,7 +515,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   if (!detail::encode_png(image.bgr.data(), image.width, image.height, png, why))
     throw InputError(path.string() + ": PNG encoding failed: " + why);
 
-  geometry::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  capsule::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 Image read_png(const std::filesystem::path& path) {

@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "capsule/geometry/convex_hull.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
 

@@ -1,4 +1,5 @@
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
 #include "capsule/aero/table.hpp"
 
 #include <algorithm>
@@ -10,13 +11,12 @@
 #include <sstream>
 
 #include "capsule/aero/daveml.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kSlots = 1 + static_cast<int>(kNumParts);
 
 void check_axis(const std::vector<double>& axis, const char* name) {
@@ -172,12 +172,12 @@ void AeroTable::write(const std::filesystem::path& path) const {
         for (std::size_t ib = 0; ib < beta_.size(); ++ib)
           for (int slot = 0; slot < kSlots; ++slot) {
             if (slot > 0 && !parts_[slot - 1]) continue;
-            out << mach_[im] << "," << geometry::degrees_text(alpha_[ia]) << "," << geometry::degrees_text(beta_[ib])
+            out << mach_[im] << "," << capsule::degrees_text(alpha_[ia]) << "," << capsule::degrees_text(beta_[ib])
                 << "," << slot_name(slot);
             for (std::size_t j = 0; j < kNumCoefs; ++j) out << "," << at(im, ia, ib, slot, static_cast<Coef>(j));
             out << "\n";
           }
-    geometry::write_file_atomically(path, out.str());
+    capsule::write_file_atomically(path, out.str());
   }
 }
 

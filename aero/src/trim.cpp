@@ -5,7 +5,7 @@
 
 #include <boost/math/tools/roots.hpp>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {

@@ -9,8 +9,8 @@
 #include <string_view>
 
 #include "capsule/aero/solver.hpp"
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::aero {
 namespace {
@@ -239,7 +239,7 @@ void write_surface_vtk(const std::filesystem::path& path, const geometry::Mesh& 
   if (e != ".vtp" && e != ".vtk")
     throw InputError(path.string() + ": unsupported surface format '" + e + "' (use .vtp or .vtk)");
   const CellArrays c = by_triangle(mesh, panels, cp, wetted_fraction, path);
-  geometry::write_file_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
+  capsule::write_file_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
 }
 
 }  // namespace capsule::aero

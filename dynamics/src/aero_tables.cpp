@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fmt/core.h>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 

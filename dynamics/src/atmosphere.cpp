@@ -5,7 +5,7 @@
 #include <string>
 
 #include "capsule/aero/flow.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace {

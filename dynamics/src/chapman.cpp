@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace {

@@ -12,7 +12,7 @@
 #include <fmt/core.h>
 
 #include "capsule/dynamics/orbit.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace odeint = boost::numeric::odeint;

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
 
 #include <algorithm>
@@ -57,7 +58,7 @@ std::vector<AmplitudePoint> measured_frequency(const std::vector<Extremum>& e) {
   std::vector<AmplitudePoint> out;
   for (std::size_t i = 0; i + 2 < e.size(); ++i) {
     const double T = e[i + 2].time_s - e[i].time_s;
-    if (T > 0) out.push_back({0.5 * (e[i].time_s + e[i + 2].time_s), 2.0 * 3.14159265358979323846 / T});
+    if (T > 0) out.push_back({0.5 * (e[i].time_s + e[i + 2].time_s), 2.0 * kPi / T});
   }
   return out;
 }

@@ -15,7 +15,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "capsule/dynamics/heating.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace odeint = boost::numeric::odeint;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "capsule/dynamics/atmosphere.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
 namespace {

@@ -20,8 +20,8 @@
 #include <numbers>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/common/units.hpp"
 
 namespace capsule::geometry {
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 

@@ -15,7 +15,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 

@@ -27,8 +27,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 namespace {

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/profile.hpp"
 
 #include <algorithm>
@@ -6,12 +7,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // 16-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
 constexpr std::array<double, 8> kGaussX = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/shapes.hpp"
 
 #include <cmath>
@@ -6,13 +7,11 @@
 #include <set>
 #include <sstream>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 // Parameter values of one preset: defaults, then the user's overrides.
 class Params {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::geometry {
 

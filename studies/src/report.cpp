@@ -22,8 +22,8 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
-#include "capsule/geometry/atomic_file.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/version.hpp"
 
 namespace capsule::studies {
@@ -202,7 +202,7 @@ bool same_folder(const fs::path& a, const fs::path& b) {
 void check_writable_folder(const fs::path& dir, const std::string& what) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(what + " '" + dir.string() + "': the folder does not exist");
-  const fs::path probe = geometry::temporary_beside(dir / "index.html");
+  const fs::path probe = capsule::temporary_beside(dir / "index.html");
   std::ofstream out(probe, std::ios::binary);
   if (!out) throw InputError(what + " '" + dir.string() + "': cannot write into it (" + std::strerror(errno) + ")");
   out.close();
@@ -1360,7 +1360,7 @@ std::string report_html(const ResultsFolder& folder, const ReportOptions& option
 ReportSummary write_report(const ResultsFolder& folder, const ReportOptions& options) {
   ReportSummary summary;
   const std::string html = report_html(folder, options, &summary);
-  geometry::write_file_atomically(summary.index, html);
+  capsule::write_file_atomically(summary.index, html);
   return summary;
 }
 

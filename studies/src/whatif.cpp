@@ -1,4 +1,5 @@
 // What-if studies (issue 8): shape and CG sweeps, and the deorbit's dV and phi.
+#include "capsule/common/angles.hpp"
 #include "capsule/studies/whatif.hpp"
 
 #include <algorithm>
@@ -18,13 +19,11 @@
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/constants.hpp"
 #include "capsule/dynamics/pitch.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::studies {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// More points than this is a mistake in a case file, not a study.
 constexpr std::size_t kMaxPoints = 1'000'000;

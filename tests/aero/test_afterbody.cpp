@@ -11,16 +11,17 @@
 #include <numbers>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
 
 SplitBody& gemini_split() {
   static SplitBody body(geometry::generate_shape("gemini"), case_preset("gemini").ref.point_B);

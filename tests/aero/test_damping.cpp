@@ -12,21 +12,22 @@
 #include <random>
 #include <string>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/flow.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "../reference/dynamic_references.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
 using Catch::Matchers::Contains;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
 
 // The default 180-segment Gemini: at 72 segments single panels entering the turned stream make
 // C_S(alpha_N) too steppy for the 1-deg split difference (docs/dynamic_stability.md).

@@ -8,16 +8,17 @@
 #include <set>
 #include <sstream>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/database.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const geometry::Mesh& gemini72() {
   static const geometry::Mesh m = geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0});

@@ -12,16 +12,17 @@
 
 #include <pugixml.hpp>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/daveml.hpp"
 #include "capsule/aero/panels.hpp"
 #include "capsule/aero/table.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kDeg = std::numbers::pi / 180;
 constexpr int kSlots = 1 + static_cast<int>(kNumParts);
 
 namespace {

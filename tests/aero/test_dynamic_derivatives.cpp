@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "capsule/aero/dynamic_derivatives.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 using namespace capsule;
 using namespace capsule::aero;

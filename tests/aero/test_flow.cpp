@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "capsule/aero/flow.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 using namespace capsule::aero;
 

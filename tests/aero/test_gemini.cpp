@@ -8,13 +8,14 @@
 #include <limits>
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/trim.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 

@@ -5,15 +5,16 @@
 #include <cmath>
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/reference/newtonian.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kPi;
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180;
 
 namespace {
 

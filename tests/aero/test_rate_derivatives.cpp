@@ -23,17 +23,18 @@
 #include <string>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/reference/newtonian.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "../reference/dynamic_references.hpp"
 
+using capsule::kPi;
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180;
 
 namespace {
 

@@ -18,19 +18,20 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/render.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/vtk.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
 namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 namespace {
 

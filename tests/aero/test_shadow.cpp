@@ -14,6 +14,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
@@ -22,10 +23,10 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 
+using capsule::kPi;
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180;
 
 namespace {
 

@@ -7,14 +7,15 @@
 #include <numbers>
 #include <random>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/table.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 std::filesystem::path scratch(const std::string& name) {

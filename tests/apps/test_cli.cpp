@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/daveml.hpp"
 #include "capsule/aero/flow.hpp"
@@ -23,7 +24,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-constexpr double kCliDeg = 3.14159265358979323846 / 180;
+constexpr double kCliDeg = capsule::kDeg;
 
 namespace {
 
@@ -600,7 +601,7 @@ TEST_CASE("cli: derivs --damping-table writes the per-Mach table the pitch integ
   CHECK_THAT(t.diameter_source, Contains("mesh"));
   // At the case's own Mach the row is the derivs output at trim (both printed to round-trip precision).
   const capsule::aero::DampingRow& r = t.rows()[2];
-  CHECK(r.alpha_trim_rad * 180 / 3.14159265358979323846 == Approx(j["alpha0_deg"].get<double>()).epsilon(1e-14));
+  CHECK(r.alpha_trim_rad / kCliDeg == Approx(j["alpha0_deg"].get<double>()).epsilon(1e-14));
   CHECK(r.CL_alpha == j["CL_alpha_per_rad"].get<double>());
   CHECK(r.Cm_alpha == j["Cm_alpha_per_rad"].get<double>());
   CHECK(r.Cmq_cV == j["Cmq_cV"].get<double>());

@@ -3,14 +3,15 @@
 
 #include <cmath>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::dynamics;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 // C_m = -0.2 (alpha - alpha0(M)) per rad, C_D = 1.5 + 0.3 alpha, C_L = -0.1 - 1.4 alpha: every
 // coefficient linear in alpha, so the table's multilinear interpolant is exact and the trim is

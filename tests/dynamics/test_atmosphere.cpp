@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "capsule/dynamics/atmosphere.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 using namespace capsule::dynamics;
 

@@ -8,13 +8,14 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/chapman.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 constexpr double kKcal = kJoulePerKcal;
 

@@ -6,15 +6,16 @@
 
 #include <cmath>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/chapman.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/dynamics/point_mass.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 }  // namespace
 

@@ -5,13 +5,15 @@
 
 #include <cmath>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/orbit.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
+using capsule::kPi;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 constexpr double km = 1e3;
 // Gemini XII (sec. 3a): H_a, H_p and the retro dV.
 const ReferenceOrbit kGemini = orbit_from_apsides(287.06 * km, 260.76 * km);

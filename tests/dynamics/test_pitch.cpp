@@ -8,20 +8,22 @@
 #include <cmath>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
+using capsule::kPi;
 namespace aero = capsule::aero;
 
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // Report values of sec. 6.3 at maximum q: q = 20 000 Pa, rho = 3.68e-3 kg/m^3 (the
 // density implied by zeta = 4.45e-3; docs/tr651.md), V = sqrt(2 q / rho).

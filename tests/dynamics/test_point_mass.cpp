@@ -8,17 +8,19 @@
 #include <limits>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/constants.hpp"
 #include "capsule/dynamics/heating.hpp"
 #include "capsule/dynamics/point_mass.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
+using capsule::kDeg;
 using namespace capsule::dynamics;
+using capsule::kPi;
 
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kGeminiB_m2_kg = 1.46045e-3;  // TR-651 sec. 5.2
 const Planet kEarth = kReportEarth;
 

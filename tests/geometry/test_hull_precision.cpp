@@ -2,6 +2,7 @@
 // from their values, the cull of a mesh written and re-read in every format against the
 // in-memory mesh's and against casting every ray, and the caps that keep it safe whatever
 // the rounding looks like.
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/convex_hull.hpp"
 
 #include <catch2/catch.hpp>
@@ -27,13 +28,14 @@
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
 
+using capsule::kDeg;
 namespace fs = std::filesystem;
 using namespace capsule::geometry;
+using capsule::LengthUnit;
 using Kind = CoordinatePrecision::Kind;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// A fresh directory under the system temporary directory, removed with its contents.
 class TempDir {

@@ -5,14 +5,15 @@
 #include <cmath>
 #include <numbers>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
 
+using capsule::kPi;
 using namespace capsule::geometry;
-constexpr double kPi = std::numbers::pi;
 
 namespace {
 

@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/mesh_check.hpp"
 
 #include <algorithm>
@@ -8,7 +9,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "simple_meshes.hpp"
 
 namespace {
@@ -23,7 +24,7 @@ using capsule::geometry::Triangle;
 
 // Signed volume of a few thousand unit-size tetrahedra: round-off ~ n * eps ~ 1e-13.
 constexpr double kVolumeRelTol = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
+using capsule::kPi;
 
 /// Unit icosahedron subdivided `levels` times, vertices projected on the unit sphere:
 /// 20 * 4^levels outward triangles, closed, one part.

@@ -18,12 +18,13 @@
 
 #include <catch2/catch.hpp>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "simple_meshes.hpp"
 
 namespace fs = std::filesystem;
 using capsule::InputError;
 using namespace capsule::geometry;
+using capsule::LengthUnit;
 
 namespace {
 

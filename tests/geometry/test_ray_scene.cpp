@@ -1,6 +1,7 @@
 // The ray scene (Embree) against a brute-force ray-triangle test in double, and the convex
 // hull's support function and panel culling against brute force and against casting every
 // ray.
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 
 #include <catch2/catch.hpp>
@@ -17,17 +18,17 @@
 #include <vector>
 
 #include "capsule/geometry/convex_hull.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
 
+using capsule::kPi;
+using capsule::kDeg;
 using namespace capsule::geometry;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 // Float rounding decides a ray that passes this close to a triangle edge (or starts this
 // close to a triangle): Embree stores vertices in float (relative rounding 6e-8 of the

@@ -4,13 +4,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/shapes.hpp"
 
+using capsule::kPi;
 using namespace capsule::geometry;
 using Catch::Matchers::Contains;
-constexpr double kPi = std::numbers::pi;
 
 namespace {
 

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/transform.hpp"
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/units.hpp"
 
+using capsule::kPi;
+using capsule::kDeg;
 using namespace capsule::geometry;
-constexpr double kPi = std::numbers::pi;
 constexpr double kRoundingTol = 1e-14;
 
 TEST_CASE("transform: wind axes are orthonormal, right-handed, and match DESIGN.md", "[transform]") {
@@ -40,17 +42,16 @@ TEST_CASE("transform: pitch_about rotates nose-up about +y_B and keeps the pivot
 
 TEST_CASE("units: degrees come back as written", "[units]") {
   // deg -> rad -> deg rounds: 30 comes back as 29.999999999999996 by plain division.
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   for (double d : {30.0, 0.1, 0.3, 14.0, -12.5, 179.9, 1e-3, 45.0, 90.0, 180.0, 13.2}) {
     CAPTURE(d);
-    CHECK(capsule::geometry::degrees_as_given(d * kDeg) == d);
+    CHECK(capsule::degrees_as_given(d * kDeg) == d);
   }
-  CHECK(capsule::geometry::degrees_as_given(0.0) == 0.0);
+  CHECK(capsule::degrees_as_given(0.0) == 0.0);
   // A range's third step of 0.1 (0.30000000000000004) is 0.3 to two ulps of its radians.
-  CHECK(capsule::geometry::degrees_as_given((0.1 + 0.1 + 0.1) * kDeg) == 0.3);
-  CHECK(capsule::geometry::degrees_text(30 * kDeg) == "30");
-  CHECK(capsule::geometry::degrees_text(0.3 * kDeg) == "0.3");
+  CHECK(capsule::degrees_as_given((0.1 + 0.1 + 0.1) * kDeg) == 0.3);
+  CHECK(capsule::degrees_text(30 * kDeg) == "30");
+  CHECK(capsule::degrees_text(0.3 * kDeg) == "0.3");
   // Radians no short decimal gives come back as plain rad * 180 / pi, to rounding.
   const double r = 0.28547193857;
-  CHECK(capsule::geometry::degrees_as_given(r) == Approx(r * 180 / 3.14159265358979323846).epsilon(1e-15));
+  CHECK(capsule::degrees_as_given(r) == Approx(r / kDeg).epsilon(1e-15));
 }

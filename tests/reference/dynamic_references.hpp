@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/reference/newtonian.hpp"
 
@@ -57,7 +58,7 @@ inline SphereCentreRate spherical_cap_rate(double cp_max, double Rn, double Rb, 
                                            double S, double c) {
   const double t = std::asin(Rb / Rn), st2 = std::pow(std::sin(t), 2), ct2 = std::pow(std::cos(t), 2);
   const double sa = std::sin(alpha), ca = std::cos(alpha);
-  const double area_ratio = 3.14159265358979323846 * Rb * Rb / S;
+  const double area_ratio = kPi * Rb * Rb / S;
   const auto k = aero::reference::spherical_cap(cp_max, t, alpha);
   const double CA_a = cp_max * ca * sa * (st2 / 2 - (1 + ct2)), CN_a = cp_max * std::cos(2 * alpha) * st2 / 2;
   return sphere_centre_rate(alpha, k.CA * area_ratio, k.CN * area_ratio, CA_a * area_ratio, CN_a * area_ratio,
@@ -89,7 +90,7 @@ struct LinearAfterbody {
   }
   /// The same as the table model's 2-D CSV (docs/dynamic_stability.md), angles in degrees.
   std::string csv(double lo_deg, double hi_deg) const {
-    const double d = 3.14159265358979323846 / 180;
+    const double d = kDeg;
     std::string out = "# a manufactured afterbody: C_S linear in alpha_S and alpha_N at a fixed x_S\n"
                       "alpha_S_deg,alpha_N_deg,CS,xS_m\n";
     char line[160];
@@ -130,7 +131,7 @@ inline constexpr double kGeminiRn = 3.658, kGeminiRb = 1.143;
 inline double gemini_x_N_m() { return -(kGeminiRn - std::sqrt(kGeminiRn * kGeminiRn - kGeminiRb * kGeminiRb)); }
 
 /// The faceting scale of a panel sum at n azimuthal segments (errors fall as (pi/n)^2).
-inline double faceting(int n) { return std::pow(3.14159265358979323846 / n, 2); }
+inline double faceting(int n) { return std::pow(kPi / n, 2); }
 /// Measured: a cap's C_m_q errs by 1.8 (pi/n)^2 relative at n = 45..180 (tests/aero/
 /// test_rate_derivatives.cpp, "spherical cap"); 3 leaves a margin of 1.6.
 inline constexpr double kCapRateTol = 3.0;

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/reference/newtonian.hpp"
 #include "capsule/aero/trim.hpp"
@@ -29,8 +30,8 @@ using capsule::studies::SweepAxis;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using capsule::kPi;
+using capsule::kDeg;
 constexpr int kSegments = 72;  // coarse meshes keep the suite fast; every check below allows for them
 
 capsule::studies::WhatIfCase gemini_case(const std::string& shape = "gemini") {

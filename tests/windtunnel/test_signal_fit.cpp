@@ -8,14 +8,15 @@
 #include <random>
 #include <vector>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/windtunnel/signal_fit.hpp"
 
+using capsule::kPi;
 using namespace capsule;
 using namespace capsule::windtunnel;
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 template <class F>
 Record sample(double t0, double dt, std::size_t n, F&& f) {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/windtunnel/test_section.hpp"
 
 using namespace capsule;

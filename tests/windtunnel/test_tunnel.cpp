@@ -7,19 +7,20 @@
 #include <vector>
 #include <numbers>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
 #include "../reference/dynamic_references.hpp"
 
+using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::windtunnel;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
 
 // A 1/10 Gemini at M 6, q 20 kPa, T0 500 K on a ~10 Hz sting.
 TestSection section() {

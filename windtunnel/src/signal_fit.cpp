@@ -1,5 +1,6 @@
 // Free-oscillation fit (Levenberg-Marquardt) and forced-oscillation demodulation; contracts in
 // signal_fit.hpp.
+#include "capsule/common/angles.hpp"
 #include "capsule/windtunnel/signal_fit.hpp"
 
 #include <Eigen/Dense>
@@ -12,12 +13,11 @@
 #include <sstream>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::windtunnel {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
 double wrap_pi(double a) {  // to (-pi, pi]

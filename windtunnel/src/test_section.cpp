@@ -4,7 +4,7 @@
 #include <string>
 
 #include "capsule/aero/flow.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
 namespace capsule::windtunnel {
 

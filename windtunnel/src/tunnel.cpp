@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
 
 #include <algorithm>
@@ -8,13 +9,12 @@
 
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/windtunnel/delay_integrator.hpp"
 
 namespace capsule::windtunnel {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   char buf[64];

@@ -62,6 +62,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/panels.hpp"
 #include "capsule/aero/solver.hpp"
@@ -325,9 +326,9 @@ struct SplitDerivatives {
 /// that uncertainty is 1.1e-4 /rad on dC_S/dalpha_S and 2.5e-6 on the sum. A smaller step gains
 /// nothing there and costs accuracy where single panels make the load steppy (a concave
 /// afterbody's self-shadow: a step e costs e/(2h)); the tunnel's tables use the same spacing.
-inline constexpr double kDefaultSplitStepRad = 0.5 * 3.14159265358979323846 / 180.0;
+inline constexpr double kDefaultSplitStepRad = 0.5 * kDeg;
 /// The smallest step: below it the float rays' rounding (1e-7 of C_S) would dominate the difference.
-inline constexpr double kMinSplitStepRad = 0.01 * 3.14159265358979323846 / 180.0;
+inline constexpr double kMinSplitStepRad = 0.01 * kDeg;
 /// Throws InputError (naming --step-deg) for a step outside [0.01, 5] deg, and for a non-finite alpha0
 /// (naming --alpha0-deg). 17 loads (the centre and 4 steps each side on each axis).
 SplitDerivatives split_derivatives(const SplitBody& body, double alpha0_rad, const FlowCondition& flow,

@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 
 namespace capsule::aero {
@@ -28,7 +29,7 @@ struct ModelTrim {
 /// refined by TOMS 748. Empty when there is none.
 std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondition& flow, const AfterbodyModel& model,
                                          const Reference& ref, double alpha_min_rad = 0.0, double alpha_max_rad = 0.7,
-                                         double scan_step_rad = 0.5 * 3.14159265358979323846 / 180.0);
+                                         double scan_step_rad = 0.5 * kDeg);
 
 struct Calibration {
   double turn_rad = 0.0;

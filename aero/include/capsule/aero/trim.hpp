@@ -4,6 +4,7 @@
 #include <ostream>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/solver.hpp"
 
@@ -35,7 +36,7 @@ std::ostream& operator<<(std::ostream& os, const StaticDerivatives& d);
 /// the integration (~1e-7 relative) divided by 2h stays ~1e-5 too; a smaller step buys
 /// rounding, a larger one truncation. The reported value is Richardson-extrapolated from h
 /// and h/2 (fourth order), and the difference is reported as the error estimate.
-inline constexpr double kDefaultDerivativeStepRad = 0.5 * 3.14159265358979323846 / 180.0;
+inline constexpr double kDefaultDerivativeStepRad = 0.5 * kDeg;
 
 StaticDerivatives static_derivatives(const NewtonianSolver& solver, const Attitude& at, const AeroCase& c,
                                      double step_rad = kDefaultDerivativeStepRad);
@@ -51,9 +52,9 @@ struct TrimPoint {
 
 struct TrimOptions {
   double alpha_min_rad = 0.0;
-  double alpha_max_rad = 60.0 * 3.14159265358979323846 / 180.0;
+  double alpha_max_rad = 60.0 * kDeg;
   /// Scan step for sign changes of C_m; roots closer than this may be missed.
-  double scan_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double scan_step_rad = 0.5 * kDeg;
   double tolerance_rad = 1e-7;
   double derivative_step_rad = kDefaultDerivativeStepRad;
   /// Throws capsule::InputError naming --alpha-range-deg.

@@ -1,7 +1,9 @@
 #pragma once
+#include "capsule/common/angles.hpp"
 // The Earth and the physical constants of the flight models, SI. The values are the report's
 // (TR-651 chs. 3-5; docs/tr651.md, "The report's constants") so that its worked numbers can be
 // reproduced; a study that wants WGS-84 passes its own Planet.
+
 namespace capsule::dynamics {
 
 /// A spherical, rotating planet with a J2 term (for the Euler-Hill correction only).
@@ -19,7 +21,6 @@ inline constexpr Planet kReportEarth{};
 /// that a test can show it does not reproduce Table 4.1.
 inline constexpr double kSolarDayRate_rad_s = 7.2722e-5;
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kStandardGravity_m_s2 = 9.80665;        ///< g0, exact by definition
 inline constexpr double kStefanBoltzmann_W_m2K4 = 5.670374419e-8;  ///< CODATA 2018, exact
 /// International Table kilocalorie. The report's heat fluxes are in kcal/(m^2 s); its

@@ -29,7 +29,7 @@
 #include <string>
 
 #include "capsule/geometry/mesh.hpp"
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/units.hpp"
 
 namespace capsule::geometry {
 

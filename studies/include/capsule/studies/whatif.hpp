@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/solver.hpp"
@@ -86,7 +87,7 @@ struct EntryStudy {
   double entry_altitude_m = 90.0e3;
   double end_altitude_m = 15.0e3;
   std::string atmosphere = "us76";               ///< dynamics::make_atmosphere
-  double inclination_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  double inclination_rad = 30.0 * kDeg;
   std::vector<double> mach = {1.5, 2, 3, 5, 10, 20, 30};
   /// Stagnation heating radius; empty: the shape's "nose-radius" if the preset has one, else
   /// dynamics::EntryOptions' default (3.658 m, Gemini).
@@ -212,7 +213,7 @@ struct DeorbitStudy {
   /// phi below retrograde, rad; an empty element is phi* of that dV (3.10).
   std::vector<std::optional<double>> phi_rad = {std::nullopt};
   double interface_altitude_m = 90.0e3;
-  double inclination_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  double inclination_rad = 30.0 * kDeg;
   DeorbitStudy();
   /// InputError naming "[deorbit] KEY" for a non-positive or non-finite dV, |phi| >= 90 deg, a
   /// negative interface altitude, an empty list.

@@ -11,6 +11,7 @@
 #include <ostream>
 #include <vector>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/windtunnel/signal_fit.hpp"
 #include "capsule/windtunnel/test_section.hpp"
@@ -154,7 +155,7 @@ class SeparatedFlowPitchMoment final : public PitchMoment {
 };
 
 struct RunOptions {
-  double amplitude_rad = 2.0 * 3.14159265358979323846 / 180.0;  ///< free: release; forced: not used
+  double amplitude_rad = 2.0 * kDeg;  ///< free: release; forced: not used
   double sample_rate_hz = 0.0;        ///< 0: 100 samples per wind-off period
   double noise_rad = 0.0;             ///< sensor noise std
   unsigned seed = 1;

@@ -3,7 +3,7 @@
 #include <string>
 #include <string_view>
 
-namespace capsule::geometry {
+namespace capsule {
 
 enum class LengthUnit { m, cm, mm, in, ft };
 
@@ -24,4 +24,4 @@ double degrees_as_given(double rad);
 /// at full precision.
 std::string degrees_text(double rad);
 
-}  // namespace capsule::geometry
+}  // namespace capsule

@@ -1,4 +1,4 @@
-#include "capsule/geometry/atomic_file.hpp"
+#include "capsule/common/atomic_file.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -7,9 +7,9 @@
 #include <random>
 #include <string>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
 
-namespace capsule::geometry {
+namespace capsule {
 
 namespace fs = std::filesystem;
 
@@ -49,4 +49,4 @@ void write_file_atomically(const fs::path& path, std::string_view bytes) {
   }
 }
 
-}  // namespace capsule::geometry
+}  // namespace capsule

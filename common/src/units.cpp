@@ -1,13 +1,14 @@
-#include "capsule/geometry/units.hpp"
+#include "capsule/common/units.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-#include "capsule/geometry/error.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/common/angles.hpp"
 
-namespace capsule::geometry {
+namespace capsule {
 
 double metres_per(LengthUnit unit) {
   switch (unit) {
@@ -39,7 +40,6 @@ LengthUnit parse_length_unit(std::string_view text, std::string_view what) {
 }
 
 double degrees_as_given(double rad) {
-  constexpr double kPi = 3.14159265358979323846;
   const double deg = rad * (180.0 / kPi);
   if (!std::isfinite(rad) || rad == 0.0) return deg;
   const double tol = 2.0 * (std::nextafter(std::abs(rad), INFINITY) - std::abs(rad));
@@ -58,4 +58,4 @@ std::string degrees_text(double rad) {
   return std::string(buf, r.ptr);
 }
 
-}  // namespace capsule::geometry
+}  // namespace capsule

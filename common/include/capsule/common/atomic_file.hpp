@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string_view>
 
-namespace capsule::geometry {
+namespace capsule {
 
 /// A fresh hidden temporary name beside `path` (".STEM.tmp-RANDOM-N.EXT"), unique per call.
 std::filesystem::path temporary_beside(const std::filesystem::path& path);
@@ -13,4 +13,4 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path);
 /// temporary is removed and capsule::InputError names `path` and the reason.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
-}  // namespace capsule::geometry
+}  // namespace capsule
