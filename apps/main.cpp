@@ -123,7 +123,11 @@ int main(int argc, char** argv) {
     std::cerr << "capsule: " << e.what() << "\n";
     return kExitUsage;
   } catch (const capsule::InputError& e) {
-    std::cerr << "capsule: " << e.what() << "\n";
+    // A value's error names its case-layer field; on the command line that is its flag.
+    if (e.field().empty())
+      std::cerr << "capsule: " << e.what() << "\n";
+    else
+      std::cerr << "capsule: " << capsule::field_as_flag(e.field()) << ": " << e.message() << "\n";
     return kExitInvalidInput;
   } catch (const std::exception& e) {
     std::cerr << "capsule: internal error: " << e.what() << "\n";

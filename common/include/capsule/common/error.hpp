@@ -2,8 +2,16 @@
 // Errors at the boundary. InputError is what a user's file, flag or value provokes: the
 // program reports its message on one line and exits 3. Inside the libraries, our own
 // assumptions are checked with assert.
+//
+// The libraries do not know how a value reached them (a flag, a TOML key, a Python
+// argument), so an error about a value names its *field*: the value's name in the case
+// layer, lower_snake_case with its unit suffix ("alpha_range_deg", "afterbody",
+// "cg_m"). The programs map the field to their own vocabulary: the command line to
+// "--alpha-range-deg" (underscores to dashes, see field_as_flag), a TOML reader to
+// "[section] key". Errors about a file name the file instead and carry no field.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace capsule {
 
@@ -11,7 +19,37 @@ namespace capsule {
 /// the file or quantity and what is wrong with it.
 class InputError : public std::runtime_error {
  public:
+  /// A message that names its file or value itself.
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
+  /// A value's error: what() is "field: message" until a program re-labels it.
+  InputError(std::string_view field, const std::string& message)
+      : std::runtime_error(std::string(field) + ": " + message), field_(field), message_(message) {}
+
+  /// The case-layer field the error is about; empty for an error that names a file.
+  const std::string& field() const noexcept { return field_; }
+  /// The message without the field's name.
+  const std::string& message() const noexcept { return message_.empty() ? whole_ : message_; }
+
+  /// The same error under another label (a flag, a TOML key): "label: message".
+  InputError relabelled(std::string_view label) const {
+    InputError e{std::string(label) + ": " + message()};
+    e.field_ = field_;
+    e.message_ = message();
+    return e;
+  }
+
+ private:
+  std::string field_;
+  std::string message_;
+  std::string whole_ = what();
 };
+
+/// The command-line spelling of a field: "--" and the field with '_' as '-'
+/// ("alpha_range_deg" -> "--alpha-range-deg").
+inline std::string field_as_flag(std::string_view field) {
+  std::string flag = "--";
+  for (char c : field) flag += c == '_' ? '-' : c;
+  return flag;
+}
 
 }  // namespace capsule
