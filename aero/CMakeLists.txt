@@ -1,40 +1,83 @@
-# capsule_aero: the modified-Newtonian panel method.
-add_library(capsule_aero
-  src/flow.cpp
-  src/panels.cpp
-  src/solver.cpp
-  src/coefficients.cpp
-  src/trim.cpp
-  src/table.cpp
-  src/cases.cpp
-  src/render.cpp
-  src/png_codec.cpp
-  src/vtk.cpp
-  src/rate_derivatives.cpp
-  src/dynamic_derivatives.cpp
-  src/afterbody.cpp
-  src/calibration.cpp
-  src/damping.cpp
-  src/database.cpp
-  src/daveml.cpp
+# capsule_aero: the aerodynamics, in four libraries by concern, each depending only on those
+# listed before it:
+#   panel/      capsule_aero_panel      the static modified-Newtonian panel method: flow and
+#                                       Cp_max, panels, shadow masks, coefficients per part,
+#                                       trim and static derivatives, the named cases,
+#                                       closed-form references
+#   separated/  capsule_aero_separated  separated flow and dynamic stability: afterbody models,
+#                                       the split body, calibration, pitch-rate derivatives,
+#                                       Ericsson's relations and the damping picture
+#   tables/     capsule_aero_tables     table formats: the aerodynamic table (CSV), DAVE-ML,
+#                                       JSBSim, the database engine's per-Mach core
+#   render/     capsule_aero_render     pressure-map pictures (OpenCV) and VTK surfaces
+# capsule::aero is all four.
+
+add_library(capsule_aero_panel
+  panel/src/flow.cpp
+  panel/src/panels.cpp
+  panel/src/solver.cpp
+  panel/src/coefficients.cpp
+  panel/src/trim.cpp
+  panel/src/cases.cpp
 )
-add_library(capsule::aero ALIAS capsule_aero)
-target_include_directories(capsule_aero PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(capsule_aero
+add_library(capsule::aero_panel ALIAS capsule_aero_panel)
+target_include_directories(capsule_aero_panel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/panel/include>)
+target_link_libraries(capsule_aero_panel
   PUBLIC capsule::geometry TBB::tbb
-  PRIVATE capsule_warnings fmt::fmt pugixml::pugixml opencv_core opencv_imgproc ${CMAKE_DL_LIBS})
+  PRIVATE capsule_warnings fmt::fmt)
+
+add_library(capsule_aero_separated
+  separated/src/rate_derivatives.cpp
+  separated/src/dynamic_derivatives.cpp
+  separated/src/afterbody.cpp
+  separated/src/calibration.cpp
+  separated/src/damping.cpp
+)
+add_library(capsule::aero_separated ALIAS capsule_aero_separated)
+target_include_directories(capsule_aero_separated PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/separated/include>)
+target_link_libraries(capsule_aero_separated
+  PUBLIC capsule::aero_panel
+  PRIVATE capsule_warnings fmt::fmt)
+
+add_library(capsule_aero_tables
+  tables/src/table.cpp
+  tables/src/daveml.cpp
+  tables/src/table_file.cpp
+  tables/src/database.cpp
+)
+add_library(capsule::aero_tables ALIAS capsule_aero_tables)
+target_include_directories(capsule_aero_tables PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tables/include>)
+target_link_libraries(capsule_aero_tables
+  PUBLIC capsule::aero_separated capsule::aero_panel
+  PRIVATE capsule_warnings fmt::fmt pugixml::pugixml)
+
+add_library(capsule_aero_render
+  render/src/render.cpp
+  render/src/png_codec.cpp
+  render/src/vtk.cpp
+)
+add_library(capsule::aero_render ALIAS capsule_aero_render)
+target_include_directories(capsule_aero_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/render/include>)
+target_link_libraries(capsule_aero_render
+  PUBLIC capsule::aero_panel
+  PRIVATE capsule_warnings fmt::fmt opencv_core opencv_imgproc ${CMAKE_DL_LIBS})
+
+add_library(capsule_aero INTERFACE)
+add_library(capsule::aero ALIAS capsule_aero)
+target_link_libraries(capsule_aero INTERFACE capsule::aero_panel capsule::aero_separated capsule::aero_tables
+                      capsule::aero_render)
 
 # capsule_png_codec: OpenCV's image codecs (cv::imencode / cv::imdecode) behind a plain-C
-# table (src/png_codec_abi.h). libopencv_imgcodecs alone pulls in ~140 shared libraries
+# table (render/src/png_codec_abi.h). libopencv_imgcodecs alone pulls in ~140 shared libraries
 # (GDAL, Poppler, HDF5, ...), so nothing links it: write_png / read_png dlopen() this
-# module on first use (src/png_codec.cpp) and commands that make no picture start without
-# them. Looked for at its build path (compiled in below), then beside the program;
+# module on first use (render/src/png_codec.cpp) and commands that make no picture start
+# without them. Looked for at its build path (compiled in below), then beside the program;
 # $CAPSULE_PNG_CODEC overrides both.
-add_library(capsule_png_codec MODULE src/png_codec_module.cpp)
+add_library(capsule_png_codec MODULE render/src/png_codec_module.cpp)
 set_target_properties(capsule_png_codec PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(capsule_png_codec PRIVATE capsule_warnings opencv_core opencv_imgcodecs)
-# Built with the library, so every program and test that links capsule_aero finds it.
-add_dependencies(capsule_aero capsule_png_codec)
-set_property(SOURCE src/png_codec.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+# Built with the library, so every program and test that links capsule_aero_render finds it.
+add_dependencies(capsule_aero_render capsule_png_codec)
+set_property(SOURCE render/src/png_codec.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   "CAPSULE_PNG_CODEC_BUILD_PATH=\"$<TARGET_FILE:capsule_png_codec>\""
   "CAPSULE_PNG_CODEC_FILE_NAME=\"$<TARGET_FILE_NAME:capsule_png_codec>\"")

@@ -1,9 +1,9 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "capsule/common/angles.hpp"
 
 namespace capsule::dynamics {
 

@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/geometry/profile.hpp"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::geometry {

@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/geometry/shapes.hpp"
 
 #include <cmath>
@@ -7,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::geometry {

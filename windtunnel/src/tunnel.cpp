@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/windtunnel/tunnel.hpp"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <string>
 #include <tuple>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/error.hpp"

@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/calibration.hpp"
 
 #include <boost/math/tools/roots.hpp>
@@ -9,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {

@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/render.hpp"
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/ray_scene.hpp"

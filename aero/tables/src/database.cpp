@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/database.hpp"
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {

@@ -1,10 +1,10 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/flow.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {

@@ -10,7 +10,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "capsule/aero/daveml.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 
@@ -181,8 +180,7 @@ void AeroTable::write(const std::filesystem::path& path) const {
   }
 }
 
-AeroTable AeroTable::read(const std::filesystem::path& path) {
-  if (is_daveml_file(path)) return DaveMLModel::read(path).to_aero_table();
+AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
   const std::string where = "aero table '" + path.string() + "'";

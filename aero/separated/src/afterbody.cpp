@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/convex_hull.hpp"

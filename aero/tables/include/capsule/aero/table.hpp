@@ -62,11 +62,14 @@ class AeroTable {
 
   /// Writes the documented CSV (temporary file, then rename). Throws capsule::InputError.
   void write(const std::filesystem::path& path) const;
-  /// Reads it back. Throws capsule::InputError naming the file and line for a bad file.
-  /// A DAVE-ML file (extension ".dml", or text beginning with "<?xml" or "<DAVEfunc"; see
-  /// capsule/aero/daveml.hpp) is read as DaveMLModel::read(path).to_aero_table() instead, so
-  /// every reader of aero tables (entry --aero-table, pitch --tables, the tunnel) reads DAVE-ML.
+  /// Reads a table file of either format: a DAVE-ML file (extension ".dml", or text beginning
+  /// with "<?xml" or "<DAVEfunc"; see capsule/aero/daveml.hpp) as
+  /// DaveMLModel::read(path).to_aero_table(), anything else as read_csv(path), so every reader
+  /// of aero tables (entry --aero-table, pitch --tables, the tunnel) reads DAVE-ML. Defined in
+  /// table_file.cpp, above both formats (this header does not include the DAVE-ML one).
   static AeroTable read(const std::filesystem::path& path);
+  /// Reads the CSV back. Throws capsule::InputError naming the file and line for a bad file.
+  static AeroTable read_csv(const std::filesystem::path& path);
 
  private:
   std::size_t index(std::size_t im, std::size_t ia, std::size_t ib, int slot, Coef c) const;

@@ -1,4 +1,3 @@
-#include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <tuple>
 #include <utility>
 
+#include "capsule/common/angles.hpp"
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/atomic_file.hpp"
