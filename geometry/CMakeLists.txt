@@ -28,6 +28,6 @@ target_include_directories(capsule_geometry PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(capsule_geometry
   PUBLIC capsule::common Eigen3::Eigen
-  PRIVATE capsule_warnings assimp::assimp embree
+  PRIVATE capsule_warnings assimp::assimp embree nlohmann_json::nlohmann_json
   # What the CGAL objects need at link time (GMP, MPFR, TBB), without its compile flags.
   $<LINK_ONLY:CGAL::CGAL> $<LINK_ONLY:CGAL::TBB_support>)

@@ -19,6 +19,7 @@ add_executable(test_geometry
   geometry/test_mesh_io.cpp
   geometry/test_ray_scene.cpp
   geometry/test_hull_precision.cpp
+  geometry/test_mesh_hostile.cpp
 )
 target_link_libraries(test_geometry PRIVATE capsule::geometry capsule_catch_main capsule_warnings)
 catch_discover_tests(test_geometry ${CAPSULE_CATCH_PROPERTIES})

@@ -21,6 +21,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
@@ -83,6 +85,18 @@ std::string extension_list(bool writable_only) {
 [[noreturn]] void fail(const fs::path& path, const std::string& what) {
   throw InputError("mesh file '" + path.string() + "': " + what);
 }
+
+// Bounds on what a file may ask of the readers, checked before assimp sees it. A capsule's
+// model needs a handful of each; the bounds sit far above that and far below what breaks.
+/// Nesting of a glTF's JSON (objects and arrays): assimp's glTF reader recurses per level
+/// and overflowed the stack at 200,000; a real glTF nests about a dozen levels.
+constexpr int kMaxJsonDepth = 256;
+/// Depth of a node hierarchy (glTF's "children", any format's scene graph): assimp builds
+/// its node tree recursively and overflowed the stack at 20,000 levels.
+constexpr int kMaxNodeDepth = 1000;
+/// OBJ `usemtl` statements: assimp opens a mesh record (about 35 kB) per switch, so 60,000
+/// lines of a 1-MB file took 2.1 GB; a capsule needs one material per part at most.
+constexpr std::size_t kMaxObjMaterialSwitches = 1024;
 
 /// A token as it may appear in a one-line message: printable, at most 24 characters.
 std::string printable(std::string_view token) {
@@ -382,6 +396,7 @@ void check_stl(const fs::path& path, std::uintmax_t size) {
 void check_obj(const fs::path& path, std::string_view text) {
   check_line_ends(path, text);
   std::size_t faces = 0;
+  std::size_t material_switches = 0;
   for_each_line(text, '#', true, [&](std::size_t n, const std::vector<std::string_view>& tokens) {
     if (tokens.empty()) return;
     if (tokens[0] == "v") {
@@ -390,6 +405,9 @@ void check_obj(const fs::path& path, std::string_view text) {
     } else if (tokens[0] == "f") {
       if (tokens.size() < 4) fail(path, at_line(n) + "a face needs at least 3 vertices");
       ++faces;
+    } else if (tokens[0] == "usemtl" && ++material_switches > kMaxObjMaterialSwitches) {
+      fail(path, at_line(n) + "more than " + std::to_string(kMaxObjMaterialSwitches) +
+                     " 'usemtl' material switches (the reader's bound; a capsule needs one per part)");
     }
   });
   if (faces == 0) fail(path, "contains no triangles (no 'f' lines)");
@@ -641,6 +659,9 @@ void check_ply(const fs::path& path, std::string_view data) {
       return std::any_of(e.properties.begin(), e.properties.end(),
                          [&](const PlyProperty& p) { return p.name == name && p.list_count.has_value() == list; });
     };
+    // An instance of an element without properties takes no bytes, so nothing bounds its
+    // count by the file's size; such an element carries nothing and is refused.
+    if (e.properties.empty() && e.count > 0) fail(path, "the PLY element '" + e.name + "' has no properties");
     if (e.name == "vertex" && !(has("x", false) && has("y", false) && has("z", false)))
       fail(path, "the PLY vertex element lacks one of the properties x, y, z");
     if (e.name == "face" && !has("vertex_indices", true) && !has("vertex_index", true))
@@ -678,20 +699,100 @@ void check_ply(const fs::path& path, std::string_view data) {
   }
 }
 
-/// GLB: 12-byte header 'glTF', version, total length equal to the file size.
+/// The deepest nesting of objects and arrays in JSON text (strings skipped), counted up to
+/// the first level beyond `bound`.
+int json_nesting_depth(std::string_view text, int bound) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > bound) return depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return 0;
+}
+
+/// glTF's JSON: nested at most kMaxJsonDepth levels, its node hierarchy at most kMaxNodeDepth
+/// deep, both before assimp (which recurses on each) reads it. Syntax errors, cycles and
+/// indices out of range are left to assimp's own checks, which refuse them.
+void check_gltf_json(const fs::path& path, std::string_view text) {
+  if (json_nesting_depth(text, kMaxJsonDepth) > kMaxJsonDepth)
+    fail(path, "its JSON is nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) return;
+  const auto nodes = j.find("nodes");
+  if (nodes == j.end() || !nodes->is_array()) return;
+  const std::size_t n = nodes->size();
+  std::vector<std::vector<std::size_t>> children(n);
+  std::vector<bool> is_child(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const nlohmann::json& node = (*nodes)[i];
+    if (!node.is_object()) continue;
+    const auto c = node.find("children");
+    if (c == node.end() || !c->is_array()) continue;
+    for (const nlohmann::json& k : *c)
+      if (k.is_number_unsigned() && k.get<std::uint64_t>() < n) {
+        children[i].push_back(k.get<std::size_t>());
+        is_child[k.get<std::size_t>()] = true;
+      }
+  }
+  // Depth-first from every root, iteratively; a tree visits each node once, so more visits
+  // than nodes means shared children or a cycle, which assimp refuses: stop there.
+  std::size_t visits = 0;
+  std::vector<std::pair<std::size_t, int>> stack;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (is_child[root]) continue;
+    stack.push_back({root, 0});
+    while (!stack.empty()) {
+      const auto [i, depth] = stack.back();
+      stack.pop_back();
+      if (depth > kMaxNodeDepth) fail(path, "node hierarchy deeper than " + std::to_string(kMaxNodeDepth));
+      if (++visits > n) return;
+      for (std::size_t k : children[i]) stack.push_back({k, depth + 1});
+    }
+  }
+}
+
+/// GLB: 12-byte header 'glTF', version, total length equal to the file size; a JSON chunk
+/// and an optional BIN chunk whose lengths fit in the file (read before anything is
+/// allocated for them); the JSON as check_gltf_json.
 void check_glb(const fs::path& path, std::uintmax_t size) {
   constexpr std::size_t kHeader = 12;
-  const std::string head = read_prefix(path, kHeader);
+  constexpr std::size_t kChunkHeader = 8;
+  const std::string head = read_prefix(path, kHeader + kChunkHeader);
   if (head.size() < kHeader || head.substr(0, 4) != "glTF") fail(path, "not a GLB file (no 'glTF' magic)");
   const std::uint32_t length = little_endian_u32(head, 8);
   if (length != size)
     fail(path, "truncated or damaged GLB: its header says " + std::to_string(length) + " bytes, the file has " +
                    std::to_string(size));
+  if (head.size() < kHeader + kChunkHeader) fail(path, "truncated GLB: no JSON chunk");
+  const std::uint64_t json_length = little_endian_u32(head, kHeader);
+  if (head.substr(kHeader + 4, 4) != "JSON") fail(path, "damaged GLB: the first chunk is not JSON");
+  const std::uint64_t after_json = kHeader + kChunkHeader + json_length;
+  if (after_json > size)
+    fail(path, "damaged GLB: its JSON chunk says " + std::to_string(json_length) + " bytes, the file has " +
+                   std::to_string(size - kHeader - kChunkHeader) + " after the headers");
+  const std::string data = read_prefix(path, size);
+  if (after_json + kChunkHeader <= size) {
+    const std::uint64_t bin_length = little_endian_u32(data, static_cast<std::size_t>(after_json));
+    if (after_json + kChunkHeader + bin_length > size)
+      fail(path, "damaged GLB: its second chunk says " + std::to_string(bin_length) + " bytes, the file has " +
+                     std::to_string(size - after_json - kChunkHeader) + " after its header");
+  }
+  check_gltf_json(path, std::string_view(data).substr(kHeader + kChunkHeader, static_cast<std::size_t>(json_length)));
 }
 
 /// Checks the file before assimp reads it: assimp takes some malformed numbers for zeros
 /// or parts of numbers (fast_atof), clamps out-of-range OFF indices, and aborts on some
-/// malformed PLY (an ai_assert in its triangulation). glTF is left to assimp's checks.
+/// malformed PLY (an ai_assert in its triangulation), and recurses on glTF's nesting.
 void check_content(const fs::path& path, Format format) {
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
@@ -703,7 +804,7 @@ void check_content(const fs::path& path, Format format) {
     case Format::obj: check_obj(path, read_whole_file(path)); break;
     case Format::off: check_off(path, read_whole_file(path)); break;
     case Format::ply: check_ply(path, read_whole_file(path)); break;
-    case Format::gltf: break;
+    case Format::gltf: check_gltf_json(path, read_whole_file(path)); break;
   }
 }
 
@@ -801,10 +902,8 @@ class SceneCollector {
   std::size_t dropped_primitives = 0;
 
  private:
-  static constexpr int kMaxDepth = 1000;
-
   void visit(const aiNode& node, const Eigen::Matrix4d& parent_from_node, bool identity, int depth) {
-    if (depth > kMaxDepth) fail(path_, "node hierarchy deeper than " + std::to_string(kMaxDepth));
+    if (depth > kMaxNodeDepth) fail(path_, "node hierarchy deeper than " + std::to_string(kMaxNodeDepth));
     const bool node_identity = node.mTransformation.IsIdentity();
     const Eigen::Matrix4d file_from_node = node_identity ? parent_from_node : parent_from_node * to_eigen(node.mTransformation);
     const bool is_identity = identity && node_identity;
@@ -866,6 +965,67 @@ class SceneCollector {
   const fs::path& path_;
   bool parts_in_format_;
   PositionIndex index_;
+};
+
+/// Whether `path` is `folder` or lies below it (both absolute, lexically normal).
+bool lies_within(const fs::path& path, const fs::path& folder) {
+  auto p = path.begin();
+  for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
+    if (f->empty()) continue;  // a trailing separator
+    if (p == path.end() || *p != *f) return false;
+  }
+  return true;
+}
+
+/// assimp's file access for one model. Every file it opens (the model, a glTF buffer or
+/// image, an OBJ material library) must resolve, symbolic links followed, to a regular file
+/// in the model's folder or below it. Anything else is refused without being opened (a FIFO
+/// would block in open(), a device stream for ever, a path with ../ or a link lead out of
+/// the folder), and the first refusal becomes the read's error, even where assimp would
+/// carry on without the file. A file that does not exist is no refusal: assimp decides
+/// (an OBJ without its .mtl reads with the default material).
+class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
+ public:
+  explicit ConfinedIOSystem(const fs::path& model)
+      : model_(fs::absolute(model).lexically_normal()), folder_(fs::weakly_canonical(model_.parent_path())) {}
+
+  bool Exists(const char* file) const override { return allowed(file) && Assimp::DefaultIOSystem::Exists(file); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (!allowed(file)) return nullptr;
+    return Assimp::DefaultIOSystem::Open(file, mode);
+  }
+
+  /// Why a file was refused ("" if none was).
+  const std::string& refusal() const { return refusal_; }
+
+ private:
+  bool allowed(const char* file) const {
+    std::error_code ec;
+    const fs::path asked = fs::absolute(fs::path(file), ec).lexically_normal();
+    if (ec) return refuse(file, "cannot be resolved");
+    if (asked == model_) return true;  // named by the user, checked by check_file
+    const fs::path real = fs::weakly_canonical(asked, ec);
+    if (ec) return refuse(file, "cannot be resolved");
+    if (!lies_within(real, folder_)) return refuse(file, "outside the model's folder");
+    const fs::file_status status = fs::status(real, ec);
+    if (!fs::exists(status)) return false;
+    if (!fs::is_regular_file(status)) return refuse(file, "not a regular file");
+    return true;
+  }
+  bool refuse(const char* file, const char* why) const {
+    if (!refusal_.empty()) return false;
+    // The name as assimp built it (the model's folder and the reference), printable, its end kept.
+    constexpr std::size_t kMaxShown = 96;
+    std::string name;
+    for (const char* c = file; *c != '\0'; ++c) name += std::isprint(static_cast<unsigned char>(*c)) ? *c : '?';
+    if (name.size() > kMaxShown) name = "..." + name.substr(name.size() - kMaxShown);
+    refusal_ = "refers to '" + name + "', " + why + " (not read)";
+    return false;
+  }
+
+  fs::path model_;
+  fs::path folder_;
+  mutable std::string refusal_;
 };
 
 void check_file(const fs::path& path) {
@@ -1002,12 +1162,16 @@ Mesh read_mesh(const fs::path& path, const ReadOptions& options, ReadReport* rep
   check_content(path, format->format);
 
   Assimp::Importer importer;
+  auto* io = new ConfinedIOSystem(path);
+  importer.SetIOHandler(io);  // the importer owns it
   const aiScene* scene = nullptr;
   try {
     scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
   } catch (const std::exception& e) {
+    if (!io->refusal().empty()) fail(path, io->refusal());
     fail(path, std::string("cannot be read: ") + e.what());
   }
+  if (!io->refusal().empty()) fail(path, io->refusal());
   if (scene == nullptr) fail(path, std::string("cannot be read: ") + importer.GetErrorString());
   if (scene->mRootNode == nullptr) fail(path, "contains no node hierarchy");
 
