@@ -27,7 +27,30 @@ fs::path temporary_beside(const fs::path& path) {
   return (path.has_parent_path() ? path.parent_path() : fs::path(".")) / name;
 }
 
+namespace {
+
+/// Writes to a character device or FIFO the user named (/dev/null, /dev/stdout, a pipe):
+/// there is no file to replace, so no temporary either.
+void write_in_place(const fs::path& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path.string() + ": cannot write (" + std::strerror(errno) + ")");
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw InputError(path.string() + ": write failed (device full?)");
+}
+
+}  // namespace
+
 void write_file_atomically(const fs::path& path, std::string_view bytes) {
+  // A path that names something other than a regular file is never renamed over: a device
+  // node or FIFO is written in place, anything else refused. Links are followed.
+  std::error_code status_ec;
+  const fs::file_status status = fs::status(path, status_ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    if (fs::is_character_file(status) || fs::is_fifo(status)) return write_in_place(path, bytes);
+    if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory");
+    throw InputError(path.string() + ": is not a regular file, a character device or a FIFO; not written");
+  }
   const fs::path tmp = temporary_beside(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

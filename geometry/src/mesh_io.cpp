@@ -1126,22 +1126,26 @@ void write_checked(const Mesh& mesh, const fs::path& path, const FormatInfo& for
   if (fs::is_directory(path, ec)) fail(path, "is a directory");
 
   const std::unique_ptr<aiScene> scene = make_scene(mesh, format.carries_parts);
-  const fs::path temporary = temporary_beside(path);
+  // To memory, then through the one atomic writer: assimp's own file output reports no
+  // write error (a full disk left a truncated file and success).
+  std::string bytes;
   std::string error;
   try {
     Assimp::Exporter exporter;
-    if (exporter.Export(scene.get(), format.assimp_export_id, temporary.string()) != aiReturn_SUCCESS)
-      error = std::string("cannot be written: ") + exporter.GetErrorString();
+    const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), format.assimp_export_id);
+    if (blob == nullptr) error = std::string("cannot be written: ") + exporter.GetErrorString();
+    else if (blob->next != nullptr) error = "cannot be written: the exporter made more than one file";
+    else bytes.assign(static_cast<const char*>(blob->data), blob->size);
   } catch (const std::exception& e) {
     error = std::string("cannot be written: ") + e.what();
   }
-  if (error.empty()) {
-    fs::rename(temporary, path, ec);
-    if (ec) error = "cannot move the temporary file into place: " + ec.message();
-  }
-  if (!error.empty()) {
-    fs::remove(temporary, ec);
-    fail(path, error);
+  if (!error.empty()) fail(path, error);
+  try {
+    write_file_atomically(path, bytes);
+  } catch (const InputError& e) {
+    std::string why = e.what();
+    if (const std::string prefix = path.string() + ": "; why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+    fail(path, why);
   }
 }
 

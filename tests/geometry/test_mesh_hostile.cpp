@@ -183,3 +183,30 @@ TEST_CASE("mesh_io hostile: an OBJ with more material switches than the stated b
   write_bytes(dir.model("switches.obj"), obj);
   CHECK_THROWS_WITH(read_mesh(dir.model("switches.obj")), Contains("switches.obj") && Contains("usemtl"));
 }
+
+TEST_CASE("mesh_io hostile: a write that fails leaves the earlier file and reports it") {
+  // /dev/full fails every write with ENOSPC, as a full file system does. Reached through a
+  // link named like a mesh file, it is written in place (a device is never renamed over),
+  // and the failure must surface: assimp's own file output had reported success.
+  HostileDir dir;
+  const capsule::geometry::Mesh tetra = capsule::test::tetrahedron();
+  for (const char* name : {"full.stl", "full.obj", "full.ply", "full.glb"}) {
+    CAPTURE(name);
+    const fs::path link = dir.model(name);
+    fs::create_symlink("/dev/full", link);
+    CHECK_THROWS_WITH(capsule::geometry::write_mesh(tetra, link), Contains(name) && Contains("write failed"));
+    CHECK(fs::is_symlink(fs::symlink_status(link)));  // the link still names the device
+    CHECK(fs::is_character_file(fs::status(link)));
+  }
+}
+
+TEST_CASE("mesh_io hostile: an output path that is a device is written in place, not replaced") {
+  HostileDir dir;
+  const fs::path link = dir.model("null.stl");
+  fs::create_symlink("/dev/null", link);
+  capsule::geometry::write_mesh(capsule::test::tetrahedron(), link);
+  CHECK(fs::is_character_file(fs::status("/dev/null")));
+  CHECK(fs::is_symlink(fs::symlink_status(link)));
+  // Nothing was left beside it (no temporary).
+  CHECK(std::distance(fs::directory_iterator(dir.model("")), fs::directory_iterator()) == 1);
+}
