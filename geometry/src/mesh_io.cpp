@@ -276,7 +276,7 @@ void check_line_ends(const fs::path& path, std::string_view text) {
     if (stray_cr || c == '\f' || c == '\0') {
       const auto line_number = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + i, '\n'));
       fail(path, at_line(line_number) + (c == '\0' ? "NUL byte" : c == '\f' ? "form feed" : "carriage return") +
-                     " inside a line (not a text file?)");
+                     " inside a line (not a text file?" + std::string(c == '\r' ? " Classic Mac line ends are not read: use LF or CRLF" : "") + ")");
     }
   }
 }
@@ -299,6 +299,7 @@ bool starts_with_solid(std::string_view data) {
 /// facet normal n n n / outer loop / vertex x y z (three) / endloop / endfacet /
 /// endsolid name; normals numbers, vertex coordinates finite numbers.
 void check_ascii_stl(const fs::path& path, std::string_view text) {
+  check_line_ends(path, text);
   enum class State { outside, facet, loop, loop_done };
   State state = State::outside;
   TokenCursor cursor(text);
@@ -954,7 +955,12 @@ class SceneCollector {
     if (!identity) p = (file_from_node * p.homogeneous()).hnormalized();
     if (!p.allFinite()) {
       std::ostringstream what;
-      what << "non-finite coordinate (" << v.x << ", " << v.y << ", " << v.z << ") in triangle " << mesh.triangles.size();
+      const bool file_finite = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+      if (file_finite)  // the node transform made it so: a singular matrix (w = 0) or an overflow
+        what << "the node transforms take vertex (" << v.x << ", " << v.y << ", " << v.z
+             << ") to a non-finite point (a singular or degenerate node matrix?) in triangle " << mesh.triangles.size();
+      else
+        what << "non-finite coordinate (" << v.x << ", " << v.y << ", " << v.z << ") in triangle " << mesh.triangles.size();
       fail(path_, what.str());
     }
     if (mesh.vertices_B.size() >= std::numeric_limits<std::uint32_t>::max()) fail(path_, "more than 2^32 - 1 vertices");

@@ -210,3 +210,20 @@ TEST_CASE("mesh_io hostile: an output path that is a device is written in place,
   // Nothing was left beside it (no temporary).
   CHECK(std::distance(fs::directory_iterator(dir.model("")), fs::directory_iterator()) == 1);
 }
+
+TEST_CASE("mesh_io hostile: messages name the real fault") {
+  HostileDir dir;
+  SECTION("an ASCII STL with classic Mac (CR-only) line ends") {
+    const std::string stl =
+        "solid x\r facet normal 0 0 1\r  outer loop\r   vertex 0 0 0\r   vertex 1 0 0\r   vertex 0 1 0\r"
+        "  endloop\r endfacet\rendsolid x\r";
+    write_bytes(dir.model("cr.stl"), stl);
+    CHECK_THROWS_WITH(read_mesh(dir.model("cr.stl")), Contains("cr.stl") && Contains("carriage return") &&
+                                                           Contains("LF or CRLF"));
+  }
+  SECTION("a glTF node whose matrix is all zeros") {
+    write_bytes(dir.model("tetra.bin"), tetra_buffer());
+    write_bytes(dir.model("zero.gltf"), tetra_gltf("tetra.bin", R"([{"mesh": 0, "matrix": [0,0,0,0, 0,0,0,0, 0,0,0,0, 0,0,0,0]}])"));
+    CHECK_THROWS_WITH(read_mesh(dir.model("zero.gltf")), Contains("zero.gltf") && Contains("singular"));
+  }
+}

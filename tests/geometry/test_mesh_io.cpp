@@ -557,7 +557,7 @@ TEST_CASE("mesh_io: bad input throws InputError naming the file and the fault") 
       {"long_line.ply", text(header + "0 0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "line 10: more values"},
       {"stray_cr.ply", text(header + "0 0 0\n1 0\r0\n0 1 0\n3 0 1 2\n"), "line 11: carriage return inside a line"},
       {"stray_cr.obj", text("v 0 0 0\nv 1 0 0\nv 0 1\r0\nf 1 2 3\n"), "line 3: carriage return inside a line"},
-      {"form_feed.stl", text(replaced("vertex 0 1 0", "vertex 0 1\f0")), "non-numeric value '1?0'"},
+      {"form_feed.stl", text(replaced("vertex 0 1 0", "vertex 0 1\f0")), "line 5: form feed inside a line"},
       {"bad_header.ply", text("ply\nformat ascii 1.0\nelement vertex\nend_header\n"), "expected 'element <name> <count>'"},
       {"garbage.ply", garbage, "not a PLY file"},
       {"truncated.glb", cut(read_bytes(box_glb), 40), "truncated"},
