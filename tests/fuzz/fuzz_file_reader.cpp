@@ -1,0 +1,65 @@
+// libFuzzer target: one of capsule's file readers on arbitrary bytes. The reader is chosen at
+// build time (CAPSULE_FUZZ_READER, see CMakeLists.txt): a mesh format (the file's extension
+// picks the reader, as for a user's file), the aerodynamic table (CSV), DAVE-ML, the damping
+// table or the afterbody table. A capsule::InputError is a correct refusal; anything else is a
+// finding: a crash, a sanitizer report, another exception, a run past libFuzzer's -timeout or
+// memory past its -rss_limit_mb.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/daveml.hpp"
+#include "capsule/aero/table.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/geometry/mesh_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A folder of this process's own, removed at exit: the input is written there as a file,
+/// the readers' real entry point (and a glTF's references resolve inside it).
+const fs::path& scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("capsule_fuzz_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("capsule_fuzz_" + std::to_string(::getpid())), ec);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+void read(const fs::path& file) {
+  const std::string reader = CAPSULE_FUZZ_READER;
+  if (reader == "aero_table") (void)capsule::aero::AeroTable::read_csv(file);
+  else if (reader == "daveml") (void)capsule::aero::DaveMLModel::read(file);
+  else if (reader == "damping_table") (void)capsule::aero::DampingTable::read(file);
+  else if (reader == "afterbody_table") (void)capsule::aero::AfterbodyTable::read(file);
+  else (void)capsule::geometry::read_mesh(file);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const fs::path file = scratch() / ("input" CAPSULE_FUZZ_EXTENSION);
+  {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  }
+  try {
+    read(file);
+  } catch (const capsule::InputError&) {
+    // refused, as it should be
+  }
+  return 0;
+}
