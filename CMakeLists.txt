@@ -43,6 +43,7 @@ add_subdirectory(dynamics)
 add_subdirectory(windtunnel)
 add_subdirectory(studies)
 add_subdirectory(apps)
+add_subdirectory(examples)
 
 if(CAPSULE_BUILD_TESTS AND BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)

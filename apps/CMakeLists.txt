@@ -17,5 +17,5 @@ add_executable(capsule
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # assimp for its version functions; `capsule version` reads the CGAL and Embree versions from
 # their headers only.
-target_link_libraries(capsule PRIVATE capsule::studies capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(capsule PRIVATE capsule::studies capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry capsule::source_identity CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       assimp::assimp capsule_warnings)

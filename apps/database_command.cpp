@@ -31,6 +31,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "capsule/common/source_identity.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -617,7 +618,9 @@ void run_database(const DatabaseArgs& a) {
              {{"shadow", c.in.shadow}, {"leeward", c.in.leeward}, {"afterbody", c.afterbody},
               {"afterbody_table_fnv1a64", afterbody_hash}, {"damping", c.damping}}},
             {"mesh", {{"fingerprint", aero::mesh_fingerprint(mesh)}, {"triangles", mesh.num_triangles()}}},
-            {"program_version", kVersion}};
+            {"program_version", kVersion},
+            // The build: a resume after a rebuild from other sources refuses (docs/database.md).
+            {"source_identity", source_identity()}};
   m.spec_hash = fnv(m.spec.dump());
   m.outputs = {{"csv", c.csv}, {"daveml", c.daveml}, {"jsbsim", c.jsbsim}, {"tables", c.tables}};
   {
@@ -632,6 +635,7 @@ void run_database(const DatabaseArgs& a) {
                {"description", c.description},
                {"program", "capsule"},
                {"version", kVersion},
+               {"source_identity", source_identity()},
                {"command", command_line(a)},
                {"case_file", a.case_file},
                {"case_file_fnv1a64", fnv(slurp(a.case_file))},
@@ -656,8 +660,8 @@ void run_database(const DatabaseArgs& a) {
   if (a.resume && fs::exists(mpath, ec)) {
     const Manifest old = Manifest::read(dir);
     if (old.spec_hash != m.spec_hash)
-      throw InputError("--resume: '" + dir.string() + "' holds a run of a different case (grid, laws, mesh or program "
-                       "version differ)");
+      throw InputError("--resume: '" + dir.string() + "' holds a run of a different case (grid, laws, mesh, program "
+                       "version or source differ)");
     m.created = old.created;
   } else {
     // A fresh start: no chunk and no output of an earlier run survives.

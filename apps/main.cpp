@@ -19,6 +19,7 @@
 #include <fmt/core.h>
 
 #include "capsule/common/error.hpp"
+#include "capsule/common/source_identity.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -34,14 +35,15 @@ void add_version_command(CLI::App& app) {
     const std::string eigen = fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
     if (*json) {
       print_json({{"capsule", kVersion},
+                  {"source_identity", source_identity()},
                   {"assimp", assimp},
                   {"embree", RTC_VERSION_STRING},
                   {"cgal", CGAL_VERSION_STR},
                   {"eigen", eigen}});
       return;
     }
-    fmt::print("capsule {}\n  assimp {}, Embree {}, CGAL {}, Eigen {}\n", kVersion, assimp, RTC_VERSION_STRING,
-               CGAL_VERSION_STR, eigen);
+    fmt::print("capsule {} (source {})\n  assimp {}, Embree {}, CGAL {}, Eigen {}\n", kVersion, source_identity(), assimp,
+               RTC_VERSION_STRING, CGAL_VERSION_STR, eigen);
   });
 }
 

@@ -27,6 +27,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/common/units.hpp"
 #include "capsule/studies/whatif.hpp"
+#include "capsule/common/source_identity.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -1079,6 +1080,7 @@ void run_whatif_command(const WhatIfArgs& a) {
   nlohmann::json j;
   j["program"] = "capsule";
   j["version"] = kVersion;
+  j["source_identity"] = source_identity();
   j["threads"] = active_threads();
   j["command"] = command_line();
   j["case_file"] = case_path.string();

@@ -10,6 +10,13 @@ add_library(capsule_catch_main STATIC main.cpp)
 target_link_libraries(capsule_catch_main PUBLIC Catch2::Catch2)
 target_compile_options(capsule_catch_main PRIVATE -Wno-maybe-uninitialized)
 
+# The one harness for running a built program and for scratch folders that are removed when a
+# test ends (support/run_program.hpp). CAPSULE_EXE only names the file: the binaries that run the
+# program depend on it themselves (add_dependencies below), the others need not wait for it.
+add_library(capsule_test_support STATIC support/run_program.cpp)
+target_compile_definitions(capsule_test_support PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
+target_link_libraries(capsule_test_support PRIVATE capsule_warnings)
+
 # One Catch2 binary per library.
 add_executable(test_geometry
   geometry/test_shapes.cpp
@@ -20,14 +27,13 @@ add_executable(test_geometry
   geometry/test_ray_scene.cpp
   geometry/test_hull_precision.cpp
 )
-target_link_libraries(test_geometry PRIVATE capsule::geometry capsule_catch_main capsule_warnings)
+target_link_libraries(test_geometry PRIVATE capsule::geometry capsule_test_support capsule_catch_main capsule_warnings)
 catch_discover_tests(test_geometry ${CAPSULE_CATCH_PROPERTIES})
 
 # The program's command-line contract, run against the real executable.
 add_executable(test_cli apps/test_cli.cpp)
 # capsule::aero only to read back the files the program writes (DampingTable::read).
-target_link_libraries(test_cli PRIVATE capsule::aero pugixml::pugixml capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
-target_compile_definitions(test_cli PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
+target_link_libraries(test_cli PRIVATE capsule::aero pugixml::pugixml capsule_test_support capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
 add_dependencies(test_cli capsule)
 catch_discover_tests(test_cli ${CAPSULE_CATCH_PROPERTIES})
 
@@ -45,10 +51,9 @@ add_executable(test_aero
   aero/test_database.cpp
   aero/test_daveml.cpp
 )
-target_link_libraries(test_aero PRIVATE capsule::aero pugixml::pugixml capsule_catch_main capsule_warnings)
+target_link_libraries(test_aero PRIVATE capsule::aero pugixml::pugixml capsule_test_support capsule_catch_main capsule_warnings)
 # test_render.cpp runs the program too: which shared libraries a command loads (the image codecs
 # only where a picture is made).
-set_property(SOURCE aero/test_render.cpp APPEND PROPERTY COMPILE_DEFINITIONS "CAPSULE_EXE=\"$<TARGET_FILE:capsule>\"")
 add_dependencies(test_aero capsule)
 catch_discover_tests(test_aero ${CAPSULE_CATCH_PROPERTIES})
 
@@ -78,7 +83,13 @@ add_executable(test_studies
   studies/test_whatif.cpp
   studies/test_report.cpp
 )
-target_link_libraries(test_studies PRIVATE capsule::studies capsule_catch_main capsule_warnings)
-target_compile_definitions(test_studies PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
+target_link_libraries(test_studies PRIVATE capsule::studies capsule_test_support capsule_catch_main capsule_warnings)
 add_dependencies(test_studies capsule)
 catch_discover_tests(test_studies ${CAPSULE_CATCH_PROPERTIES})
+
+# examples/minimal.cpp, run on the committed Gemini mesh and checked against the report.
+add_executable(test_examples examples/test_minimal.cpp)
+target_link_libraries(test_examples PRIVATE capsule_test_support capsule_catch_main capsule_warnings)
+target_compile_definitions(test_examples PRIVATE MINIMAL_EXE="$<TARGET_FILE:minimal>" CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_examples minimal)
+catch_discover_tests(test_examples ${CAPSULE_CATCH_PROPERTIES})

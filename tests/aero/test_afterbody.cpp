@@ -17,6 +17,7 @@
 #include "capsule/aero/damping.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -293,7 +294,7 @@ TEST_CASE("afterbody: with the newtonian model below the shadow onset there is n
 }
 
 TEST_CASE("afterbody: the table law", "[afterbody][table]") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::filesystem::path& dir = capsule::test::scratch_dir("afterbody");
   const auto p1 = dir / "capsule_test_afterbody_1d.csv";
   std::ofstream(p1) << "# C_S from a tunnel\nalpha_deg,CS,xS_m\n0,0,-2\n10,0.05,-2.2\n20,0.15,-2.4\n";
   const AfterbodyModel m1 = parse_afterbody_model("table:" + p1.string());

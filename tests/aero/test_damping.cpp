@@ -9,7 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "capsule/common/angles.hpp"
@@ -21,6 +20,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "../reference/dynamic_references.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -40,15 +40,8 @@ AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian
 // --case gemini --target-trim-deg 14).
 AfterbodyModel calibrated() { return parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219"); }
 
-std::filesystem::path scratch(const std::string& name) {
-  static const std::filesystem::path dir = [] {
-    std::random_device rd;
-    auto d = std::filesystem::temp_directory_path() / ("capsule_test_damping_" + std::to_string(rd()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+// In this file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+std::filesystem::path scratch(const std::string& name) { return capsule::test::scratch_dir("damping") / name; }
 
 Reference unit_reference() {
   Reference r;

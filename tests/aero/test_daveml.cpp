@@ -19,6 +19,7 @@
 #include "capsule/aero/table.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -27,12 +28,8 @@ constexpr int kSlots = 1 + static_cast<int>(kNumParts);
 
 namespace {
 
-std::filesystem::path scratch(const std::string& name) {
-  std::random_device rd;
-  auto d = std::filesystem::temp_directory_path() / ("capsule_test_daveml_" + std::to_string(rd()));
-  std::filesystem::create_directories(d);
-  return d / name;
-}
+// In this file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+std::filesystem::path scratch(const std::string& name) { return capsule::test::scratch_dir("daveml") / name; }
 
 void write_text(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 

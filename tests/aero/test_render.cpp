@@ -2,7 +2,7 @@
 // bar's range is the case's Cp range, the picture is not uniform, the stagnation point of
 // a sphere seen from the free stream is at the centre, the parts field shows the parts;
 // the VTK files carry the per-cell arrays exactly. Pixel statistics, never file bytes.
-// The program itself (CAPSULE_EXE) loads OpenCV's image codecs only to make a picture.
+// The program itself (capsule::test::capsule_exe()) loads OpenCV's image codecs only to make a picture.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -12,11 +12,9 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <random>
 #include <set>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
@@ -27,6 +25,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -35,22 +34,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    std::random_device rd;
-    fs::path d = fs::temp_directory_path() / ("capsule_test_render_" + std::to_string(rd()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+using capsule::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// This file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+const fs::path& scratch_dir() { return capsule::test::scratch_dir("render"); }
 
 double luminance(const std::array<std::uint8_t, 3>& bgr) { return 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2]; }
 
@@ -356,25 +343,12 @@ TEST_CASE("render: invalid options and unwritable paths are InputErrors naming t
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using capsule::test::Run;
 
 /// Runs the capsule program with `env` (NAME=value words, may be empty) before it.
 Run run_program(const std::string& env, const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch_dir() / ("run" + std::to_string(counter) + ".out");
-  const fs::path err = scratch_dir() / ("run" + std::to_string(counter++) + ".err");
-  REQUIRE(fs::exists(CAPSULE_EXE));
-  const std::string cmd =
-      env + " " + CAPSULE_EXE + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  REQUIRE(fs::exists(capsule::test::capsule_exe()));
+  return capsule::test::run_capsule(args, {.env = env, .stdout_file = {}});
 }
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <set>
 #include <unordered_map>
 
@@ -22,6 +21,7 @@
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kPi;
 using capsule::kDeg;
@@ -69,25 +69,9 @@ double exact_cylinder_wetted_area(double R, double r, double L, double g, double
   return sum;
 }
 
-/// A fresh directory under the system temporary directory, removed with its contents.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device random;
-    path_ = std::filesystem::temp_directory_path() /
-            ("capsule_test_shadow_" + std::to_string(random()) + std::to_string(random()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
+/// A fresh folder under the system temporary folder, removed with its contents at scope end.
+struct TempDir : capsule::test::ScratchDir {
+  TempDir() : ScratchDir("shadow") {}
 };
 
 /// An ASCII STL with every coordinate printed by printf's `format` (write_mesh writes

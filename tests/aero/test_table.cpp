@@ -5,25 +5,21 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <random>
 
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
 using namespace capsule::aero;
 
 namespace {
-std::filesystem::path scratch(const std::string& name) {
-  std::random_device rd;
-  auto d = std::filesystem::temp_directory_path() / ("capsule_test_table_" + std::to_string(rd()));
-  std::filesystem::create_directories(d);
-  return d / name;
-}
+// In this file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+std::filesystem::path scratch(const std::string& name) { return capsule::test::scratch_dir("table") / name; }
 }  // namespace
 
 TEST_CASE("table: built from the solver, written, read back identical, interpolated", "[table]") {

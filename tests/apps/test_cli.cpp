@@ -4,14 +4,15 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include "capsule/aero/daveml.hpp"
 #include "capsule/aero/flow.hpp"
 #include "../reference/dynamic_references.hpp"
+#include "../support/run_program.hpp"
 #include <pugixml.hpp>
 
 namespace fs = std::filesystem;
@@ -28,51 +30,15 @@ constexpr double kCliDeg = capsule::kDeg;
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using capsule::test::count_lines;
+using capsule::test::Run;
+using capsule::test::slurp;
 
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    std::random_device rd;
-    fs::path d = fs::temp_directory_path() / ("capsule_test_cli_" + std::to_string(rd()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Run run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch_dir() / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = scratch_dir() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAPSULE_EXE) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal (a crash)
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
+// This file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+const fs::path& scratch_dir() { return capsule::test::scratch_dir("cli"); }
+Run run(const std::string& args) { return capsule::test::run_capsule(args); }
 fs::path write_file(const std::string& name, const std::string& bytes) {
-  const fs::path p = scratch_dir() / name;
-  std::ofstream(p, std::ios::binary) << bytes;
-  return p;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
+  return capsule::test::write_file(scratch_dir() / name, bytes);
 }
 
 // Each command exits 3 with one line on stderr that names the flag or file.
@@ -1075,6 +1041,72 @@ TEST_CASE("cli: a database's rows are single aero runs, its DAVE-ML and JSBSim f
   CHECK(t.mach().size() == 2);
 }
 
+namespace {
+
+// The build's source identity (common/include/capsule/common/source_identity.hpp): what
+// cmake/source_identity.cmake writes, in one of its three forms.
+bool is_source_identity(const std::string& s) {
+  static const std::regex form(R"(([0-9a-f]{12}(-dirty\+[0-9a-f]{16})?)|(src\+[0-9a-f]{16}))");
+  return std::regex_match(s, form);
+}
+
+// The manifest's spec hash, here to write a manifest as another build would: FNV-1a 64 with the
+// program's offset basis, 1469598103934665603 (apps/database_command.cpp, aero/src/database.cpp),
+// which is the published 14695981039346656037 without its last digit. The REQUIRE below
+// checks that this reproduces the program's hash.
+std::string fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+TEST_CASE("cli: version names the source it was built from, and so do the database's files", "[cli][version]") {
+  const auto v = json_of("version --json");
+  REQUIRE(v.contains("source_identity"));
+  const std::string id = v["source_identity"].get<std::string>();
+  CAPTURE(id);
+  CHECK(is_source_identity(id));
+  const Run text = run("version");
+  REQUIRE(text.code == 0);
+  CHECK_THAT(text.out, Contains("capsule " + v["capsule"].get<std::string>() + " (source " + id + ")"));
+  // The database's manifest (inside the resume hash) and its sidecar carry the same identity.
+  const fs::path dir = scratch_dir() / "db_identity";
+  REQUIRE(run("database " + database_case("db_identity.toml").string() + " -o " + dir.string()).code == 0);
+  const auto manifest = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  CHECK(manifest["spec"]["source_identity"] == id);
+  CHECK(manifest["spec"]["program_version"] == v["capsule"]);
+  CHECK(nlohmann::json::parse(slurp(dir / "database.json"))["source_identity"] == id);
+}
+
+TEST_CASE("cli: a database run is not resumed by a program built from other sources", "[cli][database][version]") {
+  const fs::path c = database_case("db_other_build.toml");
+  const fs::path part = scratch_dir() / "db_other_build";
+  REQUIRE(run("database " + c.string() + " -o " + part.string() + " --max-chunks 1").code == 0);
+  const fs::path mpath = part / "manifest.json";
+  auto manifest = nlohmann::json::parse(slurp(mpath));
+  // The test's FNV-1a over the spec reproduces the program's hash: the manifest it writes below
+  // is the one a build with another identity would have written.
+  REQUIRE(fnv1a64(manifest["spec"].dump()) == manifest["spec_hash"].get<std::string>());
+  const std::string saved = slurp(mpath);
+  // Another build: a different identity, its spec hashed as the program hashes it.
+  const std::string id = manifest["spec"]["source_identity"].get<std::string>();
+  manifest["spec"]["source_identity"] = id == "000000000000" ? "111111111111" : "000000000000";
+  manifest["spec_hash"] = fnv1a64(manifest["spec"].dump());
+  write_file("db_other_build/manifest.json", manifest.dump(2));
+  expect_invalid_input({{"database " + c.string() + " -o " + part.string() + " --resume", "--resume"}});
+  // The same folder with its own manifest back resumes to the end: the identity refused it.
+  write_file("db_other_build/manifest.json", saved);
+  const auto j = json_of("database " + c.string() + " -o " + part.string() + " --resume --json");
+  CHECK(j["complete"].get<bool>());
+}
+
 TEST_CASE("cli: a database run stopped and resumed, and shards merged, equal the single run", "[cli][database]") {
   const fs::path c = database_case("db_resume.toml");
   const fs::path single = scratch_dir() / "db_ref", part = scratch_dir() / "db_part";
@@ -1101,7 +1133,7 @@ TEST_CASE("cli: a database run stopped and resumed, and shards merged, equal the
   }
   const fs::path slow_ref = scratch_dir() / "db_slow_ref", killed = scratch_dir() / "db_killed";
   REQUIRE(run("database " + slow.string() + " -o " + slow_ref.string()).code == 0);
-  const std::string cmd = std::string(CAPSULE_EXE) + " database " + slow.string() + " -o " + killed.string() +
+  const std::string cmd = capsule::test::capsule_exe().string() + " database " + slow.string() + " -o " + killed.string() +
                           " >/dev/null 2>&1 & pid=$!; for i in $(seq 6000); do [ -e " + (killed / "chunks" / "a_000000.csv").string() +
                           " ] && break; sleep 0.01; done; kill -9 $pid; wait $pid 2>/dev/null; true";
   REQUIRE(std::system(cmd.c_str()) == 0);

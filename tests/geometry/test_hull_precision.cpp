@@ -16,7 +16,6 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -27,6 +26,7 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 namespace fs = std::filesystem;
@@ -37,24 +37,9 @@ using Kind = CoordinatePrecision::Kind;
 namespace {
 
 
-/// A fresh directory under the system temporary directory, removed with its contents.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device random;
-    path_ = fs::temp_directory_path() / ("capsule_test_hull_precision_" + std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+/// A fresh folder under the system temporary folder, removed with its contents at scope end.
+struct TempDir : capsule::test::ScratchDir {
+  TempDir() : ScratchDir("hull_precision") {}
 };
 
 /// `mesh` as text the way other tools write it, each coordinate printed with printf's

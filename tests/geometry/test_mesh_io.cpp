@@ -20,6 +20,7 @@
 
 #include "capsule/common/error.hpp"
 #include "simple_meshes.hpp"
+#include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
 using capsule::InputError;
@@ -28,25 +29,9 @@ using capsule::LengthUnit;
 
 namespace {
 
-/// A fresh directory under the system temporary directory, removed with its contents.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device random;
-    path_ = fs::temp_directory_path() / ("capsule_test_mesh_io_" + std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+/// A fresh folder under the system temporary folder, removed with its contents at scope end.
+struct TempDir : capsule::test::ScratchDir {
+  TempDir() : ScratchDir("mesh_io") {}
 };
 
 void write_text(const fs::path& path, const std::string& text) {

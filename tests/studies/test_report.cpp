@@ -24,75 +24,27 @@
 #include <nlohmann/json.hpp>
 
 #include "capsule/studies/report.hpp"
+#include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using capsule::test::count_lines;
+using capsule::test::Run;
+using capsule::test::slurp;
+using capsule::test::write_file;
 
-// Removed when the test program ends (a browser profile and the results are some 10 MB), unless
-// CAPSULE_KEEP_TEST_FILES is set.
-struct ScratchCleanup {
-  fs::path dir;
-  ~ScratchCleanup() {
-    std::error_code ec;
-    if (!std::getenv("CAPSULE_KEEP_TEST_FILES")) fs::remove_all(dir, ec);
-  }
-};
+// This file's scratch folder (tests/support/run_program.hpp: removed when the test ends; a
+// browser profile and the results are some 10 MB).
+const fs::path& scratch_dir() { return capsule::test::scratch_dir("report"); }
 
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    std::random_device rd;
-    fs::path d = fs::temp_directory_path() / ("capsule_test_report_" + std::to_string(rd()));
-    fs::create_directories(d);
-    return d;
-  }();
-  static const ScratchCleanup cleanup{dir};
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
-
-// Single-quoted for sh.
-std::string sh(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
-}
+std::string sh(const std::string& s) { return capsule::test::sh_quote(s); }
 
 // Runs the program; stdout goes to `stdout_file` when given (and is then not read back).
 Run run(const std::string& args, const fs::path& stdout_file = {}) {
-  static int counter = 0;
-  const fs::path out = stdout_file.empty() ? scratch_dir() / ("out" + std::to_string(counter) + ".txt") : stdout_file;
-  const fs::path err = scratch_dir() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAPSULE_EXE) + " " + args + " >" + sh(out.string()) + " 2>" + sh(err.string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal (a crash)
-  if (stdout_file.empty()) r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
+  return capsule::test::run_capsule(args, {.env = {}, .stdout_file = stdout_file});
 }
 
 std::size_t count_of(const std::string& haystack, const std::string& needle) {

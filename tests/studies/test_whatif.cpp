@@ -9,10 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +21,7 @@
 #include "capsule/aero/trim.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/studies/whatif.hpp"
+#include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -62,51 +61,15 @@ SweepAxis shape_axis(const std::string& parameter, std::vector<double> values) {
 
 // ---- the real program ------------------------------------------------------------------------
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using capsule::test::count_lines;
+using capsule::test::Run;
+using capsule::test::slurp;
 
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    std::random_device rd;
-    fs::path d = fs::temp_directory_path() / ("capsule_test_whatif_" + std::to_string(rd()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Run run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch_dir() / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = scratch_dir() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAPSULE_EXE) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
+// This file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
+const fs::path& scratch_dir() { return capsule::test::scratch_dir("whatif"); }
+Run run(const std::string& args) { return capsule::test::run_capsule(args); }
 fs::path write_file(const std::string& name, const std::string& bytes) {
-  const fs::path p = scratch_dir() / name;
-  std::ofstream(p, std::ios::binary) << bytes;
-  return p;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char ch : s) n += ch == '\n';
-  return n;
+  return capsule::test::write_file(scratch_dir() / name, bytes);
 }
 
 }  // namespace
@@ -334,6 +297,8 @@ phi_deg = ["optimal", 0, 20]
   const auto j = nlohmann::json::parse(slurp(dir / "whatif.json"));
   CHECK(j["program"] == "capsule");
   CHECK(j["version"].is_string());
+  // The source the program was built from, as `capsule version` names it.
+  CHECK(j["source_identity"] == nlohmann::json::parse(run("version --json").out)["source_identity"]);
   CHECK(j["command"].dump().find("whatif") != std::string::npos);
   CHECK(j["points"].size() == 6);
   CHECK(j["case"]["sweep"]["cg_z_m"].size() == 3);
