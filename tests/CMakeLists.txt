@@ -93,3 +93,7 @@ target_link_libraries(test_examples PRIVATE capsule_test_support capsule_catch_m
 target_compile_definitions(test_examples PRIVATE MINIMAL_EXE="$<TARGET_FILE:minimal>" CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_examples minimal)
 catch_discover_tests(test_examples ${CAPSULE_CATCH_PROPERTIES})
+
+# scripts/compare-outputs (the proof that behaviour is unchanged) on folders with known changes.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME compare_outputs_selftest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_compare_outputs.py)
