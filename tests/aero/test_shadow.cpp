@@ -21,6 +21,7 @@
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
+#include "../support/mesh_text.hpp"
 #include "../support/run_program.hpp"
 
 using capsule::kPi;
@@ -74,27 +75,6 @@ struct TempDir : capsule::test::ScratchDir {
   TempDir() : ScratchDir("shadow") {}
 };
 
-/// An ASCII STL with every coordinate printed by printf's `format` (write_mesh writes
-/// binary STL only; CAD tools write ASCII, typically "%e").
-void write_ascii_stl(const geometry::Mesh& mesh, const std::filesystem::path& path, const char* format) {
-  std::ofstream out(path);
-  out << "solid capsule\n";
-  char buf[64];
-  for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
-    out << " facet normal 0 0 0\n  outer loop\n";
-    for (int k = 0; k < 3; ++k) {
-      out << "   vertex";
-      for (int i = 0; i < 3; ++i) {
-        std::snprintf(buf, sizeof buf, format, mesh.corner(f, k)[i]);
-        out << ' ' << buf;
-      }
-      out << '\n';
-    }
-    out << "  endloop\n endfacet\n";
-  }
-  out << "endsolid capsule\n";
-}
-
 /// The mesh written in every format a user's file comes in and read back: write_mesh's
 /// four, and ASCII STL with all of a float's digits and with 7 ("%e").
 std::vector<std::pair<std::string, geometry::Mesh>> written_and_read(const geometry::Mesh& mesh, const TempDir& dir) {
@@ -104,7 +84,7 @@ std::vector<std::pair<std::string, geometry::Mesh>> written_and_read(const geome
     out.emplace_back(name, geometry::read_mesh(dir / name));
   }
   for (const auto& [name, format] : {std::pair{"ascii %.9g.stl", "%.9g"}, std::pair{"ascii %e.stl", "%e"}}) {
-    write_ascii_stl(mesh, dir / name, format);
+    capsule::test::write_text_mesh(mesh, dir / name, format);
     out.emplace_back(name, geometry::read_mesh(dir / name));
   }
   return out;

@@ -26,6 +26,7 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
+#include "../support/mesh_text.hpp"
 #include "../support/run_program.hpp"
 
 using capsule::kDeg;
@@ -41,34 +42,6 @@ namespace {
 struct TempDir : capsule::test::ScratchDir {
   TempDir() : ScratchDir("hull_precision") {}
 };
-
-/// `mesh` as text the way other tools write it, each coordinate printed with printf's
-/// `format` (e.g. "%e", "%.6f"): an ASCII STL (".stl") or an OBJ of v/f lines (".obj").
-void write_text_mesh(const Mesh& mesh, const fs::path& path, const char* format) {
-  std::ofstream out(path);
-  const auto coords = [&](const Eigen::Vector3d& v) {
-    std::string s;
-    char buf[64];
-    for (int k = 0; k < 3; ++k) {
-      std::snprintf(buf, sizeof buf, format, v[k]);
-      if (k > 0) s += ' ';
-      s += buf;
-    }
-    return s;
-  };
-  if (path.extension() == ".stl") {
-    out << "solid capsule\n";
-    for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
-      out << " facet normal 0 0 0\n  outer loop\n";
-      for (int k = 0; k < 3; ++k) out << "   vertex " << coords(mesh.corner(f, k)) << "\n";
-      out << "  endloop\n endfacet\n";
-    }
-    out << "endsolid capsule\n";
-  } else {
-    for (const Eigen::Vector3d& v : mesh.vertices_B) out << "v " << coords(v) << "\n";
-    for (const Triangle& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  }
-}
 
 /// How a mesh reaches the reader: write_mesh in a format, or text printed by another tool.
 struct FileFormat {
@@ -92,7 +65,7 @@ const std::vector<FileFormat>& file_formats() {
 
 Mesh write_and_read(const Mesh& mesh, const TempDir& dir, const FileFormat& format) {
   const fs::path path = dir / format.file;
-  if (format.printf_format) write_text_mesh(mesh, path, format.printf_format);
+  if (format.printf_format) capsule::test::write_text_mesh(mesh, path, format.printf_format);
   else write_mesh(mesh, path);
   return read_mesh(path);
 }
@@ -208,7 +181,7 @@ TEST_CASE("hull precision: the coordinates' rounding is recognised from their va
   for (const auto& [format, digits, absolute] : {std::tuple{"%.4f", 5, 0.5e-4}, std::tuple{"%g", 6, 0.5e-5}}) {
     CAPTURE(format);
     const fs::path path = dir / "coarse.obj";
-    write_text_mesh(gemini, path, format);
+    capsule::test::write_text_mesh(gemini, path, format);
     const CoordinatePrecision p = coordinate_precision(read_mesh(path));
     CHECK(p.kind == Kind::decimal);
     CHECK(p.digits == digits);
