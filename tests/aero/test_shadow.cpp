@@ -95,43 +95,15 @@ std::vector<std::pair<std::string, geometry::Mesh>> written_and_read(const geome
 constexpr double kMatchDistanceM = 1e-5;
 
 /// For each panel of `other`, the index of the panel of `ref` with the nearest centroid
-/// (within kMatchDistanceM; otherwise panels.size()), on a grid of 1-mm cells.
-std::vector<std::uint32_t> match_panels(const Panels& ref, const Panels& other) {
-  constexpr double kCell = 1e-3;
-  const auto cell = [&](const Eigen::Vector3d& c) {
-    return std::array<long, 3>{std::lround(std::floor(c.x() / kCell)), std::lround(std::floor(c.y() / kCell)),
-                               std::lround(std::floor(c.z() / kCell))};
-  };
-  const auto hash = [](const std::array<long, 3>& k) {
-    return static_cast<std::size_t>(k[0] * 73856093L ^ k[1] * 19349663L ^ k[2] * 83492791L);
-  };
-  std::unordered_multimap<std::size_t, std::uint32_t> grid;
-  for (std::uint32_t i = 0; i < ref.size(); ++i) grid.emplace(hash(cell(ref.centroid_B[i])), i);
-  std::vector<std::uint32_t> out(other.size(), static_cast<std::uint32_t>(ref.size()));
-  for (std::size_t i = 0; i < other.size(); ++i) {
-    const Eigen::Vector3d& c = other.centroid_B[i];
-    const auto k = cell(c);
-    double best = kMatchDistanceM;
-    for (long a = -1; a <= 1; ++a)
-      for (long b = -1; b <= 1; ++b)
-        for (long d = -1; d <= 1; ++d) {
-          const auto range = grid.equal_range(hash({k[0] + a, k[1] + b, k[2] + d}));
-          for (auto it = range.first; it != range.second; ++it) {
-            const double dist = (ref.centroid_B[it->second] - c).norm();
-            if (dist < best) {
-              best = dist;
-              out[i] = it->second;
-            }
-          }
-        }
-  }
-  return out;
+/// (within kMatchDistanceM; otherwise ref.size()).
+std::vector<std::size_t> match_panels(const Panels& ref, const Panels& other) {
+  return capsule::test::nearest_points(ref.centroid_B, other.centroid_B, kMatchDistanceM);
 }
 
 /// Panels of a mask (facing and not fully wetted), as the reference mesh's panel indices.
-std::set<std::uint32_t> not_wetted_in_ref(const ShadowMask& mask, const std::vector<std::uint32_t>& match) {
+std::set<std::uint32_t> not_wetted_in_ref(const ShadowMask& mask, const std::vector<std::size_t>& match) {
   std::set<std::uint32_t> out;
-  for (const auto& p : mask.not_wetted) out.insert(match[p.panel]);
+  for (const auto& p : mask.not_wetted) out.insert(static_cast<std::uint32_t>(match[p.panel]));
   return out;
 }
 
@@ -324,10 +296,10 @@ TEST_CASE("shadow: gemini-stepped read from a file keeps its shadows (RCS cylind
   for (const auto& [format, read] : written_and_read(mesh, dir)) {
     CAPTURE(format);
     const NewtonianSolver file(read);
-    const std::vector<std::uint32_t> match = match_panels(P, file.panels());
-    REQUIRE(std::count(match.begin(), match.end(), static_cast<std::uint32_t>(P.size())) == 0);
+    const std::vector<std::size_t> match = match_panels(P, file.panels());
+    REQUIRE(std::count(match.begin(), match.end(), P.size()) == 0);
     std::set<std::uint32_t> file_candidates;
-    for (const std::uint32_t i : file.shadow_candidates()) file_candidates.insert(match[i]);
+    for (const std::uint32_t i : file.shadow_candidates()) file_candidates.insert(static_cast<std::uint32_t>(match[i]));
     CHECK(file_candidates == memory_candidates);
 
     for (const ShadowMode mode : {ShadowMode::centroid, ShadowMode::subsample}) {

@@ -78,37 +78,14 @@ Eigen::Vector3d centroid(const Mesh& m, std::size_t f) { return (m.corner(f, 0) 
 constexpr double kMatchDistanceM = 1e-5;
 
 /// For each triangle of `other`, the index of the triangle of `ref` with the nearest
-/// centroid (a grid of 1-mm cells, searched in the 27 around).
+/// centroid (within kMatchDistanceM; otherwise ref.num_triangles()).
 std::vector<std::size_t> match_triangles(const Mesh& ref, const Mesh& other) {
-  constexpr double kCell = 1e-3;
-  const auto cell = [&](const Eigen::Vector3d& c) {
-    return std::array<long, 3>{std::lround(std::floor(c.x() / kCell)), std::lround(std::floor(c.y() / kCell)),
-                               std::lround(std::floor(c.z() / kCell))};
+  const auto centroids = [](const Mesh& m) {
+    std::vector<Eigen::Vector3d> c(m.num_triangles());
+    for (std::size_t f = 0; f < c.size(); ++f) c[f] = centroid(m, f);
+    return c;
   };
-  const auto hash = [](const std::array<long, 3>& k) {
-    return static_cast<std::size_t>(k[0] * 73856093L ^ k[1] * 19349663L ^ k[2] * 83492791L);
-  };
-  std::unordered_multimap<std::size_t, std::size_t> grid;
-  for (std::size_t f = 0; f < ref.num_triangles(); ++f) grid.emplace(hash(cell(centroid(ref, f))), f);
-  std::vector<std::size_t> out(other.num_triangles(), std::numeric_limits<std::size_t>::max());
-  for (std::size_t f = 0; f < other.num_triangles(); ++f) {
-    const Eigen::Vector3d c = centroid(other, f);
-    const auto k = cell(c);
-    double best = kMatchDistanceM;
-    for (long i = -1; i <= 1; ++i)
-      for (long j = -1; j <= 1; ++j)
-        for (long l = -1; l <= 1; ++l) {
-          const auto range = grid.equal_range(hash({k[0] + i, k[1] + j, k[2] + l}));
-          for (auto it = range.first; it != range.second; ++it) {
-            const double d = (centroid(ref, it->second) - c).norm();
-            if (d < best) {
-              best = d;
-              out[f] = it->second;
-            }
-          }
-        }
-  }
-  return out;
+  return capsule::test::nearest_points(centroids(ref), centroids(other), kMatchDistanceM);
 }
 
 std::size_t count_ones(const std::vector<std::uint8_t>& v) { return static_cast<std::size_t>(std::count(v.begin(), v.end(), 1)); }
