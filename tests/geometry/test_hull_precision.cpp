@@ -16,7 +16,6 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -27,6 +26,8 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "simple_meshes.hpp"
+#include "../support/mesh_text.hpp"
+#include "../support/run_program.hpp"
 
 using capsule::kDeg;
 namespace fs = std::filesystem;
@@ -37,53 +38,10 @@ using Kind = CoordinatePrecision::Kind;
 namespace {
 
 
-/// A fresh directory under the system temporary directory, removed with its contents.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device random;
-    path_ = fs::temp_directory_path() / ("capsule_test_hull_precision_" + std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+/// A fresh folder under the system temporary folder, removed with its contents at scope end.
+struct TempDir : capsule::test::ScratchDir {
+  TempDir() : ScratchDir("hull_precision") {}
 };
-
-/// `mesh` as text the way other tools write it, each coordinate printed with printf's
-/// `format` (e.g. "%e", "%.6f"): an ASCII STL (".stl") or an OBJ of v/f lines (".obj").
-void write_text_mesh(const Mesh& mesh, const fs::path& path, const char* format) {
-  std::ofstream out(path);
-  const auto coords = [&](const Eigen::Vector3d& v) {
-    std::string s;
-    char buf[64];
-    for (int k = 0; k < 3; ++k) {
-      std::snprintf(buf, sizeof buf, format, v[k]);
-      if (k > 0) s += ' ';
-      s += buf;
-    }
-    return s;
-  };
-  if (path.extension() == ".stl") {
-    out << "solid capsule\n";
-    for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
-      out << " facet normal 0 0 0\n  outer loop\n";
-      for (int k = 0; k < 3; ++k) out << "   vertex " << coords(mesh.corner(f, k)) << "\n";
-      out << "  endloop\n endfacet\n";
-    }
-    out << "endsolid capsule\n";
-  } else {
-    for (const Eigen::Vector3d& v : mesh.vertices_B) out << "v " << coords(v) << "\n";
-    for (const Triangle& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  }
-}
 
 /// How a mesh reaches the reader: write_mesh in a format, or text printed by another tool.
 struct FileFormat {
@@ -107,7 +65,7 @@ const std::vector<FileFormat>& file_formats() {
 
 Mesh write_and_read(const Mesh& mesh, const TempDir& dir, const FileFormat& format) {
   const fs::path path = dir / format.file;
-  if (format.printf_format) write_text_mesh(mesh, path, format.printf_format);
+  if (format.printf_format) capsule::test::write_text_mesh(mesh, path, format.printf_format);
   else write_mesh(mesh, path);
   return read_mesh(path);
 }
@@ -120,37 +78,14 @@ Eigen::Vector3d centroid(const Mesh& m, std::size_t f) { return (m.corner(f, 0) 
 constexpr double kMatchDistanceM = 1e-5;
 
 /// For each triangle of `other`, the index of the triangle of `ref` with the nearest
-/// centroid (a grid of 1-mm cells, searched in the 27 around).
+/// centroid (within kMatchDistanceM; otherwise ref.num_triangles()).
 std::vector<std::size_t> match_triangles(const Mesh& ref, const Mesh& other) {
-  constexpr double kCell = 1e-3;
-  const auto cell = [&](const Eigen::Vector3d& c) {
-    return std::array<long, 3>{std::lround(std::floor(c.x() / kCell)), std::lround(std::floor(c.y() / kCell)),
-                               std::lround(std::floor(c.z() / kCell))};
+  const auto centroids = [](const Mesh& m) {
+    std::vector<Eigen::Vector3d> c(m.num_triangles());
+    for (std::size_t f = 0; f < c.size(); ++f) c[f] = centroid(m, f);
+    return c;
   };
-  const auto hash = [](const std::array<long, 3>& k) {
-    return static_cast<std::size_t>(k[0] * 73856093L ^ k[1] * 19349663L ^ k[2] * 83492791L);
-  };
-  std::unordered_multimap<std::size_t, std::size_t> grid;
-  for (std::size_t f = 0; f < ref.num_triangles(); ++f) grid.emplace(hash(cell(centroid(ref, f))), f);
-  std::vector<std::size_t> out(other.num_triangles(), std::numeric_limits<std::size_t>::max());
-  for (std::size_t f = 0; f < other.num_triangles(); ++f) {
-    const Eigen::Vector3d c = centroid(other, f);
-    const auto k = cell(c);
-    double best = kMatchDistanceM;
-    for (long i = -1; i <= 1; ++i)
-      for (long j = -1; j <= 1; ++j)
-        for (long l = -1; l <= 1; ++l) {
-          const auto range = grid.equal_range(hash({k[0] + i, k[1] + j, k[2] + l}));
-          for (auto it = range.first; it != range.second; ++it) {
-            const double d = (centroid(ref, it->second) - c).norm();
-            if (d < best) {
-              best = d;
-              out[f] = it->second;
-            }
-          }
-        }
-  }
-  return out;
+  return capsule::test::nearest_points(centroids(ref), centroids(other), kMatchDistanceM);
 }
 
 std::size_t count_ones(const std::vector<std::uint8_t>& v) { return static_cast<std::size_t>(std::count(v.begin(), v.end(), 1)); }
@@ -223,7 +158,7 @@ TEST_CASE("hull precision: the coordinates' rounding is recognised from their va
   for (const auto& [format, digits, absolute] : {std::tuple{"%.4f", 5, 0.5e-4}, std::tuple{"%g", 6, 0.5e-5}}) {
     CAPTURE(format);
     const fs::path path = dir / "coarse.obj";
-    write_text_mesh(gemini, path, format);
+    capsule::test::write_text_mesh(gemini, path, format);
     const CoordinatePrecision p = coordinate_precision(read_mesh(path));
     CHECK(p.kind == Kind::decimal);
     CHECK(p.digits == digits);
