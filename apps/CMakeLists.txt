@@ -12,7 +12,6 @@ add_executable(capsule
   database_command.cpp
   whatif_command.cpp
   report_command.cpp
-  plot.cpp
 )
 target_include_directories(capsule PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # assimp for its version functions; `capsule version` reads the CGAL and Embree versions from

@@ -11,6 +11,8 @@
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh_io.hpp"
+#include "capsule/studies/case.hpp"
+#include "capsule/studies/json.hpp"
 
 namespace capsule::cli {
 
@@ -51,13 +53,9 @@ geometry::Resolution ShapeOptions::resolution() const {
   return r;
 }
 
-nlohmann::json parts_json(const geometry::Mesh& mesh) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [part, n] : mesh.part_counts()) j[std::string(geometry::to_string(part))] = n;
-  return j;
-}
+nlohmann::json parts_json(const geometry::Mesh& mesh) { return studies::parts_json(mesh); }
 
-nlohmann::json vector_json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vector_json(const Eigen::Vector3d& v) { return studies::vector_json(v); }
 
 nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
   nlohmann::json j = nlohmann::json::array();
@@ -183,44 +181,11 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) 
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag, const std::string& unit) {
-  auto number = [&](const std::string& s) {
-    try {
-      std::size_t used = 0;
-      const double x = std::stod(s, &used);
-      if (used != s.size()) throw std::invalid_argument("bad");
-      if (!std::isfinite(x)) throw InputError(flag + ": '" + s + "' is not a finite number");
-      return x;
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      throw InputError(flag + ": '" + s + "' is not a number (expected a,b,c or start:stop:step in " + unit + ")");
-    }
-  };
-  std::vector<double> values;
-  std::stringstream items(text);
-  std::string item;
-  if (!text.empty() && (text.back() == ',' || text.front() == ','))
-    throw InputError(flag + ": empty item in '" + text + "'");
-  while (std::getline(items, item, ',')) {
-    if (item.empty()) throw InputError(flag + ": empty item in '" + text + "'");
-    if (item.find(':') == std::string::npos) {
-      values.push_back(number(item));
-      continue;
-    }
-    std::vector<std::string> parts;
-    std::stringstream ss(item);
-    std::string field;
-    while (std::getline(ss, field, ':')) parts.push_back(field);
-    if (parts.size() != 3) throw InputError(flag + ": a range is start:stop:step (got '" + item + "')");
-    const double a = number(parts[0]), b = number(parts[1]), step = number(parts[2]);
-    if (step == 0.0 || (b - a) * step < 0.0)
-      throw InputError(flag + ": the step of '" + item + "' must be non-zero and point from start to stop");
-    const double n = std::floor((b - a) / step + 1e-9);
-    if (n > 1e6) throw InputError(flag + ": '" + item + "' has more than a million points");
-    for (int i = 0; i <= static_cast<int>(n); ++i) values.push_back(a + i * step);
+  try {
+    return studies::parse_number_list(text, "list", unit);
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.message());
   }
-  if (values.empty()) throw InputError(flag + ": empty list");
-  return values;
 }
 
 Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mesh& mesh) {

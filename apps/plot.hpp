@@ -1,22 +1,26 @@
 #pragma once
-// Figures through gnuplot (Debian gnuplot-nox, pngcairo terminal). The data go inline as
-// gnuplot datablocks, the PNG to a temporary beside the target that is renamed into place.
+// Figures through gnuplot: the library's (capsule/studies/plot.hpp), its errors under the
+// program's flag.
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "capsule/common/error.hpp"
+#include "capsule/studies/plot.hpp"
+
 namespace capsule::cli {
 
-/// A named table of numbers for a gnuplot script: `$NAME << EOD ... EOD`.
-struct PlotData {
-  std::string name;                       ///< the datablock's name, without '$'
-  std::vector<std::vector<double>> rows;  ///< NaN is written as "NaN" (gnuplot skips it)
-};
+using studies::PlotData;
 
-/// Runs gnuplot on `script` (which must draw to the terminal already set: `set output` is
-/// prepended with a temporary path) and moves the PNG to `png`. Throws capsule::InputError
-/// naming `flag` when gnuplot is missing or fails; the target is then untouched.
-void render_gnuplot_png(const std::filesystem::path& png, const std::vector<PlotData>& data, const std::string& script,
-                        int width_px, int height_px, const std::string& flag = "--plot");
+/// studies::draw_gnuplot_png; an error names `flag` ("--plot: gnuplot failed ...").
+inline void render_gnuplot_png(const std::filesystem::path& png, const std::vector<PlotData>& data, const std::string& script,
+                               int width_px, int height_px, const std::string& flag = "--plot") {
+  try {
+    studies::draw_gnuplot_png(png, data, script, width_px, height_px);
+  } catch (const InputError& e) {
+    if (e.field() != "figure") throw;
+    throw InputError(flag + ": " + e.message());
+  }
+}
 
 }  // namespace capsule::cli

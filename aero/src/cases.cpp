@@ -19,7 +19,7 @@ AeroCase case_preset(std::string_view name) {
   }
   std::string known;
   for (const auto& n : case_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("--case: unknown case '" + std::string(name) + "' (known: " + known + ")");
+  throw InputError("case", "unknown case '" + std::string(name) + "' (known: " + known + ")");
 }
 
 }  // namespace capsule::aero

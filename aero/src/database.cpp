@@ -18,11 +18,13 @@ namespace capsule::aero {
 namespace {
 
 
-void check_axis(const std::vector<double>& axis, const char* key) {
-  if (axis.empty()) throw InputError(fmt::format("{}: the range is empty", key));
+// `field`: the axis's case-layer field ("mach", "alpha_deg", "beta_deg"; the grid keeps the
+// angles in radians, the case gives them in degrees).
+void check_axis(const std::vector<double>& axis, const char* field) {
+  if (axis.empty()) throw InputError(field, "the range is empty");
   for (std::size_t i = 0; i < axis.size(); ++i) {
-    if (!std::isfinite(axis[i])) throw InputError(fmt::format("{}: {} is not finite", key, axis[i]));
-    if (i > 0 && !(axis[i] > axis[i - 1])) throw InputError(fmt::format("{}: values must ascend strictly", key));
+    if (!std::isfinite(axis[i])) throw InputError(field, fmt::format("{} is not finite", axis[i]));
+    if (i > 0 && !(axis[i] > axis[i - 1])) throw InputError(field, "values must ascend strictly");
   }
 }
 
@@ -46,14 +48,14 @@ std::size_t nearest_index(const std::vector<double>& axis, double v) {
 }  // namespace
 
 void DatabaseGrid::validate() const {
-  check_axis(mach, "flow.mach");
-  check_axis(alpha_rad, "flow.alpha_deg");
-  check_axis(beta_rad, "flow.beta_deg");
-  if (refs.empty()) throw InputError("reference.cg_m: at least one CG is needed");
+  check_axis(mach, "mach");
+  check_axis(alpha_rad, "alpha_deg");
+  check_axis(beta_rad, "beta_deg");
+  if (refs.empty()) throw InputError("cg_m", "at least one CG is needed");
   for (const Reference& r : refs) {
     r.validate();
     if (r.area_m2 != refs[0].area_m2 || r.length_m != refs[0].length_m)
-      throw InputError("reference.cg_m: every CG shares the reference area and length");
+      throw InputError("cg_m", "every CG shares the reference area and length");
   }
   for (double m : mach) {
     FlowCondition f = flow;
@@ -61,15 +63,15 @@ void DatabaseGrid::validate() const {
     try {
       f.validate();
     } catch (const InputError& e) {
-      throw InputError(fmt::format("flow.mach: {} ({})", m, e.what()));
+      throw InputError("mach", fmt::format("{} ({})", m, e.what()));
     }
   }
-  if (chunk_attitudes == 0) throw InputError("outputs.chunk_attitudes: must be at least 1");
+  if (chunk_attitudes == 0) throw InputError("chunk_attitudes", "must be at least 1");
 }
 
 std::vector<std::size_t> shard_chunks(std::size_t n_chunks, std::size_t index, std::size_t count) {
   if (count == 0 || index >= count)
-    throw InputError(fmt::format("--shard: expected I/N with 0 <= I < N, got {}/{}", index, count));
+    throw InputError("shard", fmt::format("expected I/N with 0 <= I < N, got {}/{}", index, count));
   std::vector<std::size_t> out;
   for (std::size_t k = index; k < n_chunks; k += count) out.push_back(k);
   return out;

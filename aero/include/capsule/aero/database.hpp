@@ -38,15 +38,17 @@ struct DatabaseGrid {
   /// The angles as the case file gave them, deg, for the files' labels (so that 15 reads 15, not
   /// the degree value of 15 deg in radians); empty = alpha_rad and beta_rad converted.
   std::vector<double> alpha_deg, beta_deg;
-  /// Throws capsule::InputError naming the case-file key for an empty or unsorted axis, a
-  /// Mach the law cannot take, references that differ in S or c, a chunk size of 0.
+  /// Throws capsule::InputError about its case-layer field ("mach", "alpha_deg", "beta_deg",
+  /// "cg_m", "chunk_attitudes") for an empty or unsorted axis, a Mach the law cannot take,
+  /// references that differ in S or c, a chunk size of 0.
   void validate() const;
   std::size_t attitude_count() const { return alpha_rad.size() * beta_rad.size(); }
   std::size_t chunk_count() const { return (attitude_count() + chunk_attitudes - 1) / chunk_attitudes; }
 };
 
 /// The chunks of shard `index` of `count` (0 <= index < count): k with k mod count == index.
-/// Deterministic, and the shards partition 0..n_chunks-1.
+/// Deterministic, and the shards partition 0..n_chunks-1. InputError about the field "shard"
+/// otherwise.
 std::vector<std::size_t> shard_chunks(std::size_t n_chunks, std::size_t index, std::size_t count);
 
 /// The CSV header row (with its newline) for the parts present.

@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "capsule/studies/plot.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 
-namespace capsule::cli {
+namespace capsule::studies {
 namespace {
 
 // gnuplot single-quoted string: a quote is doubled.
@@ -23,13 +23,13 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-void render_gnuplot_png(const std::filesystem::path& png, const std::vector<PlotData>& data, const std::string& script,
-                        int width_px, int height_px, const std::string& flag) {
+void draw_gnuplot_png(const std::filesystem::path& png, const std::vector<PlotData>& data, const std::string& script,
+                        int width_px, int height_px, std::string_view field) {
   namespace fs = std::filesystem;
-  if (png.extension() != ".png") throw InputError(flag + ": '" + png.string() + "' must end in .png");
+  if (png.extension() != ".png") throw InputError(field, "'" + png.string() + "' must end in .png");
   const fs::path dir = png.has_parent_path() ? png.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError(flag + ": the folder of '" + png.string() + "' does not exist");
+  if (!fs::is_directory(dir, ec)) throw InputError(field, "the folder of '" + png.string() + "' does not exist");
   const fs::path tmp = capsule::temporary_beside(png);
 
   std::ostringstream s;
@@ -51,20 +51,20 @@ void render_gnuplot_png(const std::filesystem::path& png, const std::vector<Plot
   s << script << "\nunset output\n";
 
   FILE* p = popen("gnuplot >/dev/null 2>&1", "w");
-  if (!p) throw InputError(flag + ": cannot start gnuplot (install Debian's gnuplot-nox)");
+  if (!p) throw InputError(field, "cannot start gnuplot (install Debian's gnuplot-nox)");
   const std::string text = s.str();
   const bool wrote = std::fwrite(text.data(), 1, text.size(), p) == text.size();
   const int status = pclose(p);
   if (!wrote || status != 0 || !fs::exists(tmp, ec)) {
     fs::remove(tmp, ec);
-    throw InputError(flag + ": gnuplot failed to draw '" + png.string() + "' (is gnuplot-nox installed? exit status " +
+    throw InputError(field, "gnuplot failed to draw '" + png.string() + "' (is gnuplot-nox installed? exit status " +
                      std::to_string(status) + ")");
   }
   fs::rename(tmp, png, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw InputError(flag + ": cannot write '" + png.string() + "': " + ec.message());
+    throw InputError(field, "cannot write '" + png.string() + "': " + ec.message());
   }
 }
 
-}  // namespace capsule::cli
+}  // namespace capsule::studies

@@ -1,0 +1,106 @@
+#pragma once
+// The case layer (issue 15, point 1): one case, as typed values, read from one TOML dialect by
+// one reader, and used by `capsule database` and `capsule whatif` alike (docs/database.md,
+// docs/whatif.md give the files' keys).
+//
+// The dialect is the union of the two the programs had: the named case at the top level
+// (`case = "gemini"`) or under [reference]; the laws under [laws] or, as the what-if had them,
+// the leeward and shadow laws under [flow] and the afterbody under [damping]. A key given in
+// both places is an error; every file of either form reads as before. Which sections a file
+// may have depends on the job that reads it (a database has [outputs], a what-if [sweep],
+// [trim], [curves], [entry], [deorbit]); any other key is an error naming its line.
+//
+// Units: SI inside (m, m^2, rad, kg); the file's degrees (keys ending in _deg) are converted
+// here, except the database's alpha_deg and beta_deg, kept as given for its files' labels.
+// Body axes B of docs/notation.md (x_B forward from the nose, a CG aft has x < 0).
+//
+// Errors: the reader throws capsule::InputError naming the file, the line of the offending
+// node and its key ("case.toml:12: flow.mach: ..."). The libraries below report a value's
+// field ("mach", "cg_m"); the reader relabels it as the key it read the value from.
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/cases.hpp"
+#include "capsule/aero/solver.hpp"
+#include "capsule/aero/trim.hpp"
+#include "capsule/geometry/mesh.hpp"
+#include "capsule/studies/whatif.hpp"
+
+namespace capsule::studies {
+
+/// The body: a shape preset with parameters and resolution, or a mesh file (whatif.hpp).
+using Body = BodySpec;
+
+/// The body's mesh: the preset generated with its overrides and resolution, or the file read.
+geometry::Mesh build_mesh(const Body& body);
+/// The body as the outputs name it: the preset, else the mesh file's path.
+std::string body_name(const Body& body);
+
+/// The afterbody's separated-flow model (aero::parse_afterbody_model), parsed once when the case
+/// is read (a table file is read then), with the text it was given as.
+struct Afterbody {
+  std::string text = "newtonian";
+  aero::AfterbodyModel model;
+};
+
+/// Which program reads the case: it decides the sections a file may have.
+enum class CaseJob { database, whatif };
+
+/// The outputs of a database ([outputs]).
+struct DatabaseOutputs {
+  bool csv = true, daveml = true, jsbsim = true, tables = true;
+  std::optional<std::size_t> chunk_attitudes;  ///< attitudes per chunk, >= 1
+};
+
+/// A case as read. `aero` is resolved: the named case's values, replaced by every value the
+/// file gives; `given` says which of the reference quantities and the flow the file (or the
+/// named case) set, for the jobs' own requirements.
+struct Case {
+  std::string file;              ///< the case file, as named to the reader
+  std::string name;              ///< database: name; what-if: title
+  std::string description;       ///< database
+  std::string preset;            ///< the named case ("gemini") or empty
+  std::optional<Body> body;      ///< [body]
+  aero::AeroCase aero;           ///< flow (at the first Mach), pressure model, reference (first CG)
+  struct Given {
+    bool area = false, length = false, cg = false, mach = false;
+  } given;
+  std::vector<Eigen::Vector3d> cgs_m;      ///< every CG the file gives, body axes, m
+  std::vector<double> mach;                ///< as given: a database's list, or the what-if's one Mach
+  std::vector<double> alpha_deg, beta_deg; ///< a database's angles as given (degrees)
+  std::optional<std::string> cp_max_text;  ///< the Cp_max law as given
+  std::string shadow_text = "centroid", leeward_text = "zero";
+  aero::ShadowOptions shadow;
+  Afterbody afterbody;
+  std::optional<bool> damping;             ///< [laws] damping or [damping] enabled
+  DatabaseOutputs outputs;                 ///< a database's [outputs]
+
+  // The what-if's own sections, as studies::run_whatif and run_deorbit_study take them.
+  WhatIfCase whatif;                       ///< [trim], [damping], [curves], [entry], [sweep]
+  std::optional<DeorbitStudy> deorbit;     ///< [deorbit]: the mission's orbit and burns
+  std::vector<std::string> phi_text;       ///< [deorbit] phi_deg as given ("optimal" or the number)
+};
+
+/// Reads `file`; a relative mesh path is taken relative to `folder`. Throws capsule::InputError
+/// naming the file, line and key for a syntax error, an unknown key, a value of the wrong type
+/// or out of range, and the job's missing requirements.
+Case read_case(const std::filesystem::path& file, const std::filesystem::path& folder, CaseJob job);
+
+/// The key of the case file a library field was read from ("mach" -> "flow.mach"); the field
+/// itself when the file has no such key.
+std::string case_key(std::string_view field);
+
+/// Parses a list of numbers: comma-separated items, each a number or a range "start:stop:step"
+/// (inclusive of stop when it falls on the grid). InputError about `field` (its message with
+/// `unit` in the hint) for NaN, an empty list or item, a zero or wrong-signed step, or more than
+/// a million values.
+std::vector<double> parse_number_list(std::string_view text, std::string_view field, const std::string& unit);
+
+}  // namespace capsule::studies

@@ -1,0 +1,549 @@
+#include "capsule/studies/database_job.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/core.h>
+
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/database.hpp"
+#include "capsule/aero/daveml.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/atomic_file.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/studies/case.hpp"
+#include "capsule/studies/json.hpp"
+#include "capsule/version.hpp"
+
+namespace capsule::studies {
+
+std::string database_program_version() { return kVersion; }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError("cannot read '" + p.string() + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string fnv(std::string_view s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+// ---- the case: its grid ----------------------------------------------------------------------
+
+/// The grid of a database case: every Mach, angle and CG the file gives (a named case gives
+/// the CG when the file does not). The database's own requirements, and the grid's checks
+/// relabelled as the file's keys.
+aero::DatabaseGrid database_grid(const Case& c) {
+  const std::string& file = c.file;
+  if (c.cgs_m.empty() && c.preset.empty())
+    throw InputError(file + ": reference.cg_m is required without reference.case (moments are never taken about a guessed point)");
+  if (c.preset.empty() && (!c.given.area || !c.given.length))
+    throw InputError(file + ": reference.area_m2 and reference.length_m are required (or reference.case): reference "
+                     "quantities are never guessed");
+  aero::DatabaseGrid g;
+  g.mach = c.mach;
+  g.alpha_deg = c.alpha_deg;
+  g.beta_deg = c.beta_deg;
+  for (double d : g.alpha_deg) g.alpha_rad.push_back(d * kDeg);
+  for (double d : g.beta_deg) g.beta_rad.push_back(d * kDeg);
+  std::vector<Eigen::Vector3d> cgs = c.cgs_m;
+  if (cgs.empty()) cgs.push_back(c.aero.ref.point_B);
+  for (const auto& p : cgs) {
+    aero::Reference r = c.aero.ref;
+    r.point_B = p;
+    g.refs.push_back(r);
+  }
+  g.flow = c.aero.flow;
+  g.model = c.aero.model;
+  if (c.outputs.chunk_attitudes) g.chunk_attitudes = *c.outputs.chunk_attitudes;
+  try {
+    c.aero.flow.validate();
+    c.aero.ref.validate();
+    g.validate();
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + (e.field().empty() ? std::string(e.what()) : case_key(e.field()) + ": " + e.message()));
+  }
+  return g;
+}
+
+// ---- the manifest: what a folder's chunks belong to ------------------------------------------
+
+nlohmann::json grid_json(const aero::DatabaseGrid& g, const std::array<bool, aero::kNumParts>& present) {
+  nlohmann::json refs = nlohmann::json::array();
+  for (const auto& r : g.refs) refs.push_back({{"area_m2", r.area_m2}, {"length_m", r.length_m}, {"cg_m", vector_json(r.point_B)}});
+  nlohmann::json parts = nlohmann::json::array();
+  for (std::size_t k = 0; k < aero::kNumParts; ++k)
+    if (present[k]) parts.push_back(std::string(geometry::to_string(geometry::kAllParts[k])));
+  return {{"mach", g.mach}, {"alpha_rad", g.alpha_rad}, {"beta_rad", g.beta_rad}, {"alpha_deg", g.alpha_deg},
+          {"beta_deg", g.beta_deg}, {"refs", refs}, {"chunk_attitudes", g.chunk_attitudes}, {"parts", parts}};
+}
+
+std::pair<aero::DatabaseGrid, std::array<bool, aero::kNumParts>> grid_from_json(const nlohmann::json& j) {
+  aero::DatabaseGrid g;
+  g.mach = j.at("mach").get<std::vector<double>>();
+  g.alpha_rad = j.at("alpha_rad").get<std::vector<double>>();
+  g.beta_rad = j.at("beta_rad").get<std::vector<double>>();
+  g.alpha_deg = j.at("alpha_deg").get<std::vector<double>>();
+  g.beta_deg = j.at("beta_deg").get<std::vector<double>>();
+  for (const auto& r : j.at("refs")) {
+    aero::Reference ref;
+    ref.area_m2 = r.at("area_m2");
+    ref.length_m = r.at("length_m");
+    const auto p = r.at("cg_m").get<std::vector<double>>();
+    ref.point_B = Eigen::Vector3d(p.at(0), p.at(1), p.at(2));
+    g.refs.push_back(ref);
+  }
+  g.chunk_attitudes = j.at("chunk_attitudes");
+  std::array<bool, aero::kNumParts> present{};
+  for (const auto& name : j.at("parts"))
+    if (const auto part = geometry::part_from_string(name.get<std::string>())) present[aero::part_index(*part)] = true;
+  return {g, present};
+}
+
+struct Manifest {
+  nlohmann::json spec;  // grid, laws, mesh, program version: everything the chunks depend on
+  std::string spec_hash;
+  std::string created;     // UTC date of the first run (the DAVE-ML files' creationDate)
+  nlohmann::json outputs;  // which files finalize writes (not in the hash: they do not change the chunks)
+  std::size_t attitude_chunks = 0, damping_tasks = 0;
+  nlohmann::json sidecar;  // what the outputs' JSON carries besides
+  std::size_t tasks() const { return attitude_chunks + damping_tasks; }
+  nlohmann::json json() const {
+    return {{"format", "capsule database manifest 1"}, {"spec", spec}, {"spec_hash", spec_hash}, {"created", created},
+            {"outputs", outputs}, {"attitude_chunks", attitude_chunks}, {"damping_tasks", damping_tasks},
+            {"sidecar", sidecar}};
+  }
+  static Manifest read(const fs::path& dir) {
+    const fs::path p = dir / "manifest.json";
+    std::error_code ec;
+    if (!fs::exists(p, ec)) throw InputError("'" + dir.string() + "' holds no database run (no manifest.json)");
+    Manifest m;
+    try {
+      const auto j = nlohmann::json::parse(slurp(p));
+      if (j.at("format") != "capsule database manifest 1") throw InputError("unknown format");
+      m.spec = j.at("spec");
+      m.spec_hash = j.at("spec_hash");
+      m.attitude_chunks = j.at("attitude_chunks");
+      m.damping_tasks = j.at("damping_tasks");
+      m.sidecar = j.at("sidecar");
+      m.created = j.at("created");
+      m.outputs = j.at("outputs");
+      for (const char* k : {"csv", "daveml", "jsbsim", "tables"}) (void)m.outputs.at(k).get<bool>();
+      const auto g = grid_from_json(m.spec.at("grid")).first;
+      if (g.chunk_attitudes == 0 || g.refs.empty() || g.mach.empty() || g.alpha_rad.empty() || g.beta_rad.empty())
+        throw InputError("its grid is empty");
+      if (g.chunk_count() != m.attitude_chunks || (m.damping_tasks != 0 && m.damping_tasks != g.refs.size()))
+        throw InputError("its task counts do not match its grid");
+    } catch (const std::exception& e) {
+      throw InputError("'" + p.string() + "': not a database manifest (" + e.what() + ")");
+    }
+    return m;
+  }
+};
+
+std::string task_file(const Manifest& m, std::size_t k) {
+  return k < m.attitude_chunks ? fmt::format("a_{:06}.csv", k) : fmt::format("d_{:03}.csv", k - m.attitude_chunks);
+}
+
+bool task_done(const fs::path& dir, const Manifest& m, std::size_t k) {
+  std::error_code ec;
+  return fs::exists(dir / "chunks" / task_file(m, k), ec);
+}
+
+// ---- assembling the outputs ------------------------------------------------------------------
+
+// Removes a finished database's outputs: database.json (the marker of a finished database) first.
+void clear_outputs(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / "database.json", ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    const std::string n = e.path().filename().string();
+    auto is = [&](const char* prefix, const char* suffix) { return n.starts_with(prefix) && n.ends_with(suffix); };
+    if (n == "database.csv" || n == "per_mach.csv" || is("aero_table_cg", ".csv") || is("damping_table_cg", ".csv") ||
+        is("database_cg", ".dml") || is("jsbsim_aerodynamics_cg", ".xml") || (n.starts_with(".") && n.find(".tmp-") != std::string::npos))
+      fs::remove(e.path(), ec);
+  }
+}
+
+// One run at a time per folder: an exclusive advisory lock on DIR/.lock, held until exit.
+void lock_folder(const fs::path& dir) {
+  const fs::path p = dir / ".lock";
+  const int fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError("output", fmt::format("cannot open '{}'", p.string()));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+    throw InputError("output", fmt::format("the folder '{}' is in use by another database run", dir.string()));
+  // The descriptor stays open (and locked) for the life of the process.
+}
+
+constexpr std::string_view kNoDamping = "# no damping: ";
+
+nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
+  const auto [grid, present] = grid_from_json(m.spec.at("grid"));
+  const fs::path chunks = dir / "chunks";
+  clear_outputs(dir);
+  std::string rows;
+  std::vector<std::pair<std::string, std::string>> parts;
+  for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
+    const fs::path f = chunks / task_file(m, k);
+    parts.emplace_back(f.string(), slurp(f));
+    rows += parts.back().second;
+  }
+  const nlohmann::json& out = m.outputs;
+  std::vector<std::string> files;
+  auto put = [&](const std::string& name, const std::string& bytes) {
+    capsule::write_file_atomically(dir / name, bytes);
+    files.push_back(name);
+  };
+  const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
+  if (out.at("csv")) put("database.csv", aero::database_csv_header(present) + rows);
+  std::vector<std::optional<aero::DampingTable>> damping(grid.refs.size());
+  nlohmann::json missing = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.damping_tasks; ++i) {
+    const fs::path f = chunks / task_file(m, m.attitude_chunks + i);
+    const std::string text = slurp(f);
+    if (text.starts_with(kNoDamping)) {
+      std::string why = text.substr(kNoDamping.size());
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      missing.push_back({{"cg_index", i}, {"reason", why}});
+    } else {
+      damping[i] = aero::DampingTable::read(f);
+    }
+  }
+
+  // Per Mach and CG: the trim on the table, its slopes, and the dynamic derivatives.
+  std::string per_mach =
+      "cg_index,cg_x_m,cg_y_m,cg_z_m,mach,alpha_trim_deg,CL_trim,CD_trim,L_over_D_trim,Cm_alpha_per_rad,CL_alpha_per_rad,"
+      "damping_alpha_trim_deg,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV\n";
+  auto num = [](double x) { return std::isfinite(x) ? fmt::format("{:.17g}", x) : std::string("nan"); };
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const auto trims = aero::table_trims(tables[i]);
+    const Eigen::Vector3d& cg = grid.refs[i].point_B;
+    for (std::size_t im = 0; im < trims.size(); ++im) {
+      const aero::TableTrim& t = trims[im];
+      const double nan = std::nan("");
+      aero::DampingRow d{};
+      const bool have_d = damping[i].has_value();
+      if (have_d) d = damping[i]->at(t.mach);
+      per_mach += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, num(cg.x()), num(cg.y()), num(cg.z()),
+                              num(t.mach), num(t.found ? t.alpha_rad / kDeg : nan), num(t.found ? t.CL : nan),
+                              num(t.found ? t.CD : nan), num(t.found ? t.L_over_D : nan), num(t.found ? t.Cm_alpha : nan),
+                              num(t.found ? t.CL_alpha : nan), num(have_d ? d.alpha_trim_rad / kDeg : nan),
+                              num(have_d ? d.Cmq_cV : nan), num(have_d ? d.Cmalphadot_cV : nan),
+                              num(have_d ? d.Cmq_plus_Cmalphadot_cV() : nan));
+    }
+    const std::string cgname = fmt::format("cg{}", i);
+    if (out.at("tables")) {
+      tables[i].write(dir / ("aero_table_" + cgname + ".csv"));
+      files.push_back("aero_table_" + cgname + ".csv");
+      if (damping[i]) {
+        damping[i]->write(dir / ("damping_table_" + cgname + ".csv"));
+        files.push_back("damping_table_" + cgname + ".csv");
+      }
+    }
+    if (out.at("daveml")) {
+      aero::DaveMLOptions o;
+      o.creation_date = m.created;
+      o.name = fmt::format("{} (CG {} of {}: {} {} {} m)", m.sidecar.value("name", std::string("capsule database")), i + 1,
+                           tables.size(), cg.x(), cg.y(), cg.z());
+      o.description = m.sidecar.value("description", std::string());
+      // Check cases: the corners and the centre of the grid (the reader must reproduce them).
+      const auto& M = grid.mach;
+      const auto& A = grid.alpha_rad;
+      const auto& B = grid.beta_rad;
+      o.check_points_mach_alpha_rad_beta_rad = {{M.front(), A.front(), B.front()},
+                                                {M.back(), A.back(), B.back()},
+                                                {0.5 * (M.front() + M.back()), 0.5 * (A.front() + A.back()), 0.5 * (B.front() + B.back())}};
+      aero::write_daveml(tables[i], dir / ("database_" + cgname + ".dml"), o);
+      files.push_back("database_" + cgname + ".dml");
+    }
+    if (out.at("jsbsim")) {
+      aero::JSBSimOptions o;
+      aero::write_jsbsim_aerodynamics(tables[i], dir / ("jsbsim_aerodynamics_" + cgname + ".xml"), o);
+      files.push_back("jsbsim_aerodynamics_" + cgname + ".xml");
+    }
+  }
+  put("per_mach.csv", per_mach);
+
+  nlohmann::json side = m.sidecar;
+  side["threads"] = threads;
+  side["grid"] = {{"mach", grid.mach}, {"alpha_deg", nullptr}, {"beta_deg", nullptr}};
+  std::vector<double> a_deg, b_deg;
+  for (double a : grid.alpha_rad) a_deg.push_back(a / kDeg);
+  for (double b : grid.beta_rad) b_deg.push_back(b / kDeg);
+  side["grid"]["alpha_deg"] = a_deg;
+  side["grid"]["beta_deg"] = b_deg;
+  side["rows"] = grid.attitude_count() * grid.mach.size() * grid.refs.size();
+  side["chunks"] = m.attitude_chunks;
+  side["spec_hash"] = m.spec_hash;
+  side["created"] = m.created;
+  side["outputs"] = m.outputs;
+  side["damping_missing"] = missing;
+  files.push_back("database.json");
+  side["files"] = files;
+  capsule::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
+  return side;
+}
+
+// ---- running ---------------------------------------------------------------------------------
+
+/// Creates DIR/chunks and proves DIR writable; removes the temporaries of a write that was killed
+/// (a chunk or an output is either whole or absent). InputError about the field "output".
+void prepare_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir / "chunks", ec);
+  if (ec || !fs::is_directory(dir / "chunks"))
+    throw InputError("output", fmt::format("cannot create the folder '{}' ({})", dir.string(), ec.message()));
+  const fs::path probe = dir / ".write-test";
+  std::ofstream(probe) << "x";
+  if (!fs::exists(probe, ec)) throw InputError("output", fmt::format("the folder '{}' is not writable", dir.string()));
+  fs::remove(probe, ec);
+  for (const fs::path& d : {dir / "chunks", dir})
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string n = e.path().filename().string();
+      if (e.is_regular_file() && n.starts_with(".") && n.find(".tmp-") != std::string::npos) fs::remove(e.path(), ec);
+    }
+}
+
+/// The spec the chunks depend on. Its "program_version" is database_program_version().
+nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, const std::array<bool, aero::kNumParts>& present,
+                             const geometry::Mesh& mesh) {
+  // An afterbody table's contents matter, not only its name.
+  std::string afterbody_hash;
+  if (c.afterbody.text.starts_with("table:")) afterbody_hash = fnv(slurp(c.afterbody.text.substr(6)));
+  return {{"grid", grid_json(grid, present)},
+          {"flow", {{"gamma", grid.flow.gamma}, {"cp_max", c.cp_max_text.value_or("modified")}}},
+          {"laws",
+           {{"shadow", c.shadow_text}, {"leeward", c.leeward_text}, {"afterbody", c.afterbody.text},
+            {"afterbody_table_fnv1a64", afterbody_hash}, {"damping", c.damping.value_or(true)}}},
+          {"mesh", {{"fingerprint", aero::mesh_fingerprint(mesh)}, {"triangles", mesh.num_triangles()}}},
+          {"program_version", database_program_version()}};
+}
+
+std::string today_utc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &utc);
+  return buf;
+}
+
+}  // namespace
+
+DatabaseRun run_database(const DatabaseRequest& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t shard_i = a.shard_index, shard_n = a.shard_count;
+  (void)aero::shard_chunks(0, shard_i, shard_n);  // the shard's own check
+  const Case c = read_case(a.case_file, fs::path(a.case_file).parent_path(), CaseJob::database);
+  const aero::DatabaseGrid grid = database_grid(c);
+  fs::path dir(a.out_dir);
+  if (a.out_dir.empty()) {
+    dir = a.case_file;
+    dir = dir.extension() == ".toml" ? dir.replace_extension("") : fs::path(a.case_file + ".database");
+  }
+
+  std::optional<geometry::Mesh> mesh_;
+  std::optional<aero::NewtonianSolver> solver_;
+  try {
+    mesh_.emplace(build_mesh(*c.body));
+    solver_.emplace(*mesh_, c.shadow);
+  } catch (const std::exception& e) {
+    throw InputError(a.case_file + ": [body]: " + e.what());
+  }
+  const geometry::Mesh& mesh = *mesh_;
+  const aero::NewtonianSolver& solver = *solver_;
+  const auto present = aero::parts_present(solver);
+  const bool damping = c.damping.value_or(true);
+
+  Manifest m;
+  m.attitude_chunks = grid.chunk_count();
+  m.damping_tasks = damping ? grid.refs.size() : 0;
+  m.spec = database_spec(c, grid, present, mesh);
+  m.spec_hash = fnv(m.spec.dump());
+  m.outputs = {{"csv", c.outputs.csv}, {"daveml", c.outputs.daveml}, {"jsbsim", c.outputs.jsbsim}, {"tables", c.outputs.tables}};
+  m.created = today_utc();
+  m.sidecar = {{"name", c.name},
+               {"description", c.description},
+               {"program", "capsule"},
+               {"version", kVersion},
+               {"command", a.command},
+               {"case_file", a.case_file},
+               {"case_file_fnv1a64", fnv(slurp(a.case_file))},
+               {"body", body_name(*c.body)},
+               {"mesh", m.spec["mesh"]},
+               {"parts", parts_json(mesh)},
+               {"reference",
+                {{"area_m2", grid.refs[0].area_m2}, {"length_m", grid.refs[0].length_m}, {"cgs_m", m.spec["grid"]["refs"]}}},
+               {"flow", m.spec["flow"]},
+               {"laws", m.spec["laws"]},
+               {"conventions",
+                {{"axes", "body axes B: origin at the heat-shield apex, x_B forward out of the heat shield along the axis, "
+                          "z_B toward the CG offset, y_B completing a right-handed frame (docs/notation.md)"},
+                 {"attitude", "v_B = V (cos a cos b, sin b, sin a cos b); alpha and beta in degrees in the files"},
+                 {"coefficients", "C_A = -F_x/(qS), C_Y = F_y/(qS), C_N = -F_z/(qS); C_l, C_m, C_n = M/(qSc) about the CG; "
+                                  "C_L, C_D, C_C in wind axes; a capsule trimmed at alpha > 0 has C_L < 0 (lift toward +z_B)"},
+                 {"rates", "C_mq + C_malphadot non-dimensional with c/V (TR-651), moments with S c"}}}};
+
+  prepare_folder(dir);
+  lock_folder(dir);
+  std::error_code ec;
+  const fs::path mpath = dir / "manifest.json";
+  if (a.resume && fs::exists(mpath, ec)) {
+    const Manifest old = Manifest::read(dir);
+    if (old.spec_hash != m.spec_hash)
+      throw InputError("resume", "'" + dir.string() + "' holds a run of a different case (grid, laws, mesh or program "
+                       "version differ)");
+    m.created = old.created;
+  } else {
+    // A fresh start: no chunk and no output of an earlier run survives.
+    clear_outputs(dir);
+    fs::remove_all(dir / "chunks", ec);
+    fs::create_directories(dir / "chunks", ec);
+  }
+  nlohmann::json mj = m.json();
+  mj["shard"] = fmt::format("{}/{}", shard_i, shard_n);
+  capsule::write_file_atomically(mpath, mj.dump(2) + "\n");
+
+  // The tasks of this shard still to do.
+  std::vector<std::size_t> todo;
+  std::size_t done_before = 0;
+  const auto mine = aero::shard_chunks(m.tasks(), shard_i, shard_n);
+  for (std::size_t k : mine) {
+    if (task_done(dir, m, k)) ++done_before;
+    else todo.push_back(k);
+  }
+  std::size_t computed = 0;
+  for (std::size_t k : todo) {
+    if (a.max_chunks && static_cast<long long>(computed) >= *a.max_chunks) break;
+    if (k < m.attitude_chunks) {
+      capsule::write_file_atomically(dir / "chunks" / task_file(m, k), aero::database_chunk_csv(solver, grid, k));
+    } else {
+      const std::size_t i = k - m.attitude_chunks;
+      aero::AeroCase ac{grid.flow, grid.model, grid.refs[i]};
+      const aero::SplitBody body(mesh, grid.refs[i].point_B, c.shadow);
+      try {
+        const aero::DampingTable t = aero::build_damping_table(body, ac, c.afterbody.model, grid.mach);
+        t.write(dir / "chunks" / task_file(m, k));
+      } catch (const InputError& e) {
+        // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot
+        // take: the database is still whole; its damping column for this CG is empty.
+        const Eigen::Vector3d& p = grid.refs[i].point_B;
+        const std::string why = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
+        if (a.warning) a.warning("laws.damping: no damping table for " + why);
+        capsule::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + why + "\n");
+      }
+    }
+    ++computed;
+    if (a.progress) a.progress(done_before + computed, mine.size());
+  }
+  std::size_t have = 0;
+  for (std::size_t k = 0; k < m.tasks(); ++k) have += task_done(dir, m, k);
+  DatabaseRun r;
+  r.complete = have == m.tasks();
+  nlohmann::json side;
+  if (r.complete) side = finalize(dir, m, a.threads);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.rows = grid.attitude_count() * grid.mach.size() * grid.refs.size();
+  r.summary = {{"output_dir", dir.string()},
+               {"complete", r.complete},
+               {"tasks_total", m.tasks()},
+               {"tasks_done", have},
+               {"tasks_computed_now", computed},
+               {"shard", fmt::format("{}/{}", shard_i, shard_n)},
+               {"rows", r.rows},
+               {"seconds", secs},
+               {"files", r.complete ? side["files"] : nlohmann::json::array()}};
+  r.name = c.name;
+  r.body = body_name(*c.body);
+  r.mach = grid.mach.size();
+  r.alpha = grid.alpha_rad.size();
+  r.beta = grid.beta_rad.size();
+  r.cgs = grid.refs.size();
+  r.attitude_chunks = m.attitude_chunks;
+  r.chunk_attitudes = grid.chunk_attitudes;
+  r.damping_tasks = m.damping_tasks;
+  r.computed = computed;
+  r.done = have;
+  r.total = m.tasks();
+  r.todo = todo.size();
+  if (r.complete) r.files = side["files"].get<std::vector<std::string>>();
+  r.output_dir = dir.string();
+  return r;
+}
+
+MergeRun merge_databases(const MergeRequest& a) {
+  std::optional<Manifest> first;
+  for (const auto& d : a.dirs) {
+    const Manifest m = Manifest::read(d);
+    if (first && m.spec_hash != first->spec_hash)
+      throw InputError("merge: '" + d + "' holds a run of a different case than '" + a.dirs.front() + "'");
+    if (!first) first = m;
+  }
+  const fs::path out(a.out_dir);
+  prepare_folder(out);
+  lock_folder(out);
+  std::error_code ec;
+  // Chunks already in the output folder count only if they belong to the same case.
+  bool same = false;
+  try {
+    same = fs::exists(out / "manifest.json", ec) && Manifest::read(out).spec_hash == first->spec_hash;
+  } catch (const InputError&) {
+    same = false;
+  }
+  if (!same) {
+    clear_outputs(out);
+    fs::remove_all(out / "chunks", ec);
+    fs::create_directories(out / "chunks", ec);
+  }
+  std::size_t copied = 0;
+  for (std::size_t k = 0; k < first->tasks(); ++k) {
+    const std::string name = task_file(*first, k);
+    if (fs::exists(out / "chunks" / name, ec)) continue;
+    for (const auto& d : a.dirs) {
+      const fs::path src = fs::path(d) / "chunks" / name;
+      if (fs::exists(src, ec)) {
+        capsule::write_file_atomically(out / "chunks" / name, slurp(src));
+        ++copied;
+        break;
+      }
+    }
+    if (!fs::exists(out / "chunks" / name, ec))
+      throw InputError(fmt::format("merge: no shard holds chunk {} ('{}'); run the missing shard (or --resume it)", k, name));
+  }
+  Manifest m = *first;
+  m.sidecar["command"] = "capsule database merge -o " + a.out_dir;
+  nlohmann::json mj = m.json();
+  mj["shard"] = "merged";
+  capsule::write_file_atomically(out / "manifest.json", mj.dump(2) + "\n");
+  const nlohmann::json side = finalize(out, m, a.threads);
+  MergeRun r;
+  r.tasks = m.tasks();
+  r.files = side["files"].get<std::vector<std::string>>();
+  r.summary = {{"output_dir", out.string()}, {"complete", true}, {"tasks_total", m.tasks()}, {"copied", copied},
+               {"files", side["files"]}};
+  return r;
+}
+
+}  // namespace capsule::studies
