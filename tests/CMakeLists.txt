@@ -75,10 +75,11 @@ target_link_libraries(test_windtunnel PRIVATE capsule::windtunnel capsule_catch_
 catch_discover_tests(test_windtunnel ${CAPSULE_CATCH_PROPERTIES})
 
 add_executable(test_studies
+  studies/test_case.cpp
   studies/test_whatif.cpp
   studies/test_report.cpp
 )
 target_link_libraries(test_studies PRIVATE capsule::studies capsule_catch_main capsule_warnings)
-target_compile_definitions(test_studies PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>")
+target_compile_definitions(test_studies PRIVATE CAPSULE_EXE="$<TARGET_FILE:capsule>" CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_studies capsule)
 catch_discover_tests(test_studies ${CAPSULE_CATCH_PROPERTIES})

@@ -503,7 +503,8 @@ double trim_slope(const WhatIfResult& r, std::size_t axis) {
 
 // ---- the deorbit ---------------------------------------------------------------------------------
 
-DeorbitStudy::DeorbitStudy() : orbit(dynamics::orbit_from_apsides(287.06e3, 260.76e3)) {}
+DeorbitStudy::DeorbitStudy()
+    : orbit(dynamics::orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m)) {}
 
 void DeorbitStudy::validate() const {
   if (dv_m_s.empty()) throw InputError("[deorbit] dv_mps: empty list");

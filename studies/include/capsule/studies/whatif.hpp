@@ -28,6 +28,7 @@
 
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
@@ -83,7 +84,7 @@ struct BodySpec {
 /// Mach (dynamics::TabulatedAerodynamics; one row when the Cp_max law does not depend on Mach).
 struct EntryStudy {
   bool enabled = false;
-  double mass_kg = 2178.0;                       ///< TR-651 sec. 5.2
+  double mass_kg = aero::GeminiCase::mass_kg;    ///< TR-651 sec. 5.2
   double entry_altitude_m = 90.0e3;
   double end_altitude_m = 15.0e3;
   std::string atmosphere = "us76";               ///< dynamics::make_atmosphere
@@ -208,8 +209,8 @@ double trim_slope(const WhatIfResult& r, std::size_t axis);
 /// Kepler coast after the burn (dynamics::kepler_after_burn) to the entry interface and to the
 /// ground.
 struct DeorbitStudy {
-  dynamics::ReferenceOrbit orbit;                 ///< default: Gemini XII, 287.06 x 260.76 km
-  std::vector<double> dv_m_s = {97.6};
+  dynamics::ReferenceOrbit orbit;                 ///< default: Gemini XII (aero::GeminiCase)
+  std::vector<double> dv_m_s = {aero::GeminiCase::deorbit_dv_m_s};
   /// phi below retrograde, rad; an empty element is phi* of that dV (3.10).
   std::vector<std::optional<double>> phi_rad = {std::nullopt};
   double interface_altitude_m = 90.0e3;
