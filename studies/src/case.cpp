@@ -40,6 +40,21 @@ std::string case_key(std::string_view field) {
   return it == keys.end() ? std::string(field) : it->second;
 }
 
+std::string whatif_key(std::string_view field) {
+  constexpr std::string_view params = "body.parameters.";
+  const std::size_t dot = field.starts_with(params) ? params.size() - 1 : field.find('.');
+  std::string key = "[";
+  key.append(field.substr(0, dot));
+  key.append("]");
+  if (dot != std::string_view::npos) key.append(" ").append(field.substr(dot + 1));
+  return key;
+}
+
+std::string whatif_message(const InputError& e) {
+  if (e.field().empty()) return e.what();
+  return whatif_key(e.field()) + ": " + e.message();
+}
+
 std::vector<double> parse_number_list(std::string_view text_view, std::string_view field, const std::string& unit) {
   const std::string text(text_view);
   auto number = [&](const std::string& s) {
@@ -604,7 +619,7 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
     try {
       d.validate();
     } catch (const InputError& e) {
-      R.fail(t->source(), e.what());
+      R.fail(t->source(), whatif_message(e));
     }
     cs.deorbit = d;
   }
@@ -639,7 +654,7 @@ void finish_whatif(const Reader& R, const toml::table& root, Case& cs) {
     try {
       c.validate();
     } catch (const InputError& e) {
-      R.fail(e.what());
+      R.fail(whatif_message(e));
     }
   }
 }

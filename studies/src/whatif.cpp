@@ -30,7 +30,8 @@ constexpr std::size_t kMaxPoints = 1'000'000;
 
 std::string number(double x) { return fmt::format("{:g}", x); }
 
-std::string axis_name(const SweepAxis& a) { return "[sweep] " + a.key; }
+/// The field of a swept axis: "sweep.<key>" (the case reader shows it as "[sweep] <key>").
+std::string axis_field(const SweepAxis& a) { return "sweep." + a.key; }
 
 /// Mixed-radix digits of `i` over `sizes` (the last fastest).
 std::vector<std::size_t> digits(std::size_t i, const std::vector<std::size_t>& sizes) {
@@ -92,95 +93,95 @@ std::size_t WhatIfCase::num_points() const {
 
 void WhatIfCase::validate() const {
   if (body.shape.empty() == body.mesh_file.empty())
-    throw InputError("[body]: give either shape = \"PRESET\" or mesh = \"FILE\" (exactly one)");
+    throw InputError("body", "give either shape = \"PRESET\" or mesh = \"FILE\" (exactly one)");
   const geometry::ShapePreset* preset = nullptr;
   if (!body.shape.empty()) {
     try {
       preset = &geometry::shape_preset(body.shape);
     } catch (const InputError& e) {
-      throw InputError(std::string("[body] shape: ") + e.what());
+      throw InputError("body.shape", e.what());
     }
     for (const auto& [name, value] : body.parameters) {
       if (!parameter_of_key(*preset, name))
-        throw InputError("[body.parameters] " + sweep_key(name) + ": shape '" + body.shape + "' has no parameter '" + name + "'");
-      if (!std::isfinite(value)) throw InputError("[body.parameters] " + sweep_key(name) + ": must be finite");
+        throw InputError("body.parameters." + sweep_key(name), "shape '" + body.shape + "' has no parameter '" + name + "'");
+      if (!std::isfinite(value)) throw InputError("body.parameters." + sweep_key(name), "must be finite");
     }
   } else if (!body.parameters.empty()) {
-    throw InputError("[body.parameters]: shape parameters apply only to a shape preset, not to a mesh file");
+    throw InputError("body.parameters", "shape parameters apply only to a shape preset, not to a mesh file");
   }
   if (body.resolution.azimuthal_segments < 3 || body.resolution.azimuthal_segments > 1'000'000)
-    throw InputError("[body] segments: must lie in 3..1000000, got " + std::to_string(body.resolution.azimuthal_segments));
+    throw InputError("body.segments", "must lie in 3..1000000, got " + std::to_string(body.resolution.azimuthal_segments));
   if (!(body.resolution.max_edge_m >= 0.0) || !std::isfinite(body.resolution.max_edge_m))
-    throw InputError("[body] max_edge_m: must be positive");
+    throw InputError("body.max_edge_m", "must be positive");
 
   try {
     aero.flow.validate();
   } catch (const InputError& e) {
-    throw InputError(std::string("[flow]: ") + e.what());
+    throw InputError("flow", e.what());
   }
   try {
     aero.ref.validate();
   } catch (const InputError& e) {
-    throw InputError(std::string("[reference]: ") + e.what());
+    throw InputError("reference", e.what());
   }
   try {
     trim.validate();
   } catch (const InputError& e) {
-    throw InputError(std::string("[trim]: ") + e.what());
+    throw InputError("trim", e.what());
   }
   try {
     shadow.validate();
   } catch (const InputError& e) {
-    throw InputError(std::string("[flow] shadow: ") + e.what());
+    throw InputError("flow.shadow", e.what());
   }
   for (double a : curve_alpha_rad)
-    if (!std::isfinite(a) || std::abs(a) > kPi) throw InputError("[curves]: every alpha must lie within -180..180 deg");
+    if (!std::isfinite(a) || std::abs(a) > kPi) throw InputError("curves", "every alpha must lie within -180..180 deg");
   if (damping.enabled) {
     if (!(damping.options.vbar_ratio > 0.0) || !std::isfinite(damping.options.vbar_ratio))
-      throw InputError("[damping] vbar_ratio: must be positive");
+      throw InputError("damping.vbar_ratio", "must be positive");
     if (!(damping.options.step_rad > 0.0 && damping.options.step_rad <= 5.0 * kDeg))
-      throw InputError("[damping] step_deg: must lie in (0, 5]");
+      throw InputError("damping.step_deg", "must lie in (0, 5]");
     if (damping.afterbody.kind == aero::AfterbodyModel::Kind::table && !damping.afterbody.table)
-      throw InputError("[damping] afterbody: the table model needs its table");
+      throw InputError("damping.afterbody", "the table model needs its table");
   }
 
   std::set<std::string> seen;
   std::size_t total = 1;
   for (const auto& a : sweep) {
     if (!seen.insert(a.kind == SweepAxis::Kind::shape_parameter ? a.parameter : a.key).second)
-      throw InputError(axis_name(a) + ": swept twice");
-    if (a.values.empty()) throw InputError(axis_name(a) + ": empty range (no values)");
+      throw InputError(axis_field(a), "swept twice");
+    if (a.values.empty()) throw InputError(axis_field(a), "empty range (no values)");
     for (double v : a.values)
-      if (!std::isfinite(v)) throw InputError(axis_name(a) + ": every value must be finite");
+      if (!std::isfinite(v)) throw InputError(axis_field(a), "every value must be finite");
     if (a.kind == SweepAxis::Kind::shape_parameter) {
-      if (!preset) throw InputError(axis_name(a) + ": shape parameters can be swept only for a shape preset, not a mesh file");
+      if (!preset) throw InputError(axis_field(a), "shape parameters can be swept only for a shape preset, not a mesh file");
       if (!parameter_of_key(*preset, a.parameter)) {
         std::string list;
         for (const auto& p : preset->parameters) list += (list.empty() ? "" : ", ") + sweep_key(p.name);
-        throw InputError(axis_name(a) + ": shape '" + body.shape + "' has no parameter '" + a.parameter + "' (its parameters: " +
+        throw InputError(axis_field(a), "shape '" + body.shape + "' has no parameter '" + a.parameter + "' (its parameters: " +
                          list + ")");
       }
     }
     total *= a.values.size();
-    if (total > kMaxPoints) throw InputError("[sweep]: more than " + std::to_string(kMaxPoints) + " points");
+    if (total > kMaxPoints) throw InputError("sweep", "more than " + std::to_string(kMaxPoints) + " points");
   }
 
   if (entry.enabled) {
-    if (!(entry.mass_kg > 0.0) || !std::isfinite(entry.mass_kg)) throw InputError("[entry] mass_kg: must be positive");
+    if (!(entry.mass_kg > 0.0) || !std::isfinite(entry.mass_kg)) throw InputError("entry.mass_kg", "must be positive");
     if (!(entry.entry_altitude_m > 20e3 && entry.entry_altitude_m <= 200e3))
-      throw InputError("[entry] altitude_km: must lie in (20, 200] km");
+      throw InputError("entry.altitude_km", "must lie in (20, 200] km");
     if (!(entry.end_altitude_m >= 0.0 && entry.end_altitude_m < entry.entry_altitude_m))
-      throw InputError("[entry] end_altitude_km: must lie in [0, altitude_km)");
+      throw InputError("entry.end_altitude_km", "must lie in [0, altitude_km)");
     if (!(std::isfinite(entry.inclination_rad) && std::abs(entry.inclination_rad) <= kPi))
-      throw InputError("[entry] inclination_deg: must lie in [-180, 180]");
+      throw InputError("entry.inclination_deg", "must lie in [-180, 180]");
     if (entry.nose_radius_m && !(*entry.nose_radius_m > 0.0 && std::isfinite(*entry.nose_radius_m)))
-      throw InputError("[entry] nose_radius_m: must be positive");
-    if (entry.mach.empty()) throw InputError("[entry] mach: empty list");
+      throw InputError("entry.nose_radius_m", "must be positive");
+    if (entry.mach.empty()) throw InputError("entry.mach", "empty list");
     for (std::size_t i = 0; i < entry.mach.size(); ++i) {
       const double m = entry.mach[i];
       if (!(std::isfinite(m) && m > (aero.flow.cp_max_law == aero::CpMaxLaw::modified ? 1.0 : 0.0)))
-        throw InputError("[entry] mach: every Mach number must be finite and above 1 (the modified law), got " + number(m));
-      if (i > 0 && !(m > entry.mach[i - 1])) throw InputError("[entry] mach: must ascend strictly");
+        throw InputError("entry.mach", "every Mach number must be finite and above 1 (the modified law), got " + number(m));
+      if (i > 0 && !(m > entry.mach[i - 1])) throw InputError("entry.mach", "must ascend strictly");
     }
     (void)dynamics::make_atmosphere(entry.atmosphere, "[entry] atmosphere");
   }
@@ -205,8 +206,8 @@ void WhatIfCase::validate() const {
       try {
         (void)geometry::make_profile(body.shape, v);
       } catch (const InputError& e) {
-        throw InputError((where.empty() ? std::string("[body]") : "[sweep] " + where) + ": no valid '" + body.shape +
-                         "' body: " + e.what());
+        if (where.empty()) throw InputError("body", "no valid '" + body.shape + "' body: " + e.what());
+        throw InputError("sweep", "at " + where + ": no valid '" + body.shape + "' body: " + e.what());
       }
     }
   }
@@ -317,7 +318,7 @@ EntryOutcome fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver,
   }
   for (std::size_t i = 0; i < B.size(); ++i)
     if (!(std::isfinite(B[i]) && B[i] > 0.0 && std::abs(LD[i]) <= 5.0))
-      throw InputError("[entry]: the trimmed drag at M " + number(mach[i]) + " gives no usable ballistic coefficient");
+      throw InputError("entry", "the trimmed drag at M " + number(mach[i]) + " gives no usable ballistic coefficient");
   const dynamics::TabulatedAerodynamics aero(mach, B, LD);
   const auto atm = dynamics::make_atmosphere(e.atmosphere, "[entry] atmosphere");
   dynamics::EntryOptions o;
@@ -461,7 +462,7 @@ WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress) {
           try {
             body.emplace(mesh, refs[j].point_B, c.shadow);
           } catch (const InputError& e) {
-            throw InputError(std::string("[damping]: ") + e.what() + " (or set [damping] enabled = false)");
+            throw InputError("damping", std::string(e.what()) + " (or set [damping] enabled = false)");
           }
           const aero::DampingDerivatives d = aero::damping_derivatives(*body, t.alpha_rad, here, c.damping.afterbody,
                                                                        c.damping.options);
@@ -507,17 +508,17 @@ DeorbitStudy::DeorbitStudy()
     : orbit(dynamics::orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m)) {}
 
 void DeorbitStudy::validate() const {
-  if (dv_m_s.empty()) throw InputError("[deorbit] dv_mps: empty list");
-  if (phi_rad.empty()) throw InputError("[deorbit] phi_deg: empty list");
+  if (dv_m_s.empty()) throw InputError("deorbit.dv_mps", "empty list");
+  if (phi_rad.empty()) throw InputError("deorbit.phi_deg", "empty list");
   for (double v : dv_m_s)
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError("[deorbit] dv_mps: every dV must be a positive speed, got " + number(v));
+    if (!(std::isfinite(v) && v > 0.0)) throw InputError("deorbit.dv_mps", "every dV must be a positive speed, got " + number(v));
   for (const auto& p : phi_rad)
     if (p && !(std::isfinite(*p) && std::abs(*p) < kPi / 2))
-      throw InputError("[deorbit] phi_deg: every phi must lie within (-90, 90) deg, got " + number(*p / kDeg));
+      throw InputError("deorbit.phi_deg", "every phi must lie within (-90, 90) deg, got " + number(*p / kDeg));
   if (!(std::isfinite(interface_altitude_m) && interface_altitude_m >= 0.0 && interface_altitude_m < orbit.height_m))
-    throw InputError("[deorbit] interface_altitude_km: must lie between the ground and the orbit");
+    throw InputError("deorbit.interface_altitude_km", "must lie between the ground and the orbit");
   if (!(std::isfinite(inclination_rad) && std::abs(inclination_rad) <= kPi))
-    throw InputError("[deorbit] inclination_deg: must lie in [-180, 180]");
+    throw InputError("deorbit.inclination_deg", "must lie in [-180, 180]");
 }
 
 std::vector<DeorbitPoint> run_deorbit_study(const DeorbitStudy& s) {

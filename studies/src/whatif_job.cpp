@@ -542,13 +542,17 @@ WhatIfRun run_whatif_job(const WhatIfRequest& a) {
     try {
       res = run_whatif(pc.whatif, a.progress);
     } catch (const InputError& e) {
-      const std::string m = e.what();
-      if (m.starts_with(case_path.string())) throw;
+      const std::string m = whatif_message(e);
+      if (m.starts_with(case_path.string())) throw InputError(m);
       throw InputError(case_path.string() + ": " + m);
     }
   }
   std::vector<DeorbitPoint>& deorbit = run.deorbit;
-  if (pc.deorbit) deorbit = run_deorbit_study(*pc.deorbit);
+  try {
+    if (pc.deorbit) deorbit = run_deorbit_study(*pc.deorbit);
+  } catch (const InputError& e) {
+    throw InputError(case_path.string() + ": " + whatif_message(e));
+  }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::string title = pc.name.empty() ? case_path.stem().string() : pc.name;

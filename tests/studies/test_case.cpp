@@ -174,3 +174,25 @@ TEST_CASE("case: errors name the field, the reader names the key and line", "[ca
   CHECK_THROWS_WITH(studies::read_case(two, two.parent_path(), studies::CaseJob::whatif),
                     Contains("two_mach.toml:5") && Contains("one Mach"));
 }
+
+TEST_CASE("case: the what-if library's errors name fields, shown as the file's [section] key", "[case]") {
+  studies::WhatIfCase c;
+  c.body.shape = "gemini";
+  c.aero = aero::case_preset("gemini");
+  c.entry.enabled = true;
+  c.entry.mass_kg = -1.0;
+  try {
+    c.validate();
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "entry.mass_kg");
+    CHECK(studies::whatif_message(e) == "[entry] mass_kg: must be positive");
+  }
+  CHECK(studies::whatif_key("sweep.cg_z_m") == "[sweep] cg_z_m");
+  CHECK(studies::whatif_key("body.parameters.nose_radius_m") == "[body.parameters] nose_radius_m");
+  CHECK(studies::whatif_key("flow") == "[flow]");
+  // Through the reader: the file, then the key in the what-if's words.
+  const fs::path p = case_file("mass.toml", "case = \"gemini\"\n[body]\nshape = \"gemini\"\n[entry]\nmass_kg = 0\n");
+  CHECK_THROWS_WITH(studies::read_case(p, p.parent_path(), studies::CaseJob::whatif),
+                    Contains("mass.toml:5") && Contains("[entry] mass_kg: must be positive"));
+}

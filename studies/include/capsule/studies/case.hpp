@@ -30,6 +30,7 @@
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
+#include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh.hpp"
 #include "capsule/studies/whatif.hpp"
 
@@ -96,6 +97,14 @@ Case read_case(const std::filesystem::path& file, const std::filesystem::path& f
 /// The key of the case file a library field was read from ("mach" -> "flow.mach"); the field
 /// itself when the file has no such key.
 std::string case_key(std::string_view field);
+
+/// The what-if's spelling of a field of studies::WhatIfCase or DeorbitStudy: "sweep.cg_z_m" ->
+/// "[sweep] cg_z_m", "body.parameters.nose_radius_m" -> "[body.parameters] nose_radius_m",
+/// "flow" -> "[flow]".
+std::string whatif_key(std::string_view field);
+/// A what-if library error as the case file's words: "[section] key: message" for a field's
+/// error, what() otherwise.
+std::string whatif_message(const InputError& e);
 
 /// Parses a list of numbers: comma-separated items, each a number or a range "start:stop:step"
 /// (inclusive of stop when it falls on the grid). InputError about `field` (its message with

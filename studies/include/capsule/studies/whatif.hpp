@@ -102,8 +102,10 @@ struct DampingStudy {
   aero::DampingOptions options;
 };
 
-/// A what-if case. validate() throws capsule::InputError naming the case file's section and
-/// key ("[sweep] shoulder_radius_m: ...") for anything run_whatif would reject.
+/// A what-if case. validate() throws capsule::InputError about the field of the value, named
+/// "section.key" as the case file holds it ("sweep.shoulder_radius_m", "entry.mass_kg", or the
+/// section alone, "flow"; studies::whatif_key() shows it as "[sweep] shoulder_radius_m") for
+/// anything run_whatif would reject.
 struct WhatIfCase {
   std::string title;
   BodySpec body;
@@ -182,8 +184,8 @@ using WhatIfProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Runs the case (validate() first). Throws capsule::InputError for a case that validate()
 /// rejects, a mesh that cannot be read or built, a body without heat-shield and afterbody
-/// parts when the damping is on (naming [damping]), or an entry option out of range (naming
-/// [entry]).
+/// parts when the damping is on (field "damping"), or an entry option out of range (field
+/// "entry").
 WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress = {});
 
 /// aero::find_trims for several moment references at once (beta given): the scan attitudes'
@@ -216,7 +218,7 @@ struct DeorbitStudy {
   double interface_altitude_m = 90.0e3;
   double inclination_rad = 30.0 * kDeg;
   DeorbitStudy();
-  /// InputError naming "[deorbit] KEY" for a non-positive or non-finite dV, |phi| >= 90 deg, a
+  /// InputError about the field "deorbit.KEY" for a non-positive or non-finite dV, |phi| >= 90 deg, a
   /// negative interface altitude, an empty list.
   void validate() const;
 };
