@@ -9,12 +9,12 @@ std::vector<std::string> case_names() { return {"gemini"}; }
 AeroCase case_preset(std::string_view name) {
   if (name == "gemini") {
     AeroCase c;
-    c.flow.mach = 20.0;
+    c.flow.mach = GeminiCase::mach;
     c.flow.gamma = 1.4;
     c.flow.cp_max_law = CpMaxLaw::modified;
-    c.ref.area_m2 = 4.1043;
-    c.ref.length_m = 1.143;
-    c.ref.point_B = Eigen::Vector3d(-1.145, 0.0, 0.038);
+    c.ref.area_m2 = GeminiCase::area_m2;
+    c.ref.length_m = GeminiCase::length_m;
+    c.ref.point_B = Eigen::Vector3d(GeminiCase::cg_x_m, 0.0, GeminiCase::cg_z_m);
     return c;
   }
   std::string known;

@@ -104,6 +104,13 @@ TEST_CASE("case: the database's and the what-if's spellings read to the same cas
   CHECK(a.aero.ref.point_B == Eigen::Vector3d(-1.145, 0.0, 0.038));
   CHECK(a.aero.flow.mach == 20.0);
   CHECK(a.aero.flow.cp_max_law == aero::CpMaxLaw::modified);
+  // The vehicle and mission of the same case: 2178 kg, I_y = m c^2 = 2845 kg m^2 (the report's
+  // rounding, hence the 0.5 kg m^2 margin), Gemini XII 287.06 x 260.76 km, dV 97.6 m/s.
+  CHECK(aero::GeminiCase::mass_kg == 2178.0);
+  CHECK(aero::GeminiCase::pitch_inertia_kg_m2 == Approx(2845.0).epsilon(0).margin(0.5));
+  CHECK(aero::GeminiCase::apogee_height_m == 287.06e3);
+  CHECK(aero::GeminiCase::perigee_height_m == 260.76e3);
+  CHECK(aero::GeminiCase::deorbit_dv_m_s == 97.6);
   CHECK(a.shadow.mode == aero::ShadowMode::subsample);
   CHECK(a.shadow.subsamples == 2);
   CHECK(a.damping == std::optional<bool>(false));
