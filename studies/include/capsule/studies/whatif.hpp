@@ -28,6 +28,7 @@
 
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
@@ -83,7 +84,7 @@ struct BodySpec {
 /// Mach (dynamics::TabulatedAerodynamics; one row when the Cp_max law does not depend on Mach).
 struct EntryStudy {
   bool enabled = false;
-  double mass_kg = 2178.0;                       ///< TR-651 sec. 5.2
+  double mass_kg = aero::GeminiCase::mass_kg;    ///< TR-651 sec. 5.2
   double entry_altitude_m = 90.0e3;
   double end_altitude_m = 15.0e3;
   std::string atmosphere = "us76";               ///< dynamics::make_atmosphere
@@ -101,8 +102,10 @@ struct DampingStudy {
   aero::DampingOptions options;
 };
 
-/// A what-if case. validate() throws capsule::InputError naming the case file's section and
-/// key ("[sweep] shoulder_radius_m: ...") for anything run_whatif would reject.
+/// A what-if case. validate() throws capsule::InputError about the field of the value, named
+/// "section.key" as the case file holds it ("sweep.shoulder_radius_m", "entry.mass_kg", or the
+/// section alone, "flow"; studies::whatif_key() shows it as "[sweep] shoulder_radius_m") for
+/// anything run_whatif would reject.
 struct WhatIfCase {
   std::string title;
   BodySpec body;
@@ -181,8 +184,8 @@ using WhatIfProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Runs the case (validate() first). Throws capsule::InputError for a case that validate()
 /// rejects, a mesh that cannot be read or built, a body without heat-shield and afterbody
-/// parts when the damping is on (naming [damping]), or an entry option out of range (naming
-/// [entry]).
+/// parts when the damping is on (field "damping"), or an entry option out of range (field
+/// "entry").
 WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress = {});
 
 /// aero::find_trims for several moment references at once (beta given): the scan attitudes'
@@ -208,14 +211,14 @@ double trim_slope(const WhatIfResult& r, std::size_t axis);
 /// Kepler coast after the burn (dynamics::kepler_after_burn) to the entry interface and to the
 /// ground.
 struct DeorbitStudy {
-  dynamics::ReferenceOrbit orbit;                 ///< default: Gemini XII, 287.06 x 260.76 km
-  std::vector<double> dv_m_s = {97.6};
+  dynamics::ReferenceOrbit orbit;                 ///< default: Gemini XII (aero::GeminiCase)
+  std::vector<double> dv_m_s = {aero::GeminiCase::deorbit_dv_m_s};
   /// phi below retrograde, rad; an empty element is phi* of that dV (3.10).
   std::vector<std::optional<double>> phi_rad = {std::nullopt};
   double interface_altitude_m = 90.0e3;
   double inclination_rad = 30.0 * kDeg;
   DeorbitStudy();
-  /// InputError naming "[deorbit] KEY" for a non-positive or non-finite dV, |phi| >= 90 deg, a
+  /// InputError about the field "deorbit.KEY" for a non-positive or non-finite dV, |phi| >= 90 deg, a
   /// negative interface altitude, an empty list.
   void validate() const;
 };
