@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "simple_meshes.hpp"
+#include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
 using capsule::InputError;
@@ -26,27 +26,15 @@ namespace {
 /// A scratch folder holding a model folder `model/` and, beside it, files the model must not reach.
 class HostileDir {
  public:
-  HostileDir() {
-    std::random_device random;
-    root_ = fs::temp_directory_path() / ("capsule_test_hostile_" + std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(root_ / "model");
-  }
-  ~HostileDir() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-  HostileDir(const HostileDir&) = delete;
-  HostileDir& operator=(const HostileDir&) = delete;
-  fs::path model(const std::string& name) const { return root_ / "model" / name; }
-  fs::path outside(const std::string& name) const { return root_ / name; }
+  HostileDir() { fs::create_directories(scratch_ / "model"); }
+  fs::path model(const std::string& name) const { return scratch_ / "model" / name; }
+  fs::path outside(const std::string& name) const { return scratch_ / name; }
 
  private:
-  fs::path root_;
+  capsule::test::ScratchDir scratch_{"hostile"};
 };
 
-void write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+void write_bytes(const fs::path& path, const std::string& bytes) { capsule::test::write_file(path, bytes); }
 
 template <typename T>
 void append(std::string& s, T value) {
