@@ -8,6 +8,7 @@ add_library(capsule_studies
   src/whatif.cpp
   src/whatif_job.cpp
   src/report.cpp
+  src/output_kinds.cpp
 )
 add_library(capsule::studies ALIAS capsule_studies)
 target_include_directories(capsule_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -24,6 +24,7 @@
 
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/studies/output_kinds.hpp"
 #include "capsule/version.hpp"
 
 namespace capsule::studies {
@@ -409,20 +410,6 @@ struct Doc {
   std::string command;
 };
 
-std::string kind_of(const json& j) {
-  if (!j.is_object()) return "other";
-  const auto has = [&](const char* k) { return j.contains(k); };
-  if (has("trims") && j["trims"].is_array()) return "trim";
-  if (has("omega_n_at_max_q_rad_s")) return "pitch";
-  if (has("t_90_15_min") && has("max_q_Pa")) return "entry";
-  if (has("calibrated") && has("newtonian")) return "calibrate";
-  if (has("Cmq_plus_Cmalphadot_cV") && has("alpha0_deg")) return "derivs";
-  if (has("test_section") && has("method")) return "tunnel";
-  if (has("phi_opt_deg") && has("kepler")) return "deorbit";
-  if (has("rows") && has("j2_correction")) return "coast";
-  return "other";
-}
-
 std::string command_of(const json& j) {
   if (!j.is_object() || !j.contains("command")) return {};
   const json& c = j["command"];
@@ -586,7 +573,7 @@ class Page {
       Doc d;
       d.name = name;
       d.j = read_json(folder_.dir / name);
-      d.kind = kind_of(d.j);
+      d.kind = std::string(output_kind(d.j));
       d.command = command_of(d.j);
       docs_.push_back(std::move(d));
     }
