@@ -493,15 +493,13 @@ void run_entry(const EntryArgs& a) {
       throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within {:g} s (it skips out or "
                                    "stays in orbit)",
                                    a.end_altitude_km, opt.max_time_s));
-    EntrySample at90 = r.history.front();
-    for (const EntryEvent& e : r.altitude_crossings)
-      if (std::abs(e.at.altitude_m - H90) < 1.0) at90 = e.at;
+    const ReportSegment seg = report_segment(r, H90);
     j["atmosphere"] = a.atmosphere;
     j["heating"] = a.heating;
     j["range_frame"] = "rotating-earth";
-    j["t_90_15_min"] = (r.final.time_s - at90.time_s) / 60;
-    j["range_90_15_km"] = (r.final.range_earth_m - at90.range_earth_m) / km;
-    j["range_90_15_inertial_km"] = (r.final.range_inertial_m - at90.range_inertial_m) / km;
+    j["t_90_15_min"] = seg.time_s / 60;
+    j["range_90_15_km"] = seg.range_earth_m / km;
+    j["range_90_15_inertial_km"] = seg.range_inertial_m / km;
     j["range_90_15_earth_km"] = j["range_90_15_km"];
     j["h_max_q_km"] = r.max_q.altitude_m / km;
     j["max_q_Pa"] = r.max_q.dynamic_pressure_Pa;
@@ -513,8 +511,8 @@ void run_entry(const EntryArgs& a) {
     j["max_heat_flux_kcal_m2s"] = r.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
     j["max_heat_flux_W_m2"] = r.max_heat_flux.heat_flux_W_m2;
     j["h_max_heat_flux_km"] = r.max_heat_flux.altitude_m / km;
-    j["total_heat_over_k2S_kcal"] = (r.final.heat_load_J_m2 - at90.heat_load_J_m2) / kJoulePerKcal;
-    j["heat_load_J_m2"] = r.final.heat_load_J_m2 - at90.heat_load_J_m2;
+    j["total_heat_over_k2S_kcal"] = seg.heat_load_J_m2 / kJoulePerKcal;
+    j["heat_load_J_m2"] = seg.heat_load_J_m2;
     j["max_wall_temperature_K"] = r.max_heat_flux.wall_temperature_K;
     j["steps"] = r.steps;
     for (const EntrySample& s : r.history)

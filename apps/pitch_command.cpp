@@ -13,7 +13,7 @@
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/dynamics/pitch.hpp"
-#include "capsule/dynamics/pitch_analysis.hpp"
+#include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "cli.hpp"
@@ -105,31 +105,6 @@ LoadedTables load_tables(const PitchArgs& a) {
   return t;
 }
 
-// The derivatives of the tables at their Mach rows, linear in Mach between (held outside).
-std::function<PitchDerivatives(double)> tabulated_derivatives(const PitchTables& t) {
-  auto rows = std::make_shared<std::vector<std::pair<double, PitchDerivatives>>>();
-  for (double m : t.mach())
-    if (const auto d = t.derivatives(m)) rows->push_back({m, *d});
-  if (rows->empty()) throw InputError("--tables: the aerodynamic table has no stable trim at any Mach");
-  return [rows](double mach) {
-    const auto& r = *rows;
-    if (mach <= r.front().first || r.size() == 1) return r.front().second;
-    if (mach >= r.back().first) return r.back().second;
-    std::size_t i = 0;
-    while (r[i + 1].first < mach) ++i;
-    const double w = (mach - r[i].first) / (r[i + 1].first - r[i].first);
-    const PitchDerivatives &p = r[i].second, &q = r[i + 1].second;
-    PitchDerivatives d;
-    auto lerp = [w](double x, double y) { return x + w * (y - x); };
-    d.alpha_trim_rad = lerp(p.alpha_trim_rad, q.alpha_trim_rad);
-    d.Cm_alpha = lerp(p.Cm_alpha, q.Cm_alpha);
-    d.CL_alpha = lerp(p.CL_alpha, q.CL_alpha);
-    d.Cmq_cV = lerp(p.Cmq_cV, q.Cmq_cV);
-    d.Cmalphadot_cV = lerp(p.Cmalphadot_cV, q.Cmalphadot_cV);
-    return d;
-  };
-}
-
 void write_csv(const std::string& path, const PitchRun& run) {
   std::ostringstream out;
   out.precision(10);
@@ -190,12 +165,16 @@ unset multiplot)",
   render_gnuplot_png(path, {h, e, w}, script, 1200, 1200);
 }
 
-// The report's derivatives, with the ones given on the command line instead. A given C_L_alpha
-// keeps the damping bracket (C_mq follows it) unless C_mq + C_malphadot is given too.
-PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v, const Diameter& D) {
+// The flags' given derivatives (dynamics::given_derivatives applies them).
+GivenDerivatives given_of(const PitchArgs& a) {
+  GivenDerivatives g{a.damping_bracket_given, a.cm_alpha, a.cl_alpha, a.cmq_sum, a.cmq_sum_2VD, std::nullopt};
+  if (a.alpha_trim_deg) g.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
+  return g;
+}
+
+void check_given(const PitchArgs& a) {
   if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket_given.has_value()) > 1)
     throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
-  PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket());
   auto finite = [](const std::optional<double>& x, const char* flag) {
     if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
   };
@@ -205,15 +184,6 @@ PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v, co
   finite(a.cmq_sum_2VD, "--cmq-plus-cmalphadot-2VD");
   if (a.alpha_trim_deg && !(std::isfinite(*a.alpha_trim_deg) && std::abs(*a.alpha_trim_deg) < 60))
     throw InputError(fmt::format("--alpha-trim-deg: must lie in (-60, 60), got {}", *a.alpha_trim_deg));
-  if (a.cm_alpha) d.Cm_alpha = *a.cm_alpha;
-  if (a.cl_alpha) {
-    d.CL_alpha = *a.cl_alpha;
-    d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket());
-  }
-  if (a.cmq_sum) d.Cmq_cV = *a.cmq_sum;
-  if (a.cmq_sum_2VD) d.Cmq_cV = *a.cmq_sum_2VD / aero::cmq_2VD_from_cV(1.0, v.ref_length_m, D.m);  // to c/V
-  if (a.alpha_trim_deg) d.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
-  return d;
 }
 
 void run_pitch(const PitchArgs& a) {
@@ -222,9 +192,8 @@ void run_pitch(const PitchArgs& a) {
     throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
   if (a.derivatives != "report" && a.derivatives != "computed")
     throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  const bool given =
-      a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.cmq_sum_2VD || a.alpha_trim_deg;
-  if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
+  const GivenDerivatives given = given_of(a);
+  if (given.any() && (a.model == "nonlinear" || a.derivatives == "computed"))
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot(-2VD) and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
   if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
@@ -303,16 +272,13 @@ void run_pitch(const PitchArgs& a) {
   if (need_tables) {
     derivs = tabulated_derivatives(*lt.tables);
     // The lift-up phase flies the bank that gives the vertical L/D --ld (lift modulation).
-    const double w = kReportEarth.omega_rad_s * std::cos(a.inclination_deg * kDeg) * s0.radius_m;
-    const double V0 = std::hypot(s0.radial_speed_m_s, s0.along_track_speed_m_s - w);  // air-relative
-    const double M0 = V0 / atm->state(a.entry_altitude_km * km).speed_of_sound_m_s;
-    const PitchDerivatives d0 = derivs(M0);
-    const auto s = lt.tables->at(M0, d0.alpha_trim_rad);
-    ld_trim = -s.CL / s.CD;
-    bank.sigma0_rad = std::abs(a.ld) < std::abs(ld_trim) ? std::acos(a.ld / ld_trim) : (a.ld * ld_trim >= 0 ? 0.0 : kPi);
+    const LiftUpBank lb = lift_up_bank(s0, a.entry_altitude_km * km, a.inclination_deg * kDeg, *atm, *lt.tables, derivs, a.ld);
+    ld_trim = lb.ld_at_trim;
+    bank.sigma0_rad = lb.sigma0_rad;
     path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
   } else {
-    const PitchDerivatives d = given_derivatives(a, vehicle, D);
+    check_given(a);
+    const PitchDerivatives d = given_derivatives(given, vehicle, D.m);
     derivs = [d](double) { return d; };
     path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
   }
@@ -342,50 +308,23 @@ void run_pitch(const PitchArgs& a) {
                lt.tables->alpha_rad().back() / kDeg);
 
   // ---- analysis ----
-  const PitchSample* mq = &run.history.front();
-  for (const PitchSample& s : run.history)
-    if (s.dynamic_pressure_Pa > mq->dynamic_pressure_Pa) mq = &s;
-  const std::vector<Extremum> ext = extrema(run.history);
-  const std::vector<AmplitudePoint> env = amplitude_envelope(ext);
-  const double t0 = run.history.front().time_s, A0abs = std::abs(A0);
-  nlohmann::json amp = nlohmann::json::object();
   const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
-  for (double t : fixed_times)
-    amp[fmt::format("{:g}", t)] = t <= run.final.time_s ? nlohmann::json(amplitude_at(env, t, t0, A0abs) / kDeg)
-                                                        : nlohmann::json(nullptr);
-  const auto fit = fit_frequency(run.history, mq->time_s, std::min(mq->time_s + a.fit_window_s, run.final.time_s));
-  const double amp_max_q = amplitude_at(env, mq->time_s, t0, A0abs);
-  const double amp_end = amplitude_at(env, run.final.time_s, t0, A0abs);
-  const bool divergent = amp_end > amp_max_q;
-  // The slowly-varying envelope from the first measured amplitude where omega_n changes slowly
-  // (|d omega_n/dt| < 0.05 omega_n^2: twenty cycles per e-fold of the frequency and more).
-  std::optional<AmplitudePoint> anchor;
-  for (std::size_t i = 1; i < run.history.size() && !anchor; ++i) {
-    const PitchSample &p = run.history[i - 1], &s = run.history[i];
-    const double w = s.omega_n_rad_s, dw = (s.omega_n_rad_s - p.omega_n_rad_s) / (s.time_s - p.time_s);
-    if (std::isfinite(w) && w > 0 && std::abs(dw) < 0.05 * w * w)
-      for (const AmplitudePoint& e : env)
-        if (e.time_s >= s.time_s) {
-          anchor = e;
-          break;
-        }
-  }
-  std::vector<AmplitudePoint> wkb;
+  const PitchAnalysis an = analyse_pitch(run, A0, a.fit_window_s, fixed_times);
+  const PitchSample* mq = &run.history[an.max_q_index];
+  const auto& fit = an.fit;
+  nlohmann::json amp = nlohmann::json::object();
+  for (std::size_t i = 0; i < fixed_times.size(); ++i)
+    amp[fmt::format("{:g}", fixed_times[i])] = an.amplitude_at_fixed_rad[i] ? nlohmann::json(*an.amplitude_at_fixed_rad[i] / kDeg)
+                                                                            : nlohmann::json(nullptr);
   nlohmann::json wkb_json = nullptr;
-  if (anchor) {
-    std::vector<double> times;
-    for (double t = anchor->time_s; t <= run.final.time_s; t += 2.0) times.push_back(t);
-    wkb = slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, times);
+  if (an.anchor) {
     nlohmann::json at = nlohmann::json::object();
-    for (double t : fixed_times)
-      if (t >= anchor->time_s && t <= run.final.time_s)
-        at[fmt::format("{:g}", t)] =
-            number_or_null(slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, {t})[0].amplitude_rad / kDeg);
-    wkb_json = {{"anchor_time_s", anchor->time_s}, {"anchor_amplitude_deg", anchor->amplitude_rad / kDeg},
+    for (const AmplitudePoint& p : an.slowly_varying_at_fixed) at[fmt::format("{:g}", p.time_s)] = number_or_null(p.amplitude_rad / kDeg);
+    wkb_json = {{"anchor_time_s", an.anchor->time_s}, {"anchor_amplitude_deg", an.anchor->amplitude_rad / kDeg},
                 {"alpha_amplitude_deg", at}};
   }
   nlohmann::json peaks = nlohmann::json::array();
-  for (const Extremum& e : ext)
+  for (const Extremum& e : an.extrema)
     if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
 
   const PitchDerivatives dmq = derivs(mq->mach);
@@ -420,15 +359,15 @@ void run_pitch(const PitchArgs& a) {
     j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
   }
   j["alpha_amplitude_deg"] = amp;
-  j["alpha_amplitude_at_max_q_deg"] = amp_max_q / kDeg;
-  j["alpha_amplitude_at_end_deg"] = amp_end / kDeg;
+  j["alpha_amplitude_at_max_q_deg"] = an.amplitude_at_max_q_rad / kDeg;
+  j["alpha_amplitude_at_end_deg"] = an.amplitude_at_end_rad / kDeg;
   j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : nlohmann::json(nullptr);
   if (fit)
     j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
                                     {"slope_rad_s2", fit->slope_rad_s2}};
   j["slowly_varying_envelope"] = wkb_json;
   j["peaks_after_max_q"] = peaks;
-  j["divergent"] = divergent;
+  j["divergent"] = an.divergent;
   // On-time means pulses: for the continuous pd law it is null (the torque is never off).
   j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? nlohmann::json(nullptr) : nlohmann::json(run.thruster_on_time_s);
   j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
@@ -448,7 +387,7 @@ void run_pitch(const PitchArgs& a) {
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
                                         need_tables ? "tabulated" : "report", to_string(control));
-  if (!a.plot.empty()) plot_run(a.plot, run, env, wkb, title);
+  if (!a.plot.empty()) plot_run(a.plot, run, an.envelope, an.slowly_varying, title);
   if (!a.csv.empty()) write_csv(a.csv, run);
   if (a.json) {
     print_json(j);
@@ -465,7 +404,7 @@ void run_pitch(const PitchArgs& a) {
   fmt::print("\n");
   if (fit)
     fmt::print("  after max q: omega_n {:.4f} {:+.5f} t rad/s, equivalent zeta (6.24) {:.4g}; {}\n", fit->omega_rad_s,
-               fit->slope_rad_s2, fit->zeta_eq, divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
+               fit->slope_rad_s2, fit->zeta_eq, an.divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
   if (control.kind == ControlLaw::Kind::pd)
     fmt::print("  control: angular impulse {:.1f} N m s (continuous torque)\n", run.thruster_angular_impulse_Nms);
   else if (control.kind != ControlLaw::Kind::none)

@@ -9,6 +9,7 @@ add_library(capsule_dynamics
   src/aero_tables.cpp
   src/pitch.cpp
   src/pitch_analysis.cpp
+  src/pitch_scenario.cpp
 )
 add_library(capsule::dynamics ALIAS capsule_dynamics)
 target_include_directories(capsule_dynamics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -551,6 +551,18 @@ EntryResult simulate_entry(const PlanarState& initial, const EntryAerodynamics& 
   return run(integ, model, options, x0, initial.time_s);
 }
 
+ReportSegment report_segment(const EntryResult& r, double start_altitude_m) {
+  ReportSegment s;
+  s.start = r.history.front();
+  for (const EntryEvent& e : r.altitude_crossings)
+    if (std::abs(e.at.altitude_m - start_altitude_m) < 1.0) s.start = e.at;
+  s.time_s = r.final.time_s - s.start.time_s;
+  s.range_inertial_m = r.final.range_inertial_m - s.start.range_inertial_m;
+  s.range_earth_m = r.final.range_earth_m - s.start.range_earth_m;
+  s.heat_load_J_m2 = r.final.heat_load_J_m2 - s.start.heat_load_J_m2;
+  return s;
+}
+
 std::vector<EntryEvent> entry_events(const EntryResult& r) {
   std::vector<EntryEvent> events{{"max_q", r.max_q}, {"max_deceleration", r.max_deceleration},
                                  {"max_heat_flux", r.max_heat_flux}};

@@ -205,6 +205,19 @@ struct EntryResult {
 EntryResult simulate_entry(const PlanarState& initial, const EntryAerodynamics& aero,
                            const EntryOptions& options);
 
+/// The report's 90-15 km segment of a point-mass entry (TR-651 sec. 5.2), what ChapmanResult's
+/// time_s, ranges and heat load are for Chapman's equations: from the crossing of
+/// `start_altitude_m` (the run must have had it among EntryOptions::altitude_events_m; the first
+/// sample when no crossing lies within 1 m of it, an entry that starts at or below it) to the end.
+struct ReportSegment {
+  EntrySample start;
+  double time_s = 0.0;
+  double range_inertial_m = 0.0;
+  double range_earth_m = 0.0;
+  double heat_load_J_m2 = 0.0;  ///< stagnation-point heat load over the segment, J/m^2
+};
+ReportSegment report_segment(const EntryResult& result, double start_altitude_m);
+
 /// All events of a result in time order: the three maxima and the altitude crossings.
 std::vector<EntryEvent> entry_events(const EntryResult& result);
 
