@@ -1,7 +1,6 @@
 // capsule tunnel free|forced
 #include <cmath>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -14,7 +13,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/transform.hpp"
-#include "capsule/windtunnel/tunnel.hpp"
+#include "capsule/windtunnel/campaign.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
@@ -50,21 +49,6 @@ struct TunnelArgs {
   bool json = false;
 };
 
-struct Stat {
-  double mean = 0, std_error = 0;
-};
-Stat stat(const std::vector<double>& v) {
-  Stat s;
-  for (double x : v) s.mean += x;
-  s.mean /= static_cast<double>(v.size());
-  if (v.size() > 1) {
-    double ss = 0;
-    for (double x : v) ss += (x - s.mean) * (x - s.mean);
-    s.std_error = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-  }
-  return s;
-}
-
 void run_tunnel(const TunnelArgs& a) {
   if (a.method != "free" && a.method != "forced") throw UsageError("tunnel: the method is 'free' or 'forced'");
   aero::AeroCase c = a.in.aero_case();
@@ -92,8 +76,6 @@ void run_tunnel(const TunnelArgs& a) {
     alpha_m = t->alpha_rad;
   }
   const std::vector<double> amplitudes = parse_angle_list_deg(a.amplitude_deg, "--amplitude-deg", 30.0);
-  double span = 0;
-  for (double am : amplitudes) span = std::max(span, std::abs(am));
   for (auto [v, flag] : {std::pair{a.flight_q_Pa, "--flight-q-Pa"}, std::pair{a.flight_V_mps, "--flight-V-mps"},
                          std::pair{a.flight_Iy, "--flight-Iy"}})
     if (!(std::isfinite(v) && v > 0)) throw InputError(fmt::format("{}: must be a positive number, got {}", flag, v));
@@ -111,124 +93,83 @@ void run_tunnel(const TunnelArgs& a) {
   }
   mount.validate();
 
-  // The tables around the spring's neutral attitude; if the static equilibrium on the sting lies
-  // off it, they are widened to hold the motion about the equilibrium (lookups outside would clamp).
-  double table_span = span + 3 * kDeg;
-  wt::SeparatedFlowTables tables = wt::separated_flow_tables(body, c, model, alpha_m, table_span, 0.5 * kDeg);
-  auto make_moment = [&] { return wt::SeparatedFlowPitchMoment(tables, alpha_m, s.V_m_s, a.scale, a.vbar_ratio); };
-  double theta_s = wt::static_equilibrium(s, ms, mount, make_moment());
-  if (std::abs(theta_s) + span + 1 * kDeg > table_span) {
-    table_span = std::abs(theta_s) + span + 3 * kDeg;
-    tables = wt::separated_flow_tables(body, c, model, alpha_m, table_span, 0.5 * kDeg);
-    theta_s = wt::static_equilibrium(s, ms, mount, make_moment());
-  }
-  const wt::SeparatedFlowPitchMoment pm = make_moment();
-
-  auto run_one = [&](double amp, unsigned seed) {
-    wt::RunOptions o;
-    o.amplitude_rad = amp;
-    o.noise_rad = a.noise_deg * kDeg;
-    o.seed = seed;
-    o.cycles = a.cycles;
-    if (a.sample_rate_hz) o.sample_rate_hz = *a.sample_rate_hz;
-    if (a.frequency_hz) o.forcing_omega_rad_s = 2 * std::numbers::pi * *a.frequency_hz;
-    return o;
-  };
   if (a.frequency_hz && !(std::isfinite(*a.frequency_hz) && *a.frequency_hz > 0))
     throw InputError("--frequency-hz: must be positive");
   if (!(std::isfinite(a.noise_deg) && a.noise_deg >= 0)) throw InputError("--noise-deg: must be zero or positive");
+  wt::CampaignSpec spec;
+  spec.method = a.method == "free" ? wt::Method::free : wt::Method::forced;
+  spec.alpha_neutral_rad = alpha_m;
+  spec.amplitudes_rad = amplitudes;
+  spec.runs = a.runs;
+  spec.seed = a.seed;
+  spec.run.noise_rad = a.noise_deg * kDeg;
+  spec.run.cycles = a.cycles;
+  if (a.sample_rate_hz) spec.run.sample_rate_hz = *a.sample_rate_hz;
+  if (a.frequency_hz) spec.run.forcing_omega_rad_s = 2 * kPi * *a.frequency_hz;
+  spec.scale = a.scale;
+  spec.vbar_ratio = a.vbar_ratio;
+  spec.check_points = a.check_tables;
+  const wt::CampaignResult cr = wt::run_campaign(body, c, model, s, ms, mount, spec);
+  const double theta_s = cr.theta_static_rad;
+  const auto& first_free = cr.first_free;
+  const auto& first_forced = cr.first_forced;
 
   nlohmann::json sweep = nlohmann::json::array();
-  std::optional<wt::FreeResult> first_free;
-  std::optional<wt::ForcedResult> first_forced;
-  for (double amp : amplitudes) {
-    std::vector<double> cma, cmq, k;
-    nlohmann::json row = {{"amplitude_deg", capsule::degrees_as_given(amp)}};
-    for (int r = 0; r < a.runs; ++r) {
-      const wt::RunOptions o = run_one(amp, a.seed + static_cast<unsigned>(r));
-      if (a.method == "free") {
-        wt::FreeResult f = wt::free_oscillation(s, ms, mount, pm, o);
-        cma.push_back(f.Cm_alpha_minus_k2_Cmqdot);
-        cmq.push_back(f.Cmq_plus_Cmalphadot_cV);
-        k.push_back(f.k);
-        if (r == 0) {
-          row["omega_on_rad_s"] = f.wind_on.omega_rad_s;
-          row["omega_off_rad_s"] = f.wind_off.omega_rad_s;
-          row["mu_on_1_s"] = f.wind_on.mu_1_s;
-          row["mu_off_1_s"] = f.wind_off.mu_1_s;
-          if (!first_free) first_free = std::move(f);
-        }
-      } else {
-        wt::ForcedResult f = wt::forced_oscillation(s, ms, mount, pm, o);
-        cma.push_back(f.Cm_alpha_minus_k2_Cmqdot);
-        cmq.push_back(f.Cmq_plus_Cmalphadot_cV);
-        k.push_back(f.k);
-        if (r == 0) {
-          row["frequency_hz"] = f.omega_rad_s / (2 * std::numbers::pi);
-          row["amplitude_ratio"] = f.amplitude_ratio;
-          row["amplitude_ratio_unit"] = "rad per N m";
-          row["phase_deg"] = f.phase_deg;
-          if (!first_forced) first_forced = std::move(f);
-        }
-      }
+  for (const wt::AmplitudeResult& r : cr.sweep) {
+    nlohmann::json row = {{"amplitude_deg", capsule::degrees_as_given(r.amplitude_rad)}};
+    if (spec.method == wt::Method::free) {
+      row["omega_on_rad_s"] = r.omega_on_rad_s;
+      row["omega_off_rad_s"] = r.omega_off_rad_s;
+      row["mu_on_1_s"] = r.mu_on_1_s;
+      row["mu_off_1_s"] = r.mu_off_1_s;
+    } else {
+      row["frequency_hz"] = r.omega_rad_s / (2 * kPi);
+      row["amplitude_ratio"] = r.amplitude_ratio;
+      row["amplitude_ratio_unit"] = "rad per N m";
+      row["phase_deg"] = r.phase_deg;
     }
-    const Stat A = stat(cma), Q = stat(cmq);
-    row["k"] = stat(k).mean;
-    row["Cm_alpha_minus_k2_Cmqdot"] = A.mean;
-    row["Cmq_plus_Cmalphadot_cV"] = Q.mean;
+    row["k"] = r.k;
+    row["Cm_alpha_minus_k2_Cmqdot"] = r.Cm_alpha_minus_k2_Cmqdot.mean;
+    row["Cmq_plus_Cmalphadot_cV"] = r.Cmq_plus_Cmalphadot_cV.mean;
     if (a.runs > 1) {
-      row["Cm_alpha_minus_k2_Cmqdot_std_error"] = A.std_error;
-      row["Cmq_plus_Cmalphadot_cV_std_error"] = Q.std_error;
+      row["Cm_alpha_minus_k2_Cmqdot_std_error"] = r.Cm_alpha_minus_k2_Cmqdot.std_error;
+      row["Cmq_plus_Cmalphadot_cV_std_error"] = r.Cmq_plus_Cmalphadot_cV.std_error;
     }
     sweep.push_back(row);
   }
 
-  // Similarity: the flight's reduced frequency at the given condition, k_a = c omega_a / V.
-  const double w_a =
-      std::sqrt(std::max(0.0, -c.ref.area_m2 * a.flight_q_Pa * c.ref.length_m * pm.Cm_alpha(theta_s) / a.flight_Iy));
   nlohmann::json j = sweep[0];
   j["method"] = a.method;
   j["runs"] = a.runs;
   j["alpha_spring_neutral_deg"] = capsule::degrees_as_given(alpha_m);
   j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;  // the static equilibrium on the sting
   j["afterbody"] = aero::to_string(model);
-  j["delay_s"] = pm.delay_s();
-  // The model's own linearisation at the equilibrium: quasi-steady (omega -> 0, what capsule derivs
-  // gives) and at the test's frequency (the lag turned by e^{-i omega dt}: what (6.35)/(6.38) measure).
-  const double omega_test = first_free ? first_free->wind_on.omega_rad_s : first_forced->omega_rad_s;
-  const wt::LinearResponse at_k = pm.linear_response(theta_s, omega_test, ms.length_m / s.V_m_s);
-  j["model"] = {{"Cm_alpha", pm.Cm_alpha(theta_s)},
-                {"Cmq_plus_Cmalphadot_cV", pm.Cmq_plus_Cmalphadot_cV(theta_s)},
-                {"Cm_alpha_minus_k2_Cmqdot", at_k.in_phase},
-                {"Cmq_plus_Cmalphadot_cV_at_k", at_k.quadrature_cV},
-                {"k", ms.length_m * omega_test / s.V_m_s},
+  j["delay_s"] = cr.delay_s;
+  j["model"] = {{"Cm_alpha", cr.Cm_alpha},
+                {"Cmq_plus_Cmalphadot_cV", cr.Cmq_plus_Cmalphadot_cV},
+                {"Cm_alpha_minus_k2_Cmqdot", cr.at_test_frequency.in_phase},
+                {"Cmq_plus_Cmalphadot_cV_at_k", cr.at_test_frequency.quadrature_cV},
+                {"k", cr.k_test},
                 {"at_alpha_deg", (alpha_m + theta_s) / kDeg}};
-  {
-    // The wind-off tare: two forced runs at 0.8 and 1.2 of the wind-off resonance return the mount.
-    const double w0 = std::sqrt(mount.spring_Nm_rad / mount.inertia_kg_m2);
-    if (mount.damping_Nms_rad > 0) {
-      const wt::Mount id = wt::identify_mount(mount, run_one(amplitudes[0], a.seed), 0.8 * w0, 1.2 * w0);
-      j["mount_from_tare"] = {{"spring_Nm_rad", id.spring_Nm_rad}, {"damping_Nms_rad", id.damping_Nms_rad},
-                              {"inertia_kg_m2", id.inertia_kg_m2}};
-    }
-  }
+  if (cr.mount_from_tare)
+    j["mount_from_tare"] = {{"spring_Nm_rad", cr.mount_from_tare->spring_Nm_rad},
+                            {"damping_Nms_rad", cr.mount_from_tare->damping_Nms_rad},
+                            {"inertia_kg_m2", cr.mount_from_tare->inertia_kg_m2}};
   j["test_section"] = {{"mach", s.mach}, {"q_Pa", s.q_Pa}, {"p_Pa", s.p_Pa}, {"T_K", s.T_K}, {"T0_K", s.T0_K},
                        {"V_mps", s.V_m_s}, {"rho_kg_m3", s.rho_kg_m3}, {"reynolds_per_m", s.reynolds_per_m}};
   j["mount"] = {{"spring_Nm_rad", mount.spring_Nm_rad}, {"damping_Nms_rad", mount.damping_Nms_rad},
                 {"inertia_kg_m2", mount.inertia_kg_m2}};
   j["scale"] = a.scale;
   j["similarity"] = {{"k_tunnel", j["k"]},
-                     {"k_flight", c.ref.length_m * w_a / a.flight_V_mps},
+                     {"k_flight", wt::flight_reduced_frequency(c.ref, cr.Cm_alpha, a.flight_q_Pa, a.flight_V_mps, a.flight_Iy)},
                      {"flight", {{"q_Pa", a.flight_q_Pa}, {"V_mps", a.flight_V_mps}, {"Iy_kg_m2", a.flight_Iy}}}};
   if (amplitudes.size() > 1) j["sweep"] = sweep;
-  if (a.check_tables > 0) {
-    const wt::TableCheck tc = wt::check_tables(body, c, model, tables, a.check_tables, a.seed);
-    j["table_check"] = {{"points", tc.samples},
-                        {"max_front_Cm_error", tc.max_front_Cm_error},
-                        {"max_afterbody_Cm_error", tc.max_afterbody_Cm_error},
-                        {"front_Cm_range", tc.front_Cm_range},
-                        {"afterbody_Cm_range", tc.afterbody_Cm_range}};
-  }
+  if (const auto& tc = cr.table_check)
+    j["table_check"] = {{"points", tc->samples},
+                        {"max_front_Cm_error", tc->max_front_Cm_error},
+                        {"max_afterbody_Cm_error", tc->max_afterbody_Cm_error},
+                        {"front_Cm_range", tc->front_Cm_range},
+                        {"afterbody_Cm_range", tc->afterbody_Cm_range}};
 
   // The wind-on record of the first run: CSV and plot.
   const wt::Record& theta = first_free ? first_free->theta_on : first_forced->theta_on;
@@ -266,7 +207,7 @@ void run_tunnel(const TunnelArgs& a) {
           "set title 'forced oscillation, steady state: {:.3f} Hz, phase {:.2f} deg'\nset xlabel 't (s)'\n"
           "set ylabel 'theta (deg)'\nset y2label 'torque (N m)'\nset y2tics\nset grid\nplot $r using 1:2 with lines "
           "lw 2 title 'theta', $r using 1:3 axes x1y2 with lines dt 2 title 'torque'",
-          first_forced->omega_rad_s / (2 * std::numbers::pi), first_forced->phase_deg);
+          first_forced->omega_rad_s / (2 * kPi), first_forced->phase_deg);
     }
     render_gnuplot_png(a.plot, {d}, script, 1100, 600);
   }
@@ -277,7 +218,7 @@ void run_tunnel(const TunnelArgs& a) {
   fmt::print("{} oscillation, {} at alpha {:.3f} deg, scale {}, M {} q {} Pa (V {:.1f} m/s, Re/m {:.3g})\n", a.method,
              a.in.body_name(), alpha_m / kDeg, a.scale, s.mach, s.q_Pa, s.V_m_s, s.reynolds_per_m);
   fmt::print("  mount: K {} N m/rad, C {} N m s/rad, I {:.6g} kg m^2; afterbody {}, lag {:.3g} s\n", mount.spring_Nm_rad,
-             mount.damping_Nms_rad, mount.inertia_kg_m2, aero::to_string(model), pm.delay_s());
+             mount.damping_Nms_rad, mount.inertia_kg_m2, aero::to_string(model), cr.delay_s);
   for (const auto& r : sweep)
     fmt::print("  amplitude {:.2f} deg: k {:.4g}, C_m_alpha - k^2 C_m_qdot {:.5f}, C_mq + C_malphadot {:.5f} (c/V){}\n",
                r["amplitude_deg"].get<double>(), r["k"].get<double>(), r["Cm_alpha_minus_k2_Cmqdot"].get<double>(),
@@ -286,7 +227,7 @@ void run_tunnel(const TunnelArgs& a) {
                                         r["Cmq_plus_Cmalphadot_cV_std_error"].get<double>(), a.runs)
                           : std::string());
   fmt::print("  the model's own linearisation at {:.3f} deg: C_m_alpha {:.5f}, C_mq + C_malphadot {:.5f}\n",
-             (alpha_m + theta_s) / kDeg, pm.Cm_alpha(theta_s), pm.Cmq_plus_Cmalphadot_cV(theta_s));
+             (alpha_m + theta_s) / kDeg, cr.Cm_alpha, cr.Cmq_plus_Cmalphadot_cV);
   if (j.contains("table_check"))
     fmt::print("  tables against the panel model at {} points: front C_m within {:.2e} (range {:.3g}), afterbody C_m within "
                "{:.2e} (range {:.3g})\n",

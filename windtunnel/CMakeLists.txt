@@ -3,6 +3,7 @@ add_library(capsule_windtunnel
   src/test_section.cpp
   src/signal_fit.cpp
   src/tunnel.cpp
+  src/campaign.cpp
 )
 add_library(capsule::windtunnel ALIAS capsule_windtunnel)
 target_include_directories(capsule_windtunnel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
