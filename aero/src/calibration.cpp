@@ -60,32 +60,12 @@ StaticDerivatives model_static_derivatives(const SplitBody& body, double alpha, 
 std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondition& flow, const AfterbodyModel& model,
                                          const Reference& ref, double a0, double a1, double step) {
   if (!(a1 > a0 && step > 0)) throw InputError("--alpha-range-deg: the range must be increasing");
-  auto cm = [&](double a) { return body.coefficients(a, flow, model, ref).Cm; };
-  // Outward from alpha = 0 (or from the end of the range nearest it): the first bracket met on
-  // each side; the nearer of the two.
-  auto scan = [&](double from, double to, int dir) -> std::optional<std::pair<double, double>> {
-    double a_prev = from, m_prev = cm(from);
-    for (int i = 1;; ++i) {
-      double a = from + dir * i * step;
-      if (dir * (a - to) > 0) a = to;
-      const double m = cm(a);
-      const double lo = dir > 0 ? a_prev : a, hi = dir > 0 ? a : a_prev;
-      const double m_lo = dir > 0 ? m_prev : m, m_hi = dir > 0 ? m : m_prev;
-      if (m_lo >= 0 && m_hi < 0) return std::pair{lo, hi};
-      if (a == to) return std::nullopt;
-      a_prev = a;
-      m_prev = m;
-    }
-  };
-  const double start = std::clamp(0.0, a0, a1);
-  std::optional<std::pair<double, double>> bracket = start < a1 ? scan(start, a1, +1) : std::nullopt;
-  if (start > a0) {
-    const auto down = scan(start, a0, -1);
-    if (down && (!bracket || std::abs(down->second) < std::abs(bracket->first))) bracket = down;
-  }
-  if (!bracket) return std::nullopt;
+  const MomentCurve cm = [&](double a) { return body.coefficients(a, flow, model, ref).Cm; };
+  // Converged to Boost's eps_tolerance(36): a relative 3e-11, far inside any derivative's step.
+  const std::optional<double> alpha = nearest_stable_trim(cm, a0, a1, step, {0.0, 36});
+  if (!alpha) return std::nullopt;
   ModelTrim t;
-  t.alpha_rad = cm(bracket->first) == 0 ? bracket->first : root(cm, bracket->first, bracket->second);
+  t.alpha_rad = *alpha;
   t.at_trim = body.coefficients(t.alpha_rad, flow, model, ref);
   t.derivatives = model_static_derivatives(body, t.alpha_rad, flow, model, ref);
   t.Cm_alpha = t.derivatives.Cm_alpha;

@@ -223,16 +223,14 @@ std::vector<TableTrim> table_trims(const AeroTable& t) {
     }
     std::vector<TableSample> s;
     for (double a : alpha) s.push_back(t.lookup(m, a, 0.0));
-    std::optional<std::size_t> best;
-    for (std::size_t i = 0; i + 1 < alpha.size(); ++i) {
-      const double c0 = s[i].get(Coef::Cm), c1 = s[i + 1].get(Coef::Cm);
-      if (c0 >= 0 && c1 < 0 && (!best || std::abs(alpha[i]) < std::abs(alpha[*best]))) best = i;
-    }
-    if (best) {
-      const std::size_t i = *best;
-      const double c0 = s[i].get(Coef::Cm), c1 = s[i + 1].get(Coef::Cm), da = alpha[i + 1] - alpha[i];
+    // The one trim finder on the interpolant (linear between the alphas: its secant is exact).
+    std::vector<double> cm;
+    for (const TableSample& x : s) cm.push_back(x.get(Coef::Cm));
+    if (const auto trim = nearest_stable_trim(find_trims(alpha, cm, nullptr))) {
+      const std::size_t i = trim->cell;
+      const double c0 = cm[i], c1 = cm[i + 1], da = alpha[i + 1] - alpha[i];
       tr.found = true;
-      tr.alpha_rad = alpha[i] + c0 / (c0 - c1) * da;
+      tr.alpha_rad = trim->alpha_rad;
       const TableSample at = t.lookup(m, tr.alpha_rad, 0.0);
       tr.CL = at.get(Coef::CL);
       tr.CD = at.get(Coef::CD);

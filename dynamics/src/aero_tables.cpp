@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/core.h>
 
+#include "capsule/aero/trim.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
@@ -15,15 +16,11 @@ std::vector<TrimmedRow> trimmed_rows(const aero::AeroTable& table, double mass_k
   const auto& alphas = table.alpha_rad();
   std::vector<TrimmedRow> rows;
   for (double mach : table.mach()) {
-    auto cm = [&](double a) { return table.lookup(mach, a, 0.0).get(aero::Coef::Cm); };
-    std::optional<double> best;
-    for (std::size_t i = 0; i + 1 < alphas.size(); ++i) {
-      const double a0 = alphas[i], a1 = alphas[i + 1];
-      const double m0 = cm(a0), m1 = cm(a1);
-      if (!(m0 >= 0 && m1 < 0)) continue;  // stable: C_m falls through zero
-      const double a = a0 + (a1 - a0) * m0 / (m0 - m1);  // the interpolant is linear here
-      if (!best || std::abs(a) < std::abs(*best)) best = a;
-    }
+    // The interpolant is linear between the table's alphas: the one trim finder's secant is exact.
+    std::vector<double> cm(alphas.size());
+    for (std::size_t i = 0; i < alphas.size(); ++i) cm[i] = table.lookup(mach, alphas[i], 0.0).get(aero::Coef::Cm);
+    const auto trim = aero::nearest_stable_trim(aero::find_trims(alphas, cm, nullptr));
+    const std::optional<double> best = trim ? std::optional(trim->alpha_rad) : std::nullopt;
     if (!best)
       throw InputError(fmt::format("{}: no stable trim (C_m falling through zero at beta = 0) at Mach {:g} in the "
                                    "table's alpha range",

@@ -11,6 +11,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <fmt/core.h>
 
+#include "capsule/aero/trim.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/common/error.hpp"
 
@@ -256,17 +257,13 @@ std::optional<PitchDerivatives> PitchTables::derivatives(double mach) const {
   const std::size_t na = alpha_.size();
   std::vector<double> cm(na);
   for (std::size_t ia = 0; ia < na; ++ia) cm[ia] = at(mach, alpha_[ia]).Cm;
-  std::optional<std::size_t> best;
-  for (std::size_t ia = 0; ia + 1 < na; ++ia)
-    if (cm[ia] >= 0.0 && cm[ia + 1] < 0.0) {
-      const bool nearer = !best || std::abs(alpha_[ia]) < std::abs(alpha_[*best]);
-      if (nearer) best = ia;
-    }
-  if (!best) return std::nullopt;
-  const std::size_t i = *best;
+  // The stable trim nearest 0 of the interpolant (linear between the alphas: the secant is exact).
+  const std::optional<aero::CmRoot> trim = aero::nearest_stable_trim(aero::find_trims(alpha_, cm, nullptr));
+  if (!trim) return std::nullopt;
+  const std::size_t i = trim->cell;  // C_m(alpha_i) >= 0 > C_m(alpha_i+1)
   const double da = alpha_[i + 1] - alpha_[i];
   PitchDerivatives d;
-  d.alpha_trim_rad = alpha_[i] + cm[i] / (cm[i] - cm[i + 1]) * da;
+  d.alpha_trim_rad = trim->alpha_rad;
   const Sample lo = at(mach, alpha_[i]), hi = at(mach, alpha_[i + 1]);
   d.Cm_alpha = (hi.Cm - lo.Cm) / da;
   d.CL_alpha = (hi.CL - lo.CL) / da;

@@ -222,55 +222,20 @@ std::vector<aero::TrimAnalysis> find_trims_at(const aero::NewtonianSolver& solve
   flow.validate();
   for (const auto& r : refs) r.validate();
   // The scan of aero::find_trims, its geometry once for every reference.
-  const int n = std::max(2, static_cast<int>(std::ceil((o.alpha_max_rad - o.alpha_min_rad) / o.scan_step_rad)) + 1);
+  const std::vector<double> alpha = aero::trim_scan_alphas(o.alpha_min_rad, o.alpha_max_rad, o.scan_step_rad);
+  const std::size_t n = alpha.size();
   std::vector<aero::Attitude> scan(n);
-  for (int i = 0; i < n; ++i) scan[i] = {o.alpha_min_rad + (o.alpha_max_rad - o.alpha_min_rad) * i / (n - 1), beta};
+  for (std::size_t i = 0; i < n; ++i) scan[i] = {alpha[i], beta};
   const auto geo = solver.geometry(scan);
-  std::atomic<std::size_t> evaluated{static_cast<std::size_t>(n)};
+  std::atomic<std::size_t> evaluated{n};
 
   std::vector<aero::TrimAnalysis> out(refs.size());
   tbb::parallel_for(std::size_t(0), refs.size(), [&](std::size_t r) {
     const aero::AeroCase c{flow, model, refs[r]};
     std::vector<double> cm(n);
-    for (int i = 0; i < n; ++i) cm[i] = aero::evaluate(geo[i], flow, model, refs[r]).total.Cm;
+    for (std::size_t i = 0; i < n; ++i) cm[i] = aero::evaluate(geo[i], flow, model, refs[r]).total.Cm;
     std::size_t own = 0;
-    // Each refinement point is this reference's own: its geometry is computed for it alone.
-    auto at = [&](double alpha) {
-      ++own;
-      return aero::evaluate(solver.geometry(aero::Attitude{alpha, beta}), flow, model, refs[r]);
-    };
-    auto f = [&](double alpha) { return at(alpha).total.Cm; };
-    aero::TrimAnalysis& A = out[r];
-    for (int i = 0; i < n; ++i) {
-      double root;
-      if (cm[i] == 0.0) {
-        root = scan[i].alpha_rad;
-      } else if (i + 1 == n) {
-        continue;
-      } else if (cm[i] * cm[i + 1] < 0.0) {
-        double lo = scan[i].alpha_rad, hi = scan[i + 1].alpha_rad;
-        boost::uintmax_t iterations = 100;
-        const auto tol = [&](double x, double y) { return std::abs(x - y) < o.tolerance_rad; };
-        const auto bracket = boost::math::tools::toms748_solve(f, lo, hi, cm[i], cm[i + 1], tol, iterations);
-        root = 0.5 * (bracket.first + bracket.second);
-      } else {
-        continue;
-      }
-      aero::TrimPoint t;
-      t.alpha_rad = root;
-      t.result = at(root);
-      t.derivatives = aero::static_derivatives(solver, aero::Attitude{root, beta}, c, o.derivative_step_rad);
-      own += 4;
-      t.stable = t.derivatives.Cm_alpha < 0.0;
-      t.x_cp_minus_ref_m = t.result.total.x_cp_m - c.ref.point_B.x();
-      A.trims.push_back(t);
-    }
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < A.trims.size(); ++i)
-      if (A.trims[i].stable && std::abs(A.trims[i].alpha_rad) < best) {
-        best = std::abs(A.trims[i].alpha_rad);
-        A.primary = i;
-      }
+    out[r] = aero::trims_on_scan(solver, beta, c, o, alpha, cm, &own);
     evaluated += own;
   });
   if (attitudes_evaluated) *attitudes_evaluated = evaluated;
