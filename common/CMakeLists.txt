@@ -3,6 +3,7 @@
 add_library(capsule_common
   src/units.cpp
   src/atomic_file.cpp
+  src/csv.cpp
 )
 add_library(capsule::common ALIAS capsule_common)
 target_include_directories(capsule_common PUBLIC

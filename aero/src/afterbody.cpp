@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/convex_hull.hpp"
 #include "capsule/geometry/ray_scene.hpp"
@@ -226,11 +227,11 @@ AfterbodyTable AfterbodyTable::read(const std::filesystem::path& path) {
       continue;
     }
     std::array<double, 4> r{};
-    std::stringstream ss(line);
-    std::string field;
+    std::vector<std::string> fields = split_csv_line(line);
+    if (!fields.empty() && !line.empty() && line.back() == ',') fields.pop_back();  // a trailing comma ends the row
     std::size_t k = 0;
     const std::size_t want = two_d ? 4 : 3;
-    while (std::getline(ss, field, ',')) {
+    for (const std::string& field : fields) {
       double v = 0;
       const auto [p, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
       if (k >= want || ec != std::errc() || p != field.data() + field.size() || !std::isfinite(v))

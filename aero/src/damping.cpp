@@ -15,6 +15,7 @@
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {
@@ -48,25 +49,6 @@ std::string number_text(double x) {
   return os.str();
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(line);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-double parse_number(const std::string& text, const std::string& where) {
-  std::string t = text;
-  t.erase(0, t.find_first_not_of(" \t"));
-  t.erase(t.find_last_not_of(" \t\r") + 1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
-    throw InputError(where + ": '" + text + "' is not a finite number");
-  return v;
-}
 
 }  // namespace
 
@@ -234,7 +216,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
       if (line.rfind("# diameter_m = ", 0) == 0) {
         const std::string rest = line.substr(15);
         const std::size_t open = rest.find(" (");
-        const double D = parse_number(rest.substr(0, open), at_line + " (the diameter)");
+        const double D = parse_csv_number(rest.substr(0, open), at_line + " (the diameter)");
         if (!(D > 0)) throw InputError(at_line + ": the diameter must be positive");
         diameter = D;
         if (open != std::string::npos && rest.back() == ')') diameter_source = rest.substr(open + 2, rest.size() - open - 3);
@@ -248,10 +230,10 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
       have_header = true;
       continue;
     }
-    const auto f = split(line, ',');
+    const auto f = split_csv_line(line);
     if (f.size() != kFields) throw InputError(at_line + ": expected " + std::to_string(kFields) + " fields");
     std::array<double, kFields> v{};
-    for (std::size_t k = 0; k < kFields; ++k) v[k] = parse_number(f[k], at_line);
+    for (std::size_t k = 0; k < kFields; ++k) v[k] = parse_csv_number(f[k], at_line);
     DampingRow r{v[0], v[1] * kDeg, v[2], v[3], v[4], v[5]};
     if (!(r.mach > 1.0)) throw InputError(at_line + ": the Mach number " + f[0] + " is not above 1");
     if (!rows.empty() && !(r.mach > rows.back().mach))

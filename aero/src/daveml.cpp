@@ -17,6 +17,7 @@
 #include <pugixml.hpp>
 
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/interpolation.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh.hpp"
 
@@ -164,32 +165,6 @@ std::string number_block(const std::vector<double>& v, std::size_t per_line, con
   return s;
 }
 
-// Bracketing index and weight along one axis (as AeroTable::lookup, plus optional extrapolation).
-struct Bracket {
-  std::size_t i0 = 0, i1 = 0;
-  double w = 0.0;  // weight of i1
-};
-Bracket bracket(const std::vector<double>& axis, double x, bool below, bool above) {
-  Bracket b;
-  const std::size_t n = axis.size();
-  if (n == 1) return b;
-  if (x <= axis.front()) {
-    b.i1 = 1;
-    if (below && x < axis.front()) b.w = (x - axis[0]) / (axis[1] - axis[0]);
-    return b;
-  }
-  if (x >= axis.back()) {
-    b.i0 = n - 2;
-    b.i1 = n - 1;
-    b.w = above && x > axis.back() ? (x - axis[n - 2]) / (axis[n - 1] - axis[n - 2]) : 1.0;
-    return b;
-  }
-  const auto it = std::upper_bound(axis.begin(), axis.end(), x);
-  b.i1 = static_cast<std::size_t>(it - axis.begin());
-  b.i0 = b.i1 - 1;
-  b.w = (x - axis[b.i0]) / (axis[b.i1] - axis[b.i0]);
-  return b;
-}
 
 // ---- reading ----
 

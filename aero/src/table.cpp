@@ -12,6 +12,8 @@
 
 #include "capsule/aero/daveml.hpp"
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/csv.hpp"
+#include "capsule/common/interpolation.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {
@@ -28,60 +30,11 @@ void check_axis(const std::vector<double>& axis, const char* name) {
   }
 }
 
-// Bracketing index and weight along one axis, clamped.
-struct Bracket {
-  std::size_t i0 = 0, i1 = 0;
-  double w = 0.0;  // weight of i1
-  bool clamped = false;
-};
-Bracket bracket(const std::vector<double>& axis, double x) {
-  Bracket b;
-  if (axis.size() == 1) {
-    b.clamped = x != axis[0];
-    return b;
-  }
-  if (x <= axis.front()) {
-    b.i1 = 1;
-    b.clamped = x < axis.front();
-    return b;
-  }
-  if (x >= axis.back()) {
-    b.i0 = axis.size() - 2;
-    b.i1 = axis.size() - 1;
-    b.w = 1.0;
-    b.clamped = x > axis.back();
-    return b;
-  }
-  const auto it = std::upper_bound(axis.begin(), axis.end(), x);
-  b.i1 = static_cast<std::size_t>(it - axis.begin());
-  b.i0 = b.i1 - 1;
-  b.w = (x - axis[b.i0]) / (axis[b.i1] - axis[b.i0]);
-  return b;
-}
 
 std::string slot_name(int slot) {
   return slot == 0 ? "total" : std::string(geometry::to_string(geometry::kAllParts[slot - 1]));
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(line);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-double parse_number(const std::string& text, const std::string& where) {
-  std::string t = text;
-  t.erase(0, t.find_first_not_of(" \t"));
-  t.erase(t.find_last_not_of(" \t\r") + 1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
-    throw InputError(where + ": '" + text + "' is not a finite number");
-  return v;
-}
 
 std::size_t find_index(const std::vector<double>& axis, double v) {
   const auto it = std::lower_bound(axis.begin(), axis.end(), v - 1e-9 * (1 + std::abs(v)));
@@ -219,23 +172,23 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
       continue;
     }
     if (header.empty()) {
-      header = split(line, ',');
+      header = split_csv_line(line);
       std::vector<std::string> expect = {"mach", "alpha_deg", "beta_deg", "part"};
       for (const char* n : kCoefNames) expect.emplace_back(n);
       if (header != expect) throw InputError(at_line + ": unexpected header row");
       continue;
     }
-    const auto f = split(line, ',');
+    const auto f = split_csv_line(line);
     if (f.size() != header.size()) throw InputError(at_line + ": expected " + std::to_string(header.size()) + " fields");
     Row r;
-    r.m = parse_number(f[0], at_line);
-    r.a = parse_number(f[1], at_line) * kDeg;
-    r.b = parse_number(f[2], at_line) * kDeg;
+    r.m = parse_csv_number(f[0], at_line);
+    r.a = parse_csv_number(f[1], at_line) * kDeg;
+    r.b = parse_csv_number(f[2], at_line) * kDeg;
     r.slot = -1;
     for (int s = 0; s < kSlots; ++s)
       if (f[3] == slot_name(s)) r.slot = s;
     if (r.slot < 0) throw InputError(at_line + ": unknown part '" + f[3] + "'");
-    for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_number(f[4 + j], at_line);
+    for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_csv_number(f[4 + j], at_line);
     rows.push_back(r);
   }
   if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");

@@ -14,6 +14,7 @@
 #include "capsule/aero/trim.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/interpolation.hpp"
 
 namespace capsule::dynamics {
 namespace odeint = boost::numeric::odeint;
@@ -33,12 +34,8 @@ struct Cell {
   bool clamped = false;
 };
 Cell locate(const std::vector<double>& grid, double x) {
-  const std::size_t n = grid.size();
-  if (n == 1) return {0, 0.0, x != grid[0]};
-  if (x <= grid.front()) return {0, 0.0, x < grid.front()};
-  if (x >= grid.back()) return {n - 2, 1.0, x > grid.back()};
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(grid.begin(), grid.end(), x) - grid.begin()) - 1;
-  return {i, (x - grid[i]) / (grid[i + 1] - grid[i]), false};
+  const Bracket b = bracket(grid, x);
+  return {b.i0, b.w, b.clamped};
 }
 
 }  // namespace
