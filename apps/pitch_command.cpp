@@ -275,7 +275,7 @@ void run_pitch(const PitchArgs& a) {
     const LiftUpBank lb = lift_up_bank(s0, a.entry_altitude_km * km, a.inclination_deg * kDeg, *atm, *lt.tables, derivs, a.ld);
     ld_trim = lb.ld_at_trim;
     bank.sigma0_rad = lb.sigma0_rad;
-    path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
+    path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "tables")));
   } else {
     check_given(a);
     const PitchDerivatives d = given_derivatives(given, vehicle, D.m);

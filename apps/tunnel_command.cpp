@@ -96,20 +96,20 @@ void run_tunnel(const TunnelArgs& a) {
   if (a.frequency_hz && !(std::isfinite(*a.frequency_hz) && *a.frequency_hz > 0))
     throw InputError("--frequency-hz: must be positive");
   if (!(std::isfinite(a.noise_deg) && a.noise_deg >= 0)) throw InputError("--noise-deg: must be zero or positive");
-  wt::CampaignSpec spec;
-  spec.method = a.method == "free" ? wt::Method::free : wt::Method::forced;
-  spec.alpha_neutral_rad = alpha_m;
-  spec.amplitudes_rad = amplitudes;
-  spec.runs = a.runs;
-  spec.seed = a.seed;
-  spec.run.noise_rad = a.noise_deg * kDeg;
-  spec.run.cycles = a.cycles;
-  if (a.sample_rate_hz) spec.run.sample_rate_hz = *a.sample_rate_hz;
-  if (a.frequency_hz) spec.run.forcing_omega_rad_s = 2 * kPi * *a.frequency_hz;
-  spec.scale = a.scale;
-  spec.vbar_ratio = a.vbar_ratio;
-  spec.check_points = a.check_tables;
-  const wt::CampaignResult cr = wt::run_campaign(body, c, model, s, ms, mount, spec);
+  wt::CampaignSpec campaign;
+  campaign.method = a.method == "free" ? wt::Method::free : wt::Method::forced;
+  campaign.alpha_neutral_rad = alpha_m;
+  campaign.amplitudes_rad = amplitudes;
+  campaign.runs = a.runs;
+  campaign.seed = a.seed;
+  campaign.run.noise_rad = a.noise_deg * kDeg;
+  campaign.run.cycles = a.cycles;
+  if (a.sample_rate_hz) campaign.run.sample_rate_hz = *a.sample_rate_hz;
+  if (a.frequency_hz) campaign.run.forcing_omega_rad_s = 2 * kPi * *a.frequency_hz;
+  campaign.scale = a.scale;
+  campaign.vbar_ratio = a.vbar_ratio;
+  campaign.check_points = a.check_tables;
+  const wt::CampaignResult cr = wt::run_campaign(body, c, model, s, ms, mount, campaign);
   const double theta_s = cr.theta_static_rad;
   const auto& first_free = cr.first_free;
   const auto& first_forced = cr.first_forced;
@@ -117,7 +117,7 @@ void run_tunnel(const TunnelArgs& a) {
   nlohmann::json sweep = nlohmann::json::array();
   for (const wt::AmplitudeResult& r : cr.sweep) {
     nlohmann::json row = {{"amplitude_deg", capsule::degrees_as_given(r.amplitude_rad)}};
-    if (spec.method == wt::Method::free) {
+    if (campaign.method == wt::Method::free) {
       row["omega_on_rad_s"] = r.omega_on_rad_s;
       row["omega_off_rad_s"] = r.omega_off_rad_s;
       row["mu_on_1_s"] = r.mu_on_1_s;

@@ -140,13 +140,13 @@ double prandtl_meyer_mach(double nu_rad, double gamma) {
 
 void ReattachmentParams::validate() const {
   if (turn_rad && !(std::isfinite(*turn_rad) && *turn_rad > 0 && *turn_rad < kPi))
-    throw InputError("--afterbody: reattachment turn_deg must lie in (0, 180), got " + num(*turn_rad / kDeg));
+    throw InputError("afterbody", "reattachment turn_deg must lie in (0, 180), got " + num(*turn_rad / kDeg));
   if (q_ratio && !(std::isfinite(*q_ratio) && *q_ratio >= 0 && *q_ratio <= 10))
-    throw InputError("--afterbody: reattachment q_ratio must lie in [0, 10], got " + num(*q_ratio));
+    throw InputError("afterbody", "reattachment q_ratio must lie in [0, 10], got " + num(*q_ratio));
   if (!(std::isfinite(edge_mach) && edge_mach >= 1.0 && edge_mach < 50))
-    throw InputError("--afterbody: reattachment edge_mach must lie in [1, 50), got " + num(edge_mach));
+    throw InputError("afterbody", "reattachment edge_mach must lie in [1, 50), got " + num(edge_mach));
   if (!(std::isfinite(base_cp) && base_cp > -10 && base_cp < 2))
-    throw InputError("--afterbody: reattachment base_cp must lie in (-10, 2), got " + num(base_cp));
+    throw InputError("afterbody", "reattachment base_cp must lie in (-10, 2), got " + num(base_cp));
 }
 
 ShearLayer shear_layer(const ReattachmentParams& p, const FlowCondition& flow) {
@@ -160,14 +160,14 @@ ShearLayer shear_layer(const ReattachmentParams& p, const FlowCondition& flow) {
     return s;
   }
   if (!std::isfinite(flow.mach))
-    throw InputError("--afterbody: the expansion of the reattachment model needs a finite Mach number (at M -> "
+    throw InputError("afterbody", "the expansion of the reattachment model needs a finite Mach number (at M -> "
                      "infinity it gives q_ratio -> 0); give turn_deg and q_ratio");
   const double g = flow.gamma, M = flow.mach;
   // Total pressure behind the normal shock over p_inf (Rayleigh pitot), and the base pressure.
   const double p02 = 1.0 + 0.5 * g * M * M * rayleigh_pitot_cp_max(M, g);
   const double pb = 1.0 + 0.5 * g * M * M * p.base_cp;
   if (!(pb > 0 && pb < p02))
-    throw InputError("--afterbody: base_cp " + num(p.base_cp) + " gives no expansion at M " + num(M));
+    throw InputError("afterbody", "base_cp " + num(p.base_cp) + " gives no expansion at M " + num(M));
   // Isentropic expansion from p02 to p_b: (1 + (g-1)/2 M_b^2)^(g/(g-1)) = p02 / p_b.
   const double Mb = std::sqrt((std::pow(p02 / pb, (g - 1) / g) - 1) * 2 / (g - 1));
   s.base_mach = Mb;
@@ -295,20 +295,20 @@ AfterbodyModel parse_afterbody_model(std::string_view text) {
       const std::string_view val = eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
       const auto [p, ec] = std::from_chars(val.data(), val.data() + val.size(), v);
       if (eq == std::string_view::npos || ec != std::errc() || p != val.data() + val.size())
-        throw InputError("--afterbody: '" + std::string(item) +
+        throw InputError("afterbody", "'" + std::string(item) +
                          "' is not KEY=NUMBER (keys: turn_deg, q_ratio, edge_mach, base_cp)");
       if (key == "turn_deg") m.reattachment.turn_rad = v * kDeg;
       else if (key == "q_ratio") m.reattachment.q_ratio = v;
       else if (key == "edge_mach") m.reattachment.edge_mach = v;
       else if (key == "base_cp") m.reattachment.base_cp = v;
       else
-        throw InputError("--afterbody: unknown reattachment parameter '" + std::string(key) +
+        throw InputError("afterbody", "unknown reattachment parameter '" + std::string(key) +
                          "' (keys: turn_deg, q_ratio, edge_mach, base_cp)");
     }
     m.reattachment.validate();
     return m;
   }
-  throw InputError("--afterbody: expected newtonian, reattachment[:KEY=V,...] or table:FILE, got '" +
+  throw InputError("afterbody", "expected newtonian, reattachment[:KEY=V,...] or table:FILE, got '" +
                    std::string(text) + "'");
 }
 
@@ -744,8 +744,8 @@ std::ostream& operator<<(std::ostream& os, const SplitPartial& p) {
 SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowCondition& flow, const AfterbodyModel& model,
                                    const Reference& ref, double h) {
   if (!(std::isfinite(h) && h >= kMinSplitStepRad * (1 - 1e-12) && h <= 5 * kDeg))
-    throw InputError("--step-deg: the split-model step must lie in [0.01, 5] deg, got " + num(h / kDeg));
-  if (!std::isfinite(a0)) throw InputError("--alpha0-deg: not a finite angle");
+    throw InputError("step_deg", "the split-model step must lie in [0.01, 5] deg, got " + num(h / kDeg));
+  if (!std::isfinite(a0)) throw InputError("alpha0_deg", "not a finite angle");
   SplitDerivatives d;
   d.alpha0_rad = a0;
   d.step_rad = h;

@@ -59,7 +59,7 @@ StaticDerivatives model_static_derivatives(const SplitBody& body, double alpha, 
 
 std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondition& flow, const AfterbodyModel& model,
                                          const Reference& ref, double a0, double a1, double step) {
-  if (!(a1 > a0 && step > 0)) throw InputError("--alpha-range-deg: the range must be increasing");
+  if (!(a1 > a0 && step > 0)) throw InputError("alpha_range_deg", "the range must be increasing");
   const MomentCurve cm = [&](double a) { return body.coefficients(a, flow, model, ref).Cm; };
   // Converged to Boost's eps_tolerance(36): a relative 3e-11, far inside any derivative's step.
   const std::optional<double> alpha = nearest_stable_trim(cm, a0, a1, step, {0.0, 36});
@@ -76,14 +76,14 @@ std::optional<ModelTrim> find_model_trim(const SplitBody& body, const FlowCondit
 Calibration calibrate_reattachment(const SplitBody& body, const FlowCondition& flow, const Reference& ref, double target,
                                    std::optional<double> target_ld, double turn_rad) {
   if (!(std::isfinite(target) && target > 0 && target < 0.7))
-    throw InputError("--target-trim-deg: must lie in (0, 40) deg, got " + deg(target));
+    throw InputError("target_trim_deg", "must lie in (0, 40) deg, got " + deg(target));
   if (target_ld && !(std::isfinite(*target_ld) && *target_ld > 0 && *target_ld < 2))
-    throw InputError("--target-ld: the L/D magnitude must lie in (0, 2)");
+    throw InputError("target_ld", "the L/D magnitude must lie in (0, 2)");
   auto cm_at_target = [&](double nu, double eta) { return body.coefficients(target, flow, reattachment(nu, eta), ref).Cm; };
   auto eta_for = [&](double nu) {
     const double c0 = cm_at_target(nu, 0.0), c1 = cm_at_target(nu, 10.0);
     if (!(c0 > 0 && c1 < 0))
-      throw InputError("--target-trim-deg: no q_ratio in [0, 10] trims the capsule at " + deg(target) +
+      throw InputError("target_trim_deg", "no q_ratio in [0, 10] trims the capsule at " + deg(target) +
                        " deg with turn " + deg(nu) + " deg (C_m there is " + std::to_string(c0) + " without the turned stream, " +
                        std::to_string(c1) + " with q_ratio 10)");
     return root([&](double e) { return cm_at_target(nu, e); }, 0.0, 10.0);

@@ -261,12 +261,12 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
 
 DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const AfterbodyModel& model,
                                  const std::vector<double>& mach, const DampingOptions& opt) {
-  if (mach.empty()) throw InputError("--table-mach: empty list");
+  if (mach.empty()) throw InputError("table_mach", "empty list");
   for (std::size_t i = 0; i < mach.size(); ++i) {
     if (!(std::isfinite(mach[i]) && mach[i] > 1.0))
-      throw InputError("--table-mach: the damping table's Mach numbers must be finite and above 1, got " +
+      throw InputError("table_mach", "the damping table's Mach numbers must be finite and above 1, got " +
                        number_text(mach[i]));
-    if (i > 0 && !(mach[i] > mach[i - 1])) throw InputError("--table-mach: the Mach numbers must ascend strictly");
+    if (i > 0 && !(mach[i] > mach[i - 1])) throw InputError("table_mach", "the Mach numbers must ascend strictly");
   }
   std::vector<DampingRow> rows;
   rows.reserve(mach.size());
@@ -276,7 +276,7 @@ DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const
     cm.flow.validate();
     const auto t = find_model_trim(body, cm.flow, model, cm.ref);
     if (!t)
-      throw InputError("--table-mach: no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
+      throw InputError("table_mach", "no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
                        to_string(model));
     const DampingDerivatives d = damping_derivatives(body, t->alpha_rad, cm, model, opt);
     rows.push_back({m, t->alpha_rad, d.CL_alpha, d.Cm_alpha, d.Cmq_cV, d.Cmalphadot_cV});

@@ -10,7 +10,7 @@ namespace capsule::aero {
 
 void EricssonInput::validate() const {
   if (!(std::isfinite(vbar_ratio) && vbar_ratio > 0))
-    throw InputError("--vbar-ratio: V_bar / V must be a positive number, got " + std::to_string(vbar_ratio));
+    throw InputError("vbar_ratio", "V_bar / V must be a positive number, got " + std::to_string(vbar_ratio));
 }
 
 EricssonDerivatives ericsson(const EricssonInput& in) {

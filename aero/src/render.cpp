@@ -112,26 +112,26 @@ RenderView parse_render_view(std::string_view text) {
   if (t == "freestream" || t == "free-stream") return RenderView::freestream;
   if (t == "side") return RenderView::side;
   if (t == "oblique") return RenderView::oblique;
-  throw InputError("--view: unknown view '" + std::string(text) + "' (use freestream, side or oblique)");
+  throw InputError("view", "unknown view '" + std::string(text) + "' (use freestream, side or oblique)");
 }
 Projection parse_projection(std::string_view text) {
   const std::string t = lower(text);
   if (t == "ortho" || t == "orthographic") return Projection::orthographic;
   if (t == "perspective") return Projection::perspective;
-  throw InputError("--projection: unknown projection '" + std::string(text) + "' (use ortho or perspective)");
+  throw InputError("projection", "unknown projection '" + std::string(text) + "' (use ortho or perspective)");
 }
 RenderField parse_render_field(std::string_view text) {
   const std::string t = lower(text);
   if (t == "cp") return RenderField::cp;
   if (t == "wetted-fraction" || t == "wetted_fraction") return RenderField::wetted_fraction;
   if (t == "parts" || t == "part") return RenderField::parts;
-  throw InputError("--field: unknown field '" + std::string(text) + "' (use cp, wetted-fraction or parts)");
+  throw InputError("field", "unknown field '" + std::string(text) + "' (use cp, wetted-fraction or parts)");
 }
 ColorMap parse_colormap(std::string_view text) {
   const std::string t = lower(text);
   if (t == "turbo") return ColorMap::turbo;
   if (t == "viridis") return ColorMap::viridis;
-  throw InputError("--colormap: unknown colour map '" + std::string(text) + "' (use turbo or viridis)");
+  throw InputError("colormap", "unknown colour map '" + std::string(text) + "' (use turbo or viridis)");
 }
 std::string to_string(RenderView v) {
   switch (v) {

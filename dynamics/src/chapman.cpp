@@ -89,33 +89,33 @@ std::ostream& operator<<(std::ostream& os, const ChapmanSample& s) {
 }
 
 void ChapmanInput::validate() const {
-  auto bad = [](const std::string& flag, const std::string& what, double v) {
-    throw InputError(flag + ": " + what + ", got " + num(v));
+  auto bad = [](const char* field, const std::string& what, double v) {
+    throw InputError(field, what + ", got " + num(v));
   };
   if (!(std::isfinite(lift_to_drag) && std::abs(lift_to_drag) <= 2.0))
-    bad("--ld", "L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5)", lift_to_drag);
+    bad("ld", "L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5)", lift_to_drag);
   if (!(std::isfinite(ballistic_coefficient_m2_kg) && ballistic_coefficient_m2_kg > 1e-5 &&
         ballistic_coefficient_m2_kg < 1.0))
-    bad("--ballistic-coefficient", "B = C_D S / (2m) must lie in (1e-5, 1) m^2/kg (Gemini: 1.46e-3)",
+    bad("ballistic_coefficient", "B = C_D S / (2m) must lie in (1e-5, 1) m^2/kg (Gemini: 1.46e-3)",
         ballistic_coefficient_m2_kg);
   if (!(std::isfinite(u_bar_i) && u_bar_i > 0.1 && u_bar_i < 1.5))
-    bad("--u-bar", "the initial u-bar must lie in (0.1, 1.5)", u_bar_i);
+    bad("u_bar", "the initial u-bar must lie in (0.1, 1.5)", u_bar_i);
   if (!(std::isfinite(gamma_i_rad) && gamma_i_rad < 0 && gamma_i_rad > -30.0 * kPi / 180.0))
-    bad("--gamma-deg", "the initial path angle must lie in (-30, 0) deg (Chapman's equations are for shallow entries)",
+    bad("gamma_deg", "the initial path angle must lie in (-30, 0) deg (Chapman's equations are for shallow entries)",
         gamma_i_rad * 180.0 / kPi);
   if (!(std::isfinite(end_altitude_m) && end_altitude_m >= 0))
-    bad("--end-altitude-km", "the end altitude must be zero or positive", end_altitude_m / 1e3);
+    bad("end_altitude_km", "the end altitude must be zero or positive", end_altitude_m / 1e3);
   if (!(std::isfinite(entry_altitude_m) && entry_altitude_m > end_altitude_m && entry_altitude_m <= 200e3))
-    bad("--entry-altitude-km", "the entry altitude must lie above the end altitude and at most 200 km",
+    bad("entry_altitude_km", "the entry altitude must lie above the end altitude and at most 200 km",
         entry_altitude_m / 1e3);
-  if (!(std::isfinite(nose_radius_m) && nose_radius_m > 0)) bad("--nose-radius-m", "must be positive", nose_radius_m);
+  if (!(std::isfinite(nose_radius_m) && nose_radius_m > 0)) bad("nose_radius_m", "must be positive", nose_radius_m);
   if (!(std::isfinite(emissivity) && emissivity > 0 && emissivity <= 1))
-    bad("--emissivity", "must lie in (0, 1]", emissivity);
-  if (!(std::isfinite(r_tilde_m) && r_tilde_m > 0)) bad("--junction", "r-tilde_m must be positive", r_tilde_m);
+    bad("emissivity", "must lie in (0, 1]", emissivity);
+  if (!(std::isfinite(r_tilde_m) && r_tilde_m > 0)) bad("junction", "r-tilde_m must be positive", r_tilde_m);
   if (!(std::isfinite(u_offset) && u_offset > 0 && u_offset < 0.5 * u_bar_i))
-    bad("--junction", "the u offset must be positive and small", u_offset);
-  if (!(relative_tolerance > 0 && relative_tolerance < 1e-3)) bad("tolerance", "must lie in (0, 1e-3)", relative_tolerance);
-  if (!(output_step_u > 0)) bad("output step", "must be positive", output_step_u);
+    bad("junction", "the u offset must be positive and small", u_offset);
+  if (!(relative_tolerance > 0 && relative_tolerance < 1e-3)) throw InputError("tolerance: must lie in (0, 1e-3), got " + num(relative_tolerance));
+  if (!(output_step_u > 0)) throw InputError("output step: must be positive, got " + num(output_step_u));
 }
 
 ChapmanResult solve_chapman(const ChapmanInput& in) {
@@ -263,7 +263,7 @@ ChapmanResult solve_chapman(const ChapmanInput& in) {
       throw InputError("Chapman: the solution leaves its domain (u-bar or z reach zero) before the end altitude");
     const double H_new = sys.altitude(u_new, x_new[0]);
     if (H_new > in.entry_altitude_m + 20e3)
-      throw InputError("--ld: the Chapman solution skips out of the atmosphere (altitude " + num(H_new / 1e3) +
+      throw InputError("ld", "the Chapman solution skips out of the atmosphere (altitude " + num(H_new / 1e3) +
                        " km above the entry altitude); Chapman's equations do not describe a skip");
 
     // The junction, before any sample below it is formed.
@@ -348,7 +348,7 @@ ChapmanInitialValues chapman_initial_values(const KeplerArc& arc, double entry_a
                                             double inclination_rad) {
   const auto p = arc.at_altitude(entry_altitude_m);
   if (!p)
-    throw InputError("--entry-altitude-km: the coast arc does not pass " + num(entry_altitude_m / 1e3) +
+    throw InputError("entry_altitude_km", "the coast arc does not pass " + num(entry_altitude_m / 1e3) +
                      " km on its way down");
   const double r = arc.planet().radius_m + entry_altitude_m;
   const double vc = std::sqrt(arc.planet().mu_m3_s2 / r);

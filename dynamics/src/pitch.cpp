@@ -23,8 +23,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void require_positive(double x, const char* flag, const char* what) {
-  if (!(std::isfinite(x) && x > 0.0)) throw InputError(fmt::format("{}: {} must be positive and finite, got {}", flag, what, x));
+void require_positive(double x, const char* field, const char* what) {
+  if (!(std::isfinite(x) && x > 0.0)) throw InputError(field, fmt::format("{} must be positive and finite, got {}", what, x));
 }
 
 // Piecewise-linear interpolation on an ascending grid, clamped: the cell index and weight.
@@ -43,14 +43,14 @@ Cell locate(const std::vector<double>& grid, double x) {
 // ---- vehicle, derivatives, the report's formulas ---------------------------------------------
 
 void PitchVehicle::validate() const {
-  require_positive(mass_kg, "--mass-kg", "the mass");
-  require_positive(Iy_kg_m2, "--Iy", "the pitch moment of inertia I_y");
-  require_positive(ref_area_m2, "--ref-area", "the reference area");
-  require_positive(ref_length_m, "--ref-length", "the reference length");
+  require_positive(mass_kg, "mass_kg", "the mass");
+  require_positive(Iy_kg_m2, "Iy", "the pitch moment of inertia I_y");
+  require_positive(ref_area_m2, "ref_area", "the reference area");
+  require_positive(ref_length_m, "ref_length", "the reference length");
 }
 
 PitchDerivatives report_gemini_derivatives(const PitchVehicle& v, double damping_bracket) {
-  if (!std::isfinite(damping_bracket)) throw InputError("--damping-bracket: must be finite");
+  if (!std::isfinite(damping_bracket)) throw InputError("damping_bracket", "must be finite");
   PitchDerivatives d;  // alpha0 13 deg, C_m_alpha -0.2, C_L_alpha -1.4 (sec. 6.3, Fig. 6.9)
   const double inertia_ratio = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m);
   // The corrected damping bracket C_L_alpha - (m c^2/I_y) Cmq equals -damping_bracket.
@@ -110,7 +110,7 @@ double equivalent_damping_ratio(double omega_rad_s, double slope_rad_s2) {
 
 // ---- control ---------------------------------------------------------------------------------
 
-ControlLaw parse_control(const std::string& spec, const std::string& flag) {
+ControlLaw parse_control(const std::string& spec, const std::string& field) {
   std::vector<std::string> parts;
   std::stringstream ss(spec);
   for (std::string item; std::getline(ss, item, ':');) parts.push_back(item);
@@ -124,33 +124,33 @@ ControlLaw parse_control(const std::string& spec, const std::string& flag) {
       used = 0;
     }
     if (used == 0 || used != s.size() || !std::isfinite(x))
-      throw InputError(fmt::format("{}: '{}' in '{}' is not a number ({})", flag, s, spec, what));
+      throw InputError(field, fmt::format("'{}' in '{}' is not a number ({})", s, spec, what));
     return x;
   };
   ControlLaw c;
   if (parts.size() == 1 && parts[0] == "none") return c;
   if (!parts.empty() && parts[0] == "pd") {
-    if (parts.size() != 3) throw InputError(flag + ": expected pd:K0:K1 (N m/rad, N m s/rad), got '" + spec + "'");
+    if (parts.size() != 3) throw InputError(field, "expected pd:K0:K1 (N m/rad, N m s/rad), got '" + spec + "'");
     c.kind = ControlLaw::Kind::pd;
     c.K0_Nm_per_rad = number(1, "K0, N m/rad");
     c.K1_Nms_per_rad = number(2, "K1, N m s/rad");
     if (c.K0_Nm_per_rad < 0 || c.K1_Nms_per_rad < 0)
-      throw InputError(fmt::format("{}: the gains of (6.17) are >= 0, got K0 {} and K1 {}", flag, c.K0_Nm_per_rad,
+      throw InputError(field, fmt::format("the gains of (6.17) are >= 0, got K0 {} and K1 {}", c.K0_Nm_per_rad,
                                    c.K1_Nms_per_rad));
     return c;
   }
   if (!parts.empty() && parts[0] == "rate-deadband") {
     if (parts.size() != 3)
-      throw InputError(flag + ": expected rate-deadband:DEG_S:TORQUE_NM (Gemini: 4 deg/s), got '" + spec + "'");
+      throw InputError(field, "expected rate-deadband:DEG_S:TORQUE_NM (Gemini: 4 deg/s), got '" + spec + "'");
     c.kind = ControlLaw::Kind::rate_deadband;
     const double db = number(1, "deadband, deg/s");
     c.torque_Nm = number(2, "thruster torque, N m");
-    if (!(db > 0)) throw InputError(fmt::format("{}: the rate deadband must be positive, got {} deg/s", flag, db));
-    if (!(c.torque_Nm > 0)) throw InputError(fmt::format("{}: the thruster torque must be positive, got {} N m", flag, c.torque_Nm));
+    if (!(db > 0)) throw InputError(field, fmt::format("the rate deadband must be positive, got {} deg/s", db));
+    if (!(c.torque_Nm > 0)) throw InputError(field, fmt::format("the thruster torque must be positive, got {} N m", c.torque_Nm));
     c.deadband_rad_s = db * kPi / 180.0;
     return c;
   }
-  throw InputError(flag + ": expected none, pd:K0:K1 or rate-deadband:DEG_S:TORQUE_NM, got '" + spec + "'");
+  throw InputError(field, "expected none, pd:K0:K1 or rate-deadband:DEG_S:TORQUE_NM, got '" + spec + "'");
 }
 
 std::string to_string(const ControlLaw& c) {
@@ -186,7 +186,8 @@ FlightPath FlightPath::from_entry(const EntryResult& entry) {
 }
 
 FlightPath FlightPath::constant(const FlightPoint& point, double duration_s) {
-  require_positive(duration_s, "FlightPath::constant", "the duration");
+  if (!(std::isfinite(duration_s) && duration_s > 0.0))
+    throw InputError(fmt::format("FlightPath::constant: the duration must be positive and finite, got {}", duration_s));
   FlightPath p;
   p.end_s = duration_s;
   p.at = [point](double) { return point; };
@@ -211,8 +212,8 @@ PitchTables::PitchTables(const aero::AeroTable& statics, aero::DampingTable damp
   }
   const auto& beta = statics.beta_rad();
   if (beta.empty() || beta.front() > 0.0 || beta.back() < 0.0)
-    throw InputError("--tables: the aerodynamic table does not contain beta = 0 (the pitch plane)");
-  if (alpha_.size() < 2) throw InputError("--tables: the aerodynamic table needs at least two angles of attack");
+    throw InputError("tables", "the aerodynamic table does not contain beta = 0 (the pitch plane)");
+  if (alpha_.size() < 2) throw InputError("tables", "the aerodynamic table needs at least two angles of attack");
   const std::size_t na = alpha_.size();
   CA_.resize(mach_.size() * na);
   CN_.resize(CA_.size());
@@ -298,18 +299,18 @@ struct Sensed {
 
 void validate(const ControlLaw& c) {
   if (!(std::isfinite(c.period_s) && c.period_s > 0.0 && c.period_s <= 1.0))
-    throw InputError(fmt::format("--control-period-s: must lie in (0, 1] s, got {}", c.period_s));
+    throw InputError("control_period_s", fmt::format("must lie in (0, 1] s, got {}", c.period_s));
   if (!(std::isfinite(c.moment_arm_m) && c.moment_arm_m >= 0.0))
-    throw InputError(fmt::format("--moment-arm-m: must be >= 0, got {}", c.moment_arm_m));
-  if (!(std::isfinite(c.isp_s) && c.isp_s >= 0.0)) throw InputError(fmt::format("--isp-s: must be >= 0, got {}", c.isp_s));
+    throw InputError("moment_arm_m", fmt::format("must be >= 0, got {}", c.moment_arm_m));
+  if (!(std::isfinite(c.isp_s) && c.isp_s >= 0.0)) throw InputError("isp_s", fmt::format("must be >= 0, got {}", c.isp_s));
 }
 
 void validate(const PitchOptions& o) {
   if (!(o.relative_tolerance > 0 && o.relative_tolerance < 1e-2 && o.absolute_tolerance > 0 && o.absolute_tolerance < 1e-2))
     throw InputError("pitch: the tolerances must lie in (0, 1e-2)");
   if (!(std::isfinite(o.output_interval_s) && o.output_interval_s > 0 && o.output_interval_s <= 10))
-    throw InputError(fmt::format("--output-interval-s: must lie in (0, 10] s, got {}", o.output_interval_s));
-  require_positive(o.max_time_s, "--max-time-s", "the duration limit");
+    throw InputError("output_interval_s", fmt::format("must lie in (0, 10] s, got {}", o.output_interval_s));
+  require_positive(o.max_time_s, "max_time_s", "the duration limit");
 }
 
 // System: rhs(x, dx, t, torque) (the last two components, impulse and on-time, are the
@@ -597,7 +598,7 @@ PitchRun simulate_linear_pitch(const FlightPath& path, const PitchVehicle& vehic
   if (!path.at || !(path.end_s > path.start_s)) throw InputError("pitch: the flight path is empty");
   if (!derivatives) throw InputError("pitch: no derivatives given");
   if (!std::isfinite(delta_alpha0_rad) || std::abs(delta_alpha0_rad) > kPi / 2)
-    throw InputError(fmt::format("--amplitude0-deg: must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
+    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
   const LinearSystem sys(path, vehicle, derivatives);
   const FlightPoint p0 = path.at(path.start_s);
   const PitchCoefficients k0 = pitch_coefficients(vehicle, derivatives(p0.mach), p0.dynamic_pressure_Pa, p0.speed_m_s);
@@ -616,7 +617,7 @@ PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle
   validate(options);
   if (!entry.atmosphere) throw InputError("pitch: no atmosphere");
   if (!std::isfinite(delta_alpha0_rad) || std::abs(delta_alpha0_rad) > kPi / 2)
-    throw InputError(fmt::format("--amplitude0-deg: must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
+    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
   if (!(std::isfinite(entry.end_altitude_m) && entry.end_altitude_m >= 0.0 &&
         initial.radius_m - entry.planet.radius_m > entry.end_altitude_m))
     throw InputError("pitch: the initial altitude must lie above the end altitude");
@@ -627,7 +628,7 @@ PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle
   const NonlinearSystem::Point p0 = sys.evaluate(x0, 0.0, nullptr);
   const auto d0 = tables.derivatives(p0.mach);
   if (!d0)
-    throw InputError(fmt::format("--tables: no stable trim in the table at the initial Mach {:.2f}", p0.mach));
+    throw InputError("tables", fmt::format("no stable trim in the table at the initial Mach {:.2f}", p0.mach));
   x0[4] = d0->alpha_trim_rad + delta_alpha0_rad;
   x0[5] = sys.evaluate(x0, 0.0, nullptr).Gamma_p_dot;  // alpha-dot = 0
   PitchRun run = integrate<8>(sys, x0, 0.0, control, options);
@@ -660,7 +661,7 @@ EntryResult entry_trajectory(const PlanarState& initial, const EntryAerodynamics
   o.bank_angle_rad = [bank](double t, const PlanarState&) { return bank.at(t); };
   EntryResult r = simulate_entry(initial, aero, o);
   if (!r.reached_end_altitude)
-    throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within {:g} s", o.end_altitude_m / 1e3,
+    throw InputError("ld", fmt::format("the capsule does not come down to {:g} km within {:g} s", o.end_altitude_m / 1e3,
                                  o.max_time_s));
   return r;
 }

@@ -501,10 +501,10 @@ PlanarState planar_state_from_relative(double altitude_m, double relative_speed_
 ConstantAerodynamics::ConstantAerodynamics(double ballistic_coefficient_m2_kg, double lift_to_drag)
     : b_m2_kg_(ballistic_coefficient_m2_kg), ld_(lift_to_drag) {
   if (!(std::isfinite(b_m2_kg_) && b_m2_kg_ > 0.0))
-    throw InputError("--ballistic-coefficient: B = C_D S/(2m) must be a positive finite number in m^2/kg, got " +
+    throw InputError("ballistic_coefficient", "B = C_D S/(2m) must be a positive finite number in m^2/kg, got " +
                      num(b_m2_kg_));
   if (!(std::isfinite(ld_) && std::abs(ld_) <= kMaxLiftToDrag))
-    throw InputError("--ld: L/D must be finite with |L/D| <= 5, got " + num(ld_));
+    throw InputError("ld", "L/D must be finite with |L/D| <= 5, got " + num(ld_));
 }
 
 TabulatedAerodynamics::TabulatedAerodynamics(std::vector<double> mach, std::vector<double> ballistic_coefficient_m2_kg,

@@ -21,6 +21,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "../reference/dynamic_references.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -142,12 +143,12 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
   // Bad options name their flags.
   DampingOptions bad;
   bad.vbar_ratio = 0.0;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--vbar-ratio"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--vbar-ratio");
   bad = DampingOptions{};
   bad.step_rad = 10 * kDeg;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--step-deg");
   bad.step_rad = 0.005 * kDeg;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--step-deg");
 }
 
 TEST_CASE("damping: the heat shield's rotational damping is its sphere centre's plunge", "[damping]") {
@@ -372,10 +373,10 @@ TEST_CASE("damping: bad tables are input errors", "[damping][table]") {
   const SplitBody& body = gemini_split();
   const AeroCase c = gemini();
   const AfterbodyModel newt = parse_afterbody_model("newtonian");
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {0.5}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {std::numeric_limits<double>::infinity()}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {10, 5}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {}), Contains("--table-mach"));
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {0.5}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {std::numeric_limits<double>::infinity()}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {10, 5}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {}); }) == "--table-mach");
   // The mirror image of the report's CG (toward -z_B) trims at negative alpha: none in 0..40 deg.
   AeroCase mirror = c;
   mirror.ref.point_B.z() = -0.038;

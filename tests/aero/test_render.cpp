@@ -27,6 +27,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/geometry/transform.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -326,9 +327,9 @@ TEST_CASE("render: invalid options and unwritable paths are InputErrors naming t
   ro.width = 10;
   ro.height = 10;
   CHECK_THROWS_WITH(ro.validate(), Catch::Matchers::Contains("--size"));
-  CHECK_THROWS_WITH(parse_render_view("top"), Catch::Matchers::Contains("--view"));
-  CHECK_THROWS_WITH(parse_render_field("mach"), Catch::Matchers::Contains("--field"));
-  CHECK_THROWS_WITH(parse_colormap("jet"), Catch::Matchers::Contains("--colormap"));
+  CHECK(flag_of([&] { (void)parse_render_view("top"); }) == "--view");
+  CHECK(flag_of([&] { (void)parse_render_field("mach"); }) == "--field");
+  CHECK(flag_of([&] { (void)parse_colormap("jet"); }) == "--colormap");
   CHECK(parse_projection("ortho") == Projection::orthographic);
   CHECK(parse_render_field("wetted-fraction") == RenderField::wetted_fraction);
 

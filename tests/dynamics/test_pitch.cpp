@@ -16,6 +16,7 @@
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
 #include "capsule/common/error.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kDeg;
 using namespace capsule::dynamics;
@@ -497,21 +498,20 @@ TEST_CASE("pitch: extrema and frequency of a sampled cosine", "[pitch][analysis]
 TEST_CASE("pitch: bad input is refused with the flag named", "[pitch][input]") {
   PitchVehicle v;
   v.Iy_kg_m2 = -1;
-  CHECK_THROWS_WITH(v.validate(), Catch::Contains("--Iy"));
+  CHECK(flag_of([&] { (void)v.validate(); }) == "--Iy");
   v = PitchVehicle{};
   v.mass_kg = 0;
-  CHECK_THROWS_WITH(v.validate(), Catch::Contains("--mass-kg"));
+  CHECK(flag_of([&] { (void)v.validate(); }) == "--mass-kg");
   for (const char* bad : {"pid:1:2", "pd:1", "pd:-1:2", "pd:1:x", "rate-deadband:0:200", "rate-deadband:4:-1",
                           "rate-deadband:4", "none:1", ""})
-    CHECK_THROWS_WITH(parse_control(bad), Catch::Contains("--control"));
+    CHECK(flag_of([&] { (void)parse_control(bad); }) == "--control");
   const ControlLaw c = parse_control("rate-deadband:4:200");
   CHECK(c.deadband_rad_s == Approx(4 * kDeg).epsilon(1e-15));
   CHECK(to_string(c) == "rate-deadband:4:200");
   CHECK(to_string(parse_control("pd:100:50")) == "pd:100:50");
   // A negative inertia reaches the integrator only through validate().
   const PitchVehicle neg{2178, -2845, 4.1043, 1.143};
-  CHECK_THROWS_WITH(simulate_linear_pitch(constant_path(1e4, 3000, 10), neg, constant(undamped()), 0.1, ControlLaw{}),
-                    Catch::Contains("--Iy"));
+  CHECK(flag_of([&] { (void)simulate_linear_pitch(constant_path(1e4, 3000, 10), neg, constant(undamped()), 0.1, ControlLaw{}); }) == "--Iy");
 }
 
 TEST_CASE("pitch: in circular flight the nonlinear model's nose turns with the horizon", "[pitch][nonlinear]") {

@@ -14,6 +14,7 @@
 #include "capsule/dynamics/heating.hpp"
 #include "capsule/dynamics/point_mass.hpp"
 #include "capsule/common/error.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kDeg;
 using namespace capsule::dynamics;
@@ -519,10 +520,10 @@ TEST_CASE("point mass: invalid input throws InputError", "[point_mass]") {
   o.bank_angle_rad = [](double, const PlanarState&) { return std::nan(""); };
   CHECK_THROWS_WITH(simulate_entry(start, aero, o), Catch::Contains("non-finite"));
 
-  CHECK_THROWS_WITH(ConstantAerodynamics(0.0, 0.19), Catch::Contains("--ballistic-coefficient"));
-  CHECK_THROWS_WITH(ConstantAerodynamics(nan, 0.19), Catch::Contains("--ballistic-coefficient"));
-  CHECK_THROWS_WITH(ConstantAerodynamics(1e-3, 6.0), Catch::Contains("--ld"));
-  CHECK_THROWS_WITH(ConstantAerodynamics(1e-3, nan), Catch::Contains("--ld"));
+  CHECK(flag_of([&] { (void)ConstantAerodynamics(0.0, 0.19); }) == "--ballistic-coefficient");
+  CHECK(flag_of([&] { (void)ConstantAerodynamics(nan, 0.19); }) == "--ballistic-coefficient");
+  CHECK(flag_of([&] { (void)ConstantAerodynamics(1e-3, 6.0); }) == "--ld");
+  CHECK(flag_of([&] { (void)ConstantAerodynamics(1e-3, nan); }) == "--ld");
   CHECK_THROWS_AS(TabulatedAerodynamics({10.0, 5.0}, {1e-3, 1e-3}, {0.1, 0.1}), capsule::InputError);
   CHECK_THROWS_AS(TabulatedAerodynamics({5.0, 10.0}, {1e-3}, {0.1, 0.1}), capsule::InputError);
   CHECK_THROWS_AS(TabulatedAerodynamics({}, {}, {}), capsule::InputError);

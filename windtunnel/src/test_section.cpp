@@ -9,18 +9,18 @@
 namespace capsule::windtunnel {
 
 void TestSectionSpec::validate() const {
-  auto bad = [](const std::string& flag, const std::string& what, double v) {
-    throw InputError(flag + ": " + what + ", got " + std::to_string(v));
+  auto bad = [](const char* field, const std::string& what, double v) {
+    throw InputError(field, what + ", got " + std::to_string(v));
   };
-  if (!(std::isfinite(mach) && mach > 0 && mach < 100)) bad("--mach", "the tunnel Mach number must lie in (0, 100)", mach);
-  if (!(std::isfinite(gamma) && gamma > 1 && gamma < 2)) bad("--gamma", "must lie in (1, 2)", gamma);
-  if (!(std::isfinite(q_Pa) && q_Pa > 0)) bad("--q-Pa", "the dynamic pressure must be positive", q_Pa);
+  if (!(std::isfinite(mach) && mach > 0 && mach < 100)) bad("mach", "the tunnel Mach number must lie in (0, 100)", mach);
+  if (!(std::isfinite(gamma) && gamma > 1 && gamma < 2)) bad("gamma", "must lie in (1, 2)", gamma);
+  if (!(std::isfinite(q_Pa) && q_Pa > 0)) bad("q_Pa", "the dynamic pressure must be positive", q_Pa);
   if (T_K) {
-    if (!(std::isfinite(*T_K) && *T_K > 0)) bad("--T-K", "the static temperature must be positive", *T_K);
+    if (!(std::isfinite(*T_K) && *T_K > 0)) bad("T_K", "the static temperature must be positive", *T_K);
   } else if (!(std::isfinite(T0_K) && T0_K > 0)) {
-    bad("--T0-K", "the stagnation temperature must be positive", T0_K);
+    bad("T0_K", "the stagnation temperature must be positive", T0_K);
   }
-  if (!(std::isfinite(gas_constant_J_kgK) && gas_constant_J_kgK > 0)) bad("gas constant", "must be positive", gas_constant_J_kgK);
+  if (!(std::isfinite(gas_constant_J_kgK) && gas_constant_J_kgK > 0)) throw InputError("gas constant: must be positive, got " + std::to_string(gas_constant_J_kgK));
 }
 
 TestSection test_section(const TestSectionSpec& spec) {

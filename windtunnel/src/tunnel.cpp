@@ -58,7 +58,7 @@ Simulation simulate(const TestSection& s, const ModelScale& m, const Mount& mt, 
   const double dt = per_sample * h;
   const double samples_d = std::floor(t_end / dt) + 1, steps_d = samples_d * static_cast<double>(per_sample);
   if (!(samples_d <= 2e6))
-    throw InputError("--sample-rate-hz: the record would hold " + num(samples_d) +
+    throw InputError("sample_rate_hz", "the record would hold " + num(samples_d) +
                      " samples (more than 2e6): sample more coarsely or record fewer cycles");
   if (!(steps_d <= 2e7))
     throw InputError("the run would take " + num(steps_d) + " integration steps (more than 2e7): the convective lag " +
@@ -94,10 +94,10 @@ void add_noise(Record& r, double sigma, unsigned seed) {
 
 void validate_options(const RunOptions& o) {
   if (!(std::isfinite(o.amplitude_rad) && o.amplitude_rad > 0 && o.amplitude_rad < 0.6))
-    throw InputError("--amplitude-deg: must lie in (0, 34) deg, got " + num(o.amplitude_rad * 180 / kPi));
-  if (!(std::isfinite(o.noise_rad) && o.noise_rad >= 0)) throw InputError("--noise-deg: must be zero or positive");
-  if (!(o.cycles >= 3 && o.cycles <= 10000)) throw InputError("--cycles: must lie in [3, 10000]");
-  if (!(std::isfinite(o.sample_rate_hz) && o.sample_rate_hz >= 0)) throw InputError("--sample-rate-hz: must be positive");
+    throw InputError("amplitude_deg", "must lie in (0, 34) deg, got " + num(o.amplitude_rad * 180 / kPi));
+  if (!(std::isfinite(o.noise_rad) && o.noise_rad >= 0)) throw InputError("noise_deg", "must be zero or positive");
+  if (!(o.cycles >= 3 && o.cycles <= 10000)) throw InputError("cycles", "must lie in [3, 10000]");
+  if (!(std::isfinite(o.sample_rate_hz) && o.sample_rate_hz >= 0)) throw InputError("sample_rate_hz", "must be positive");
   if (!(o.steps_per_sample >= 1 && o.steps_per_sample <= 1000)) throw InputError("steps per sample: must lie in [1, 1000]");
 }
 
@@ -105,19 +105,19 @@ void validate_options(const RunOptions& o) {
 
 void Mount::validate() const {
   if (!(std::isfinite(spring_Nm_rad) && spring_Nm_rad > 0))
-    throw InputError("--spring: the sting's spring constant K_y must be positive, got " + num(spring_Nm_rad) + " N m/rad");
+    throw InputError("spring", "the sting's spring constant K_y must be positive, got " + num(spring_Nm_rad) + " N m/rad");
   if (!(std::isfinite(damping_Nms_rad) && damping_Nms_rad >= 0))
-    throw InputError("--damping: the mechanical damping C_y must be zero or positive, got " + num(damping_Nms_rad));
+    throw InputError("damping", "the mechanical damping C_y must be zero or positive, got " + num(damping_Nms_rad));
   if (!(std::isfinite(inertia_kg_m2) && inertia_kg_m2 > 0))
-    throw InputError("--inertia: the model's pitch inertia I_y must be positive, got " + num(inertia_kg_m2) + " kg m^2");
+    throw InputError("inertia", "the model's pitch inertia I_y must be positive, got " + num(inertia_kg_m2) + " kg m^2");
 }
 
 SeparatedFlowPitchMoment::SeparatedFlowPitchMoment(SeparatedFlowTables tables, double alpha_m, double V, double scale,
                                                    double vbar_ratio)
     : t_(std::move(tables)), alpha_m_(alpha_m), V_(V), scale_(scale), vbar_ratio_(vbar_ratio) {
   if (!(std::isfinite(vbar_ratio) && vbar_ratio > 0))
-    throw InputError("--vbar-ratio: V_bar / V must be positive, got " + num(vbar_ratio));
-  if (!(std::isfinite(scale) && scale > 0)) throw InputError("--scale: must be positive, got " + num(scale));
+    throw InputError("vbar_ratio", "V_bar / V must be positive, got " + num(vbar_ratio));
+  if (!(std::isfinite(scale) && scale > 0)) throw InputError("scale", "must be positive, got " + num(scale));
   if (t_.alpha_rad.empty() || t_.front_Cm.size() != t_.alpha_rad.size() || t_.front_Cmq_cV.size() != t_.alpha_rad.size() ||
       t_.split_Cm.size() != t_.split_alpha_S_rad.size() * t_.split_alpha_N_rad.size() || t_.split_Cm.empty())
     throw InputError("separated-flow tables: inconsistent sizes");
@@ -223,7 +223,7 @@ SeparatedFlowTables separated_flow_tables(const aero::SplitBody& body, const aer
 
 TableCheck check_tables(const aero::SplitBody& body, const aero::AeroCase& c, const aero::AfterbodyModel& model,
                         const SeparatedFlowTables& t, int samples, unsigned seed) {
-  if (!(samples >= 1 && samples <= 100000)) throw InputError("--check-tables: the number of points must lie in [1, 1e5]");
+  if (!(samples >= 1 && samples <= 100000)) throw InputError("check_tables", "the number of points must lie in [1, 1e5]");
   TableCheck r;
   r.samples = samples;
   const SeparatedFlowPitchMoment lookup(t, t.alpha_rad[t.alpha_rad.size() / 2], 1000.0, 1.0, 1.0);
@@ -251,8 +251,8 @@ Mount identify_mount(const Mount& mt, const RunOptions& o, double w1, double w2)
   mt.validate();
   validate_options(o);
   if (!(w1 > 0 && w2 > 0 && std::abs(w1 - w2) > 1e-3 * std::max(w1, w2)))
-    throw InputError("--frequency-hz: the tare needs two different positive frequencies");
-  if (!(mt.damping_Nms_rad > 0)) throw InputError("--damping: a forced tare needs mechanical damping C_y > 0");
+    throw InputError("frequency_hz", "the tare needs two different positive frequencies");
+  if (!(mt.damping_Nms_rad > 0)) throw InputError("damping", "a forced tare needs mechanical damping C_y > 0");
   TestSection none;  // wind off: no aerodynamic moment is passed
   ModelScale unused;
   const double settle = std::log(1e6) * 2 * mt.inertia_kg_m2 / mt.damping_Nms_rad;
@@ -260,9 +260,9 @@ Mount identify_mount(const Mount& mt, const RunOptions& o, double w1, double w2)
   const double ws[2] = {w1, w2};
   for (int i = 0; i < 2; ++i) {
     const double fs = o.sample_rate_hz > 0 ? o.sample_rate_hz : 100 * ws[i] / (2 * kPi);
-    if (!(ws[i] < kPi * fs)) throw InputError("--frequency-hz: beyond the Nyquist limit of the sampling");
+    if (!(ws[i] < kPi * fs)) throw InputError("frequency_hz", "beyond the Nyquist limit of the sampling");
     if (settle > 1e4 * 2 * kPi / ws[i])
-      throw InputError("--damping: the mechanical damping is so small that the tare's transient needs more than 1e4 "
+      throw InputError("damping", "the mechanical damping is so small that the tare's transient needs more than 1e4 "
                        "cycles to decay");
     Simulation s = simulate(none, unused, mt, nullptr, 0.0, 1.0, ws[i], 1 / fs, o.steps_per_sample,
                             settle + o.cycles * 2 * kPi / ws[i], 2 * kPi / ws[i]);
@@ -285,12 +285,12 @@ double static_equilibrium(const TestSection& s, const ModelScale& m, const Mount
     const double f = mt.spring_Nm_rad * th - qSc * pm.Cm(th, 0.0, th, 0.0);
     const double df = mt.spring_Nm_rad - qSc * pm.Cm_alpha(th);
     if (!(df > 0))
-      throw InputError("--spring: the sting is too soft: K_y - M_theta is not positive near the equilibrium");
+      throw InputError("spring", "the sting is too soft: K_y - M_theta is not positive near the equilibrium");
     const double step = f / df;
     th -= step;
     if (std::abs(step) < 1e-14) break;
   }
-  if (!(std::abs(th) < 0.5)) throw InputError("--spring: no static equilibrium within 30 deg of the spring's neutral");
+  if (!(std::abs(th) < 0.5)) throw InputError("spring", "no static equilibrium within 30 deg of the spring's neutral");
   return th;
 }
 
@@ -303,12 +303,12 @@ FreeResult free_oscillation(const TestSection& s, const ModelScale& m, const Mou
   const Linearised lin = linearise(s, m, pm, ths);
   const double K_on = mt.spring_Nm_rad - lin.M_theta;
   if (!(K_on > 0))
-    throw InputError("--spring: the wind-on stiffness K_y - M_theta is not positive (" + num(K_on) +
+    throw InputError("spring", "the wind-on stiffness K_y - M_theta is not positive (" + num(K_on) +
                      " N m/rad): the model diverges statically on this sting; stiffen the spring");
   const double w_on = std::sqrt(K_on / mt.inertia_kg_m2);
   const double fs = o.sample_rate_hz > 0 ? o.sample_rate_hz : 100 * std::max(w0, w_on) / (2 * kPi);
   if (!(fs > 2 * std::max(w0, w_on) / (2 * kPi)))
-    throw InputError("--sample-rate-hz: " + num(fs) + " Hz is below the Nyquist rate of the " +
+    throw InputError("sample_rate_hz", num(fs) + " Hz is below the Nyquist rate of the " +
                      num(std::max(w0, w_on) / (2 * kPi)) + " Hz oscillation");
   FreeResult r;
   const double T_off = o.cycles * 2 * kPi / w0, T_on = o.cycles * 2 * kPi / w_on;
@@ -338,22 +338,22 @@ ForcedResult forced_oscillation(const TestSection& s, const ModelScale& m, const
   const double I = mt.inertia_kg_m2;
   const double K_on = mt.spring_Nm_rad - lin.M_theta, C_on = mt.damping_Nms_rad - lin.M_thetadot;
   if (!(C_on > 0))
-    throw InputError("--damping: the net damping C_y - M_thetadot is " + num(C_on) +
+    throw InputError("damping", "the net damping C_y - M_thetadot is " + num(C_on) +
                      " N m s/rad, not positive: the transient of a forced test would not decay (TR-651 sec. 6.4); add "
                      "mechanical damping (--damping above " + num(lin.M_thetadot) + ")");
   if (!(mt.damping_Nms_rad > 0))
-    throw InputError("--damping: the wind-off forced run needs mechanical damping C_y > 0 (its transient must decay)");
-  if (!(K_on > 0)) throw InputError("--spring: the wind-on stiffness K_y - M_theta is not positive");
+    throw InputError("damping", "the wind-off forced run needs mechanical damping C_y > 0 (its transient must decay)");
+  if (!(K_on > 0)) throw InputError("spring", "the wind-on stiffness K_y - M_theta is not positive");
   const double omega = o.forcing_omega_rad_s > 0 ? o.forcing_omega_rad_s : std::sqrt(K_on / I);
   const double fs = o.sample_rate_hz > 0 ? o.sample_rate_hz : 100 * omega / (2 * kPi);
   if (!(omega < kPi * fs))
-    throw InputError("--frequency-hz: " + num(omega / (2 * kPi)) + " Hz lies beyond the Nyquist limit " + num(fs / 2) +
+    throw InputError("frequency_hz", num(omega / (2 * kPi)) + " Hz lies beyond the Nyquist limit " + num(fs / 2) +
                      " Hz of the sampling (--sample-rate-hz)");
   const double T = o.forcing_torque_Nm > 0 ? o.forcing_torque_Nm : o.amplitude_rad * omega * C_on;
   // Settle until the slower transient has decayed to 1e-6: e^(-C t / (2 I)).
   const double settle = std::log(1e6) * 2 * I / std::min(C_on, mt.damping_Nms_rad);
   if (settle > 1e4 * 2 * kPi / omega)
-    throw InputError("--damping: the damping is so small that the transient needs more than 1e4 cycles to decay; add "
+    throw InputError("damping", "the damping is so small that the transient needs more than 1e4 cycles to decay; add "
                      "mechanical damping");
   const double t_end = settle + o.cycles * 2 * kPi / omega;
   const double period = 2 * kPi / std::max(omega, std::sqrt(K_on / I));

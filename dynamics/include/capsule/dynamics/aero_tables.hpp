@@ -21,9 +21,9 @@ struct TrimmedRow {
 
 /// For each Mach of the table: the trim C_m(alpha) = 0 at beta = 0 with C_m decreasing through
 /// zero (statically stable), the one nearest alpha = 0, found as the root of the table's own
-/// linear interpolant. Throws capsule::InputError naming `what` when a Mach has no stable trim
-/// in the table's alpha range, or for a non-positive mass.
-std::vector<TrimmedRow> trimmed_rows(const aero::AeroTable& table, double mass_kg, const std::string& what = "--aero-table");
+/// linear interpolant (aero::find_trims). Throws capsule::InputError of `field` (the table) when a Mach has no stable trim
+/// in the table's alpha range, and of field "mass_kg" for a non-positive mass.
+std::vector<TrimmedRow> trimmed_rows(const aero::AeroTable& table, double mass_kg, const std::string& field = "aero_table");
 
 /// The rows as the point mass's Mach-dependent aerodynamics.
 TabulatedAerodynamics trimmed_aerodynamics(const std::vector<TrimmedRow>& rows);

@@ -121,9 +121,9 @@ struct ControlLaw {
   double moment_arm_m = 0.0;
   double isp_s = 0.0;
 };
-/// Throws capsule::InputError naming `flag` for an unknown law, a malformed or negative
+/// Throws capsule::InputError of `field` for an unknown law, a malformed or negative
 /// number, a deadband or torque that is not positive.
-ControlLaw parse_control(const std::string& spec, const std::string& flag = "--control");
+ControlLaw parse_control(const std::string& spec, const std::string& field = "control");
 std::string to_string(const ControlLaw& c);
 
 // ---- the flight path of the linear model -----------------------------------------------------
