@@ -6,6 +6,7 @@ add_executable(capsule
   render_command.cpp
   aero_commands.cpp
   flight_commands.cpp
+  entry_command.cpp
   stability_commands.cpp
   tunnel_command.cpp
   pitch_command.cpp

@@ -11,6 +11,7 @@ void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 void add_aero_commands(CLI::App& app);
 void add_flight_commands(CLI::App& app);
+void add_entry_command(CLI::App& app);  ///< called by add_flight_commands
 void add_stability_commands(CLI::App& app);
 void add_tunnel_command(CLI::App& app);
 void add_pitch_command(CLI::App& app);
