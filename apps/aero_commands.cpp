@@ -176,7 +176,7 @@ void run_aero(const AeroArgs& a) {
   std::optional<aero::NewtonianSolver> solver;
   if (model) {
     // The front panel Newtonian, the afterbody under the model (aero::SplitBody, about the CG).
-    const aero::SplitBody body(mesh, c.ref.point_B, shadow);
+    const aero::SplitBody body(mesh, shadow);
     for (const auto& att : atts) {
       results.push_back(body.result(att.alpha_rad, c.flow, *model, c.ref));
       if (a.derivatives) derivs.push_back(aero::model_static_derivatives(body, att.alpha_rad, c.flow, *model, c.ref));
@@ -262,7 +262,7 @@ void run_trim(const TrimArgs& a) {
     // The stable trim nearest alpha = 0 under the model (aero::find_model_trim), pitch plane only.
     if (a.beta_deg != 0.0)
       throw InputError("--afterbody: the separated-flow models are pitch-plane models: give --beta-deg 0");
-    const aero::SplitBody body(a.in.mesh(), c.ref.point_B, a.in.shadow_options());
+    const aero::SplitBody body(a.in.mesh(), a.in.shadow_options());
     if (const auto m = aero::find_model_trim(body, c.flow, *model, c.ref, opt.alpha_min_rad, opt.alpha_max_rad)) {
       aero::TrimPoint p;
       p.alpha_rad = m->alpha_rad;

@@ -99,7 +99,7 @@ LoadedTables load_tables(const PitchArgs& a) {
   for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
   t.statics = aero::build_table(solver, mach, alpha, {0.0}, c);
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
-  const aero::SplitBody body(mesh, c.ref.point_B, o.shadow_options());
+  const aero::SplitBody body(mesh, o.shadow_options());
   t.tables = std::make_unique<PitchTables>(t.statics, aero::build_damping_table(body, c, model, mach));
   t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
   return t;

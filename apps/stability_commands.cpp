@@ -74,7 +74,7 @@ void run_derivs(const DerivsArgs& a) {
     throw InputError(fmt::format("--vbar-ratio: V_bar / V must be positive, got {}", a.vbar_ratio));
   const std::vector<double> table_machs = a.damping_table.empty() ? std::vector<double>{} : damping_table_machs(a, c);
   const geometry::Mesh mesh = a.in.mesh();
-  aero::SplitBody body(mesh, c.ref.point_B, a.in.shadow_options());
+  aero::SplitBody body(mesh, a.in.shadow_options());
 
   double a0 = 0.0;
   nlohmann::json trim_json = nullptr;
@@ -248,7 +248,7 @@ void run_calibrate(const CalibrateArgs& a) {
   if (!(std::isfinite(a.turn_deg) && a.turn_deg > 0 && a.turn_deg < 90))
     throw InputError(fmt::format("--turn-deg: must lie in (0, 90), got {}", a.turn_deg));
   const geometry::Mesh mesh = a.in.mesh();
-  aero::SplitBody body(mesh, c.ref.point_B, a.in.shadow_options());
+  aero::SplitBody body(mesh, a.in.shadow_options());
   const auto newt = aero::find_model_trim(body, c.flow, aero::parse_afterbody_model("newtonian"), c.ref);
   const aero::Calibration cal =
       aero::calibrate_reattachment(body, c.flow, c.ref, a.target_trim_deg * kDeg, a.target_ld, a.turn_deg * kDeg);

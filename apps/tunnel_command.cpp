@@ -66,7 +66,7 @@ void run_tunnel(const TunnelArgs& a) {
   // The model at full scale (coefficients do not depend on scale); lengths scale at the edge.
   const geometry::Mesh mesh = a.in.mesh();
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
-  const aero::SplitBody body(mesh, c.ref.point_B, a.in.shadow_options());
+  const aero::SplitBody body(mesh, a.in.shadow_options());
   double alpha_m = 0.0;
   if (a.alpha_deg) {
     alpha_m = *a.alpha_deg * kDeg;

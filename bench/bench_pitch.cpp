@@ -28,7 +28,7 @@ const PitchTables& gemini_tables() {
     std::vector<double> alpha;
     for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
     const aero::AeroTable statics = aero::build_table(solver, mach, alpha, {0.0}, c);
-    const aero::SplitBody body(mesh, c.ref.point_B);
+    const aero::SplitBody body(mesh);
     return PitchTables(statics, aero::build_damping_table(body, c, aero::parse_afterbody_model("newtonian"), mach));
   }();
   return t;

@@ -16,8 +16,7 @@ namespace {
 using namespace capsule;
 
 aero::SplitBody& gemini_50k() {
-  static aero::SplitBody body(geometry::generate_shape("gemini", {}, geometry::Resolution{191, 0.0}),
-                              aero::case_preset("gemini").ref.point_B);
+  static aero::SplitBody body(geometry::generate_shape("gemini", {}, geometry::Resolution{191, 0.0}));
   return body;
 }
 
@@ -42,8 +41,7 @@ BENCHMARK(BM_SplitTable31x31)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Us
 
 void BM_SplitBodyBuild(benchmark::State& state) {
   const geometry::Mesh mesh = geometry::generate_shape("gemini", {}, geometry::Resolution{191, 0.0});
-  const Eigen::Vector3d cg = aero::case_preset("gemini").ref.point_B;
-  for (auto _ : state) benchmark::DoNotOptimize(aero::SplitBody(mesh, cg));
+  for (auto _ : state) benchmark::DoNotOptimize(aero::SplitBody(mesh));
   state.SetLabel("49,870 panels: panels, rim, whole-body solver (hull), two instanced scenes");
 }
 BENCHMARK(BM_SplitBodyBuild)->Unit(benchmark::kMillisecond);

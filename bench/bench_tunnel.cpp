@@ -21,7 +21,7 @@ void BM_FreeOscillation20Cycles(benchmark::State& state) {
     k.flow.mach = 6;
     return k;
   }();
-  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::SplitBody body(geometry::generate_shape("gemini"));
   const aero::AfterbodyModel m = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153");
   const windtunnel::SeparatedFlowTables t = windtunnel::separated_flow_tables(body, c, m, 14 * kDeg, 5 * kDeg, 0.5 * kDeg);
   windtunnel::TestSectionSpec spec;

@@ -341,8 +341,7 @@ AfterbodyForce afterbody_force(const AfterbodyLoad& load, const Reference& ref) 
 
 // ---- the split body ----------------------------------------------------------------------------
 
-SplitBody::SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B, const ShadowOptions& shadow)
-    : pivot_(pivot_B) {
+SplitBody::SplitBody(const geometry::Mesh& mesh, const ShadowOptions& shadow) {
   std::size_t front = 0, aft = 0;
   for (Part p : mesh.parts) front += is_front(p), aft += is_aft(p);
   if (front == 0 || aft == 0)

@@ -28,7 +28,7 @@ namespace {
 
 /// Perspective: 30 deg vertical field of view, a moderate lens (little distortion, still
 /// visibly perspective).
-constexpr double kPerspectiveHalfFovRad = 15.0 * kPi / 180.0;
+constexpr double kPerspectiveHalfFovRad = 15.0 * kDeg;
 /// Shading: ambient share of the colour, so faces turned away from the light keep their
 /// hue readable; the rest is Lambert (n . l) from a light at the camera.
 constexpr double kAmbient = 0.42;

@@ -100,9 +100,9 @@ void ChapmanInput::validate() const {
         ballistic_coefficient_m2_kg);
   if (!(std::isfinite(u_bar_i) && u_bar_i > 0.1 && u_bar_i < 1.5))
     bad("u_bar", "the initial u-bar must lie in (0.1, 1.5)", u_bar_i);
-  if (!(std::isfinite(gamma_i_rad) && gamma_i_rad < 0 && gamma_i_rad > -30.0 * kPi / 180.0))
+  if (!(std::isfinite(gamma_i_rad) && gamma_i_rad < 0 && gamma_i_rad > -30.0 * kDeg))
     bad("gamma_deg", "the initial path angle must lie in (-30, 0) deg (Chapman's equations are for shallow entries)",
-        gamma_i_rad * 180.0 / kPi);
+        gamma_i_rad / kDeg);
   if (!(std::isfinite(end_altitude_m) && end_altitude_m >= 0))
     bad("end_altitude_km", "the end altitude must be zero or positive", end_altitude_m / 1e3);
   if (!(std::isfinite(entry_altitude_m) && entry_altitude_m > end_altitude_m && entry_altitude_m <= 200e3))

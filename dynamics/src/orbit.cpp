@@ -59,7 +59,7 @@ void validate(const RetroBurn& burn) {
     throw InputError("dv_mps", "the retro increment must be a positive speed, got " + num(burn.dv_m_s) + " m/s");
   if (!(std::isfinite(burn.phi_rad) && std::abs(burn.phi_rad) < 0.5 * kPi))
     throw InputError("phi_deg", "the burn angle below the retrograde direction must lie in (-90, 90) deg, got " +
-                     num(burn.phi_rad * 180.0 / kPi));
+                     num(burn.phi_rad / kDeg));
 }
 
 double euler_hill_k(const ReferenceOrbit& orbit, double dv_m_s) {

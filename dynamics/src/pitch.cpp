@@ -147,7 +147,7 @@ ControlLaw parse_control(const std::string& spec, const std::string& field) {
     c.torque_Nm = number(2, "thruster torque, N m");
     if (!(db > 0)) throw InputError(field, fmt::format("the rate deadband must be positive, got {} deg/s", db));
     if (!(c.torque_Nm > 0)) throw InputError(field, fmt::format("the thruster torque must be positive, got {} N m", c.torque_Nm));
-    c.deadband_rad_s = db * kPi / 180.0;
+    c.deadband_rad_s = db * kDeg;
     return c;
   }
   throw InputError(field, "expected none, pd:K0:K1 or rate-deadband:DEG_S:TORQUE_NM, got '" + spec + "'");
@@ -158,7 +158,7 @@ std::string to_string(const ControlLaw& c) {
     case ControlLaw::Kind::none: return "none";
     case ControlLaw::Kind::pd: return fmt::format("pd:{:g}:{:g}", c.K0_Nm_per_rad, c.K1_Nms_per_rad);
     case ControlLaw::Kind::rate_deadband:
-      return fmt::format("rate-deadband:{:g}:{:g}", c.deadband_rad_s * 180.0 / kPi, c.torque_Nm);
+      return fmt::format("rate-deadband:{:g}:{:g}", c.deadband_rad_s / kDeg, c.torque_Nm);
   }
   return "none";
 }
@@ -598,7 +598,7 @@ PitchRun simulate_linear_pitch(const FlightPath& path, const PitchVehicle& vehic
   if (!path.at || !(path.end_s > path.start_s)) throw InputError("pitch: the flight path is empty");
   if (!derivatives) throw InputError("pitch: no derivatives given");
   if (!std::isfinite(delta_alpha0_rad) || std::abs(delta_alpha0_rad) > kPi / 2)
-    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
+    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad / kDeg));
   const LinearSystem sys(path, vehicle, derivatives);
   const FlightPoint p0 = path.at(path.start_s);
   const PitchCoefficients k0 = pitch_coefficients(vehicle, derivatives(p0.mach), p0.dynamic_pressure_Pa, p0.speed_m_s);
@@ -617,7 +617,7 @@ PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle
   validate(options);
   if (!entry.atmosphere) throw InputError("pitch: no atmosphere");
   if (!std::isfinite(delta_alpha0_rad) || std::abs(delta_alpha0_rad) > kPi / 2)
-    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad * 180.0 / kPi));
+    throw InputError("amplitude0_deg", fmt::format("must lie in [-90, 90], got {}", delta_alpha0_rad / kDeg));
   if (!(std::isfinite(entry.end_altitude_m) && entry.end_altitude_m >= 0.0 &&
         initial.radius_m - entry.planet.radius_m > entry.end_altitude_m))
     throw InputError("pitch: the initial altitude must lie above the end altitude");

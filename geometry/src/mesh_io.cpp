@@ -1,3 +1,4 @@
+#include "capsule/common/angles.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -1042,7 +1042,7 @@ void tag_parts_by_geometry(Mesh& mesh) {
   if (mesh.vertices_B.empty()) return;
   constexpr double kRadiusTieRel = 1e-9;
   constexpr double kBaseDepthOfLength = 0.05;
-  const double cos_1deg = std::cos(std::numbers::pi / 180.0);
+  const double cos_1deg = std::cos(kDeg);
 
   double r2_max = 0.0;
   double x_min = mesh.vertices_B.front().x();

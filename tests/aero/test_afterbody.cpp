@@ -24,7 +24,7 @@ using namespace capsule::aero;
 namespace {
 
 SplitBody& gemini_split() {
-  static SplitBody body(geometry::generate_shape("gemini"), case_preset("gemini").ref.point_B);
+  static SplitBody body(geometry::generate_shape("gemini"));
   return body;
 }
 AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian, the report's CG and reference
@@ -180,7 +180,7 @@ TEST_CASE("afterbody: a shear layer is not shadowed by the edge it leaves", "[af
     CHECK(L.turned_rays_blocked == 0);
   }
   // A concave afterbody still shades itself: gemini-stepped's RCS cylinder over its R&R frustum.
-  const SplitBody stepped(geometry::generate_shape("gemini-stepped"), c.ref.point_B);
+  const SplitBody stepped(geometry::generate_shape("gemini-stepped"));
   const AfterbodyLoad S = stepped.load(14 * kDeg, 14 * kDeg, c.flow, calibrated());
   CAPTURE(S.rays_cast, S.turned_rays_blocked);
   CHECK(S.turned_rays_blocked > 0);
@@ -329,5 +329,5 @@ TEST_CASE("afterbody: bad models and meshes", "[afterbody]") {
   // A mesh without a heat-shield/afterbody split: the message says how to tag one.
   geometry::Mesh untagged = geometry::generate_shape("gemini", {}, geometry::Resolution{24, {}});
   for (auto& p : untagged.parts) p = Part::other;
-  CHECK_THROWS_WITH(SplitBody(untagged, Eigen::Vector3d::Zero()), Catch::Contains("tag the parts"));
+  CHECK_THROWS_WITH(SplitBody(untagged), Catch::Contains("tag the parts"));
 }

@@ -33,7 +33,7 @@ namespace {
 // The default 180-segment Gemini: at 72 segments single panels entering the turned stream make
 // C_S(alpha_N) too steppy for the 1-deg split difference (docs/dynamic_stability.md).
 SplitBody& gemini_split() {
-  static SplitBody body(geometry::generate_shape("gemini"), case_preset("gemini").ref.point_B);
+  static SplitBody body(geometry::generate_shape("gemini"));
   return body;
 }
 AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian, the report's CG and reference
@@ -380,7 +380,7 @@ TEST_CASE("damping: bad tables are input errors", "[damping][table]") {
   // The mirror image of the report's CG (toward -z_B) trims at negative alpha: none in 0..40 deg.
   AeroCase mirror = c;
   mirror.ref.point_B.z() = -0.038;
-  const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}), mirror.ref.point_B);
+  const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}));
   CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}),
                     Contains("--table-mach") && Contains("no stable trim") && Contains("20"));
 }

@@ -132,7 +132,7 @@ TEST_CASE("tunnel: noise averages out within its stated uncertainty", "[tunnel]"
 
 TEST_CASE("tunnel: the separated-flow model's own linearisation comes back at small amplitude", "[tunnel][ericsson]") {
   const aero::AeroCase c = aero::case_preset("gemini");
-  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::SplitBody body(geometry::generate_shape("gemini"));
   const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
   const double am = 14 * kDeg;
   const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, am, 10 * kDeg, 1 * kDeg);
@@ -210,7 +210,7 @@ TEST_CASE("tunnel: the model rests at the statics' trim and measures derivs' dam
   // sum of damping_derivatives at that trim within the derived tolerance (the issue's 2 % at most).
   aero::AeroCase c = aero::case_preset("gemini");
   c.flow.mach = 6;
-  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::SplitBody body(geometry::generate_shape("gemini"));
   const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
   const auto trim = aero::find_model_trim(body, c.flow, afterbody, c.ref);
   REQUIRE(trim);
@@ -239,7 +239,7 @@ TEST_CASE("tunnel: a manufactured afterbody's closed-form lag derivatives come b
   // faceting error, and the afterbody's hand-derived lag derivatives.
   aero::AeroCase c = aero::case_preset("gemini");
   c.flow.mach = 6;
-  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::SplitBody body(geometry::generate_shape("gemini"));
   test_reference::LinearAfterbody lin;
   lin.alpha0_rad = 14 * kDeg;
   lin.CS0 = 0.05;
@@ -278,7 +278,7 @@ TEST_CASE("tunnel: the linearisation does not depend on where the trim falls in 
   constexpr double kCellTol = 1e-3;
   aero::AeroCase c = aero::case_preset("gemini");
   c.flow.mach = 6;
-  const aero::SplitBody body(geometry::generate_shape("gemini"), c.ref.point_B);
+  const aero::SplitBody body(geometry::generate_shape("gemini"));
   const aero::AfterbodyModel afterbody = aero::parse_afterbody_model("reattachment:turn_deg=25,q_ratio=0.153219");
   const double target = 14.2 * kDeg, h = 0.5 * kDeg;
   std::vector<double> cma, cmq;

@@ -8,7 +8,6 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -18,7 +17,7 @@
 namespace capsule::windtunnel {
 namespace {
 
-constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kTwoPi = 2 * kPi;
 
 double wrap_pi(double a) {  // to (-pi, pi]
   a = std::remainder(a, kTwoPi);

@@ -94,7 +94,7 @@ void add_noise(Record& r, double sigma, unsigned seed) {
 
 void validate_options(const RunOptions& o) {
   if (!(std::isfinite(o.amplitude_rad) && o.amplitude_rad > 0 && o.amplitude_rad < 0.6))
-    throw InputError("amplitude_deg", "must lie in (0, 34) deg, got " + num(o.amplitude_rad * 180 / kPi));
+    throw InputError("amplitude_deg", "must lie in (0, 34) deg, got " + num(o.amplitude_rad / kDeg));
   if (!(std::isfinite(o.noise_rad) && o.noise_rad >= 0)) throw InputError("noise_deg", "must be zero or positive");
   if (!(o.cycles >= 3 && o.cycles <= 10000)) throw InputError("cycles", "must lie in [3, 10000]");
   if (!(std::isfinite(o.sample_rate_hz) && o.sample_rate_hz >= 0)) throw InputError("sample_rate_hz", "must be positive");
@@ -158,7 +158,7 @@ double SeparatedFlowPitchMoment::Cm(double theta, double q_hat, double theta_d, 
 // side is the slope a small oscillation sees, where a shorter one would jump with the position
 // of the equilibrium inside a cell.
 double SeparatedFlowPitchMoment::step() const {
-  return t_.alpha_rad.size() > 1 ? t_.alpha_rad[1] - t_.alpha_rad[0] : 0.25 * kPi / 180;
+  return t_.alpha_rad.size() > 1 ? t_.alpha_rad[1] - t_.alpha_rad[0] : 0.25 * kDeg;
 }
 
 double SeparatedFlowPitchMoment::Cm_alpha(double theta0) const {
@@ -370,7 +370,7 @@ ForcedResult forced_oscillation(const TestSection& s, const ModelScale& m, const
   const double qSc = s.q_Pa * m.area_m2 * m.length_m;
   r.k = m.length_m * omega / s.V_m_s;
   r.amplitude_ratio = 1.0 / r.wind_on.T_over_Theta;
-  r.phase_deg = r.wind_on.eta_rad * 180 / kPi;
+  r.phase_deg = r.wind_on.eta_rad / kDeg;
   r.Cm_alpha_minus_k2_Cmqdot = -(r.wind_on.in_phase - r.wind_off.in_phase) / qSc;  // (6.38)
   r.Cmq_plus_Cmalphadot_cV =
       -s.V_m_s / (qSc * m.length_m) * (r.wind_on.quadrature_over_omega - r.wind_off.quadrature_over_omega);  // (6.38) corrected

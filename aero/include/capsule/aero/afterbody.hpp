@@ -162,8 +162,9 @@ class SplitBody;
 AfterbodyForce afterbody_force(const SplitBody& body, double alpha_S_rad, double alpha_N_rad, const FlowCondition& flow,
                                const AfterbodyModel& model, const Reference& ref);
 
-/// The capsule split into front panel and afterbody, `pivot_B` its CG (the rotation centre of the
-/// attitudes). Builds once: the panels of each part, the shoulder edge, the afterbody panels' edge
+/// The capsule split into front panel and afterbody. Its loads are about the nose; the moment
+/// reference, with the CG, is the Reference each call is handed (one CG: the body stores none).
+/// Builds once: the panels of each part, the shoulder edge, the afterbody panels' edge
 /// neighbours, one Embree scene per part (the front panel's tests its shadow along v(alpha_N), the
 /// afterbody's its own along v(alpha_S)), and a Newtonian solver of the whole mesh for the front
 /// panel (convex and ahead of the afterbody, so the afterbody never shadows it). load() is const
@@ -174,7 +175,13 @@ class SplitBody {
   /// afterbody (afterbody/base) or no edge between them, naming how to tag the parts. `shadow`
   /// sets the whole-body solver's mode; on the afterbody, panels that a shadow edge crosses get
   /// K x K sub-samples (K = shadow.subsamples in subsample mode, else 4) whatever the mode.
-  SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B, const ShadowOptions& shadow = {});
+  explicit SplitBody(const geometry::Mesh& mesh, const ShadowOptions& shadow = {});
+  /// The same; `pivot_B` is not used (the CG is the calls' Reference). Kept for the callers not yet
+  /// moved (apps/database_command.cpp).
+  SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B, const ShadowOptions& shadow = {})
+      : SplitBody(mesh, shadow) {
+    (void)pivot_B;
+  }
   ~SplitBody();
   SplitBody(SplitBody&&) noexcept;
   SplitBody& operator=(SplitBody&&) noexcept;
@@ -182,7 +189,6 @@ class SplitBody {
   const Panels& afterbody_panels() const { return aft_; }
   const std::vector<RimStation>& rim() const { return rim_; }
   const NewtonianSolver& solver() const { return *whole_; }
-  const Eigen::Vector3d& pivot_B() const { return pivot_; }
   /// x_N: the station of the front-panel edge along x_B (mean of the rim stations), m.
   double x_N_m() const { return x_N_; }
 
@@ -210,7 +216,6 @@ class SplitBody {
   std::unique_ptr<NewtonianSolver> whole_;
   Panels aft_;
   std::vector<RimStation> rim_;  ///< sorted by azimuth
-  Eigen::Vector3d pivot_;
   double x_N_ = 0.0;
   // One static Embree scene per part, each in the part's own frame: a ray of the afterbody's frame
   // is moved into the front panel's frame by the inverse relative pose instead of moving the

@@ -44,9 +44,9 @@ struct ChapmanInput {
   double ballistic_coefficient_m2_kg = 1.46045e-3;  ///< B = C_D S / (2m)
   double entry_altitude_m = 90.0e3;                 ///< H_i
   double u_bar_i = 1.0020;       ///< at H_i; inertial (original) or relative (rotating), as the report
-  double gamma_i_rad = -1.3821 * kPi / 180.0;
+  double gamma_i_rad = -1.3821 * kDeg;
   ChapmanForm form = ChapmanForm::original;
-  double inclination_rad = 30.0 * kPi / 180.0;      ///< for w-bar (5.32) and the Earth-relative range
+  double inclination_rad = 30.0 * kDeg;      ///< for w-bar (5.32) and the Earth-relative range
   JunctionRule junction = JunctionRule::u_offset;
   double r_tilde_m = 0.2;
   double u_offset = 0.005;

@@ -52,7 +52,7 @@ struct PitchVehicle {
 
 /// Derivatives about trim, per rad; rates non-dimensional with c/V (the report's (6.9)).
 struct PitchDerivatives {
-  double alpha_trim_rad = 13.0 * kPi / 180.0;
+  double alpha_trim_rad = 13.0 * kDeg;
   double Cm_alpha = -0.2;
   double CL_alpha = -1.4;
   double Cmq_cV = 0.0;         ///< C_m_q (k3, multiplies theta-dot)
@@ -193,7 +193,7 @@ class PitchTables {
 struct BankProgram {
   double sigma0_rad = 0.0;
   double roll_start_s = 170.0;
-  double roll_rate_rad_s = 15.0 * kPi / 180.0;
+  double roll_rate_rad_s = 15.0 * kDeg;
   std::optional<double> rolling_bank_rad;
   double at(double time_s) const;
 };

@@ -118,7 +118,7 @@ enum class HeatingLaw { chapman, sutton_graves };
 struct EntryOptions {
   const Atmosphere* atmosphere = nullptr;  ///< required; not owned
   Planet planet = kReportEarth;
-  double inclination_rad = 30.0 * kPi / 180.0;  ///< orbit inclination (report: 30 deg)
+  double inclination_rad = 30.0 * kDeg;  ///< orbit inclination (report: 30 deg)
   bool rotating_atmosphere = true;
   GravityModel gravity = GravityModel::inverse_square;
   double constant_gravity_m_s2 = 9.587;  ///< GravityModel::constant only; >= 0

@@ -4,7 +4,7 @@
 // the surface is hidden from the flow; coefficients in the body axes of docs/notation.md
 // (C_A along -x_B, C_N along -z_B; positive C_N at positive alpha).
 #include <cmath>
-#include <numbers>
+#include "capsule/common/angles.hpp"
 
 namespace capsule::aero::reference {
 
@@ -39,7 +39,7 @@ inline AxialNormal spherical_cap(double cp_max, double half_angle_rad, double al
 /// I1 = 2 [a^2 sin beta0 + 2 a b (beta0/2 + sin(2 beta0)/4) + b^2 (sin beta0 - sin^3 beta0 / 3)];
 /// C_A = Cp_max I0 / (2 pi), C_N = Cp_max I1 / (2 pi tan d).
 inline AxialNormal sharp_cone(double cp_max, double half_angle_rad, double alpha_rad) {
-  constexpr double pi = std::numbers::pi;
+  constexpr double pi = kPi;
   const double d = half_angle_rad;
   const double a = std::cos(alpha_rad) * std::sin(d), b = std::sin(alpha_rad) * std::cos(d);
   const double beta0 = alpha_rad <= d ? pi : std::acos(-std::tan(d) / std::tan(alpha_rad));
