@@ -10,6 +10,7 @@ add_executable(capsule
   stability_commands.cpp
   tunnel_command.cpp
   pitch_command.cpp
+  pitch_plot.cpp
   database_command.cpp
   whatif_command.cpp
   report_command.cpp

@@ -18,7 +18,7 @@
 #include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "plot.hpp"
+#include "pitch_plot.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -94,75 +94,15 @@ LoadedTables load_tables(const PitchArgs& a) {
   const aero::AeroCase c = o.aero_case();
   t.diameter = rate_diameter(std::nullopt, mesh);
   const aero::NewtonianSolver solver(mesh, o.shadow_options());
-  const std::vector<double> mach = {1.5, 2, 3, 5, 10, 20, 30};
   std::vector<double> alpha;
   for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
-  t.statics = aero::build_table(solver, mach, alpha, {0.0}, c);
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
   const aero::SplitBody body(mesh, o.shadow_options());
-  t.tables = std::make_unique<PitchTables>(t.statics, aero::build_damping_table(body, c, model, mach));
+  BuiltPitchTables built = build_pitch_tables(solver, body, c, model, {1.5, 2, 3, 5, 10, 20, 30}, alpha);
+  t.statics = std::move(built.statics);
+  t.tables = std::move(built.tables);
   t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
   return t;
-}
-
-void write_csv(const std::string& path, const PitchRun& run) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "t_s,altitude_km,V_m_s,q_Pa,rho_kg_m3,mach,alpha_deg,alpha_trim_deg,delta_alpha_deg,alpha_dot_deg_s,"
-         "pitch_rate_deg_s,omega_n_rad_s,zeta,control_torque_Nm,bank_deg\n";
-  for (const PitchSample& s : run.history)
-    out << s.time_s << ',' << s.altitude_m / km << ',' << s.speed_m_s << ',' << s.dynamic_pressure_Pa << ','
-        << s.density_kg_m3 << ',' << s.mach << ',' << s.alpha_rad / kDeg << ',' << s.alpha_trim_rad / kDeg << ','
-        << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
-        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ','
-        << std::remainder(s.bank_rad, 2 * kPi) / kDeg << '\n';
-  capsule::write_file_atomically(path, out.str());
-}
-
-void plot_run(const std::string& path, const PitchRun& run, const std::vector<AmplitudePoint>& env,
-              const std::vector<AmplitudePoint>& wkb, const std::string& title) {
-  PlotData h{"h", {}}, e{"e", {}}, w{"w", {}};
-  // At most ~20000 rows: every k-th sample.
-  const std::size_t k = std::max<std::size_t>(1, run.history.size() / 20000);
-  for (std::size_t i = 0; i < run.history.size(); i += k) {
-    const PitchSample& s = run.history[i];
-    h.rows.push_back({s.time_s, s.alpha_rad / kDeg, s.alpha_trim_rad / kDeg, s.dynamic_pressure_Pa / 1e3,
-                      s.control_torque_Nm, s.pitch_rate_rad_s / kDeg});
-  }
-  // The envelope drawn about the local trim.
-  auto trim_at = [&](double t) {
-    for (const PitchSample& s : run.history)
-      if (s.time_s >= t) return s.alpha_trim_rad;
-    return run.final.alpha_trim_rad;
-  };
-  for (const AmplitudePoint& p : env) {
-    const double tr = trim_at(p.time_s);
-    e.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
-  }
-  for (const AmplitudePoint& p : wkb) {
-    const double tr = trim_at(p.time_s);
-    w.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
-  }
-  std::string t = title;
-  for (char& c : t)
-    if (c == '\'' || c == '"') c = ' ';
-  const std::string script = fmt::format(R"(set multiplot layout 3,1 title '{}'
-set grid
-set key top right
-set xlabel 't (s)'
-set ylabel 'alpha (deg)'
-plot $h using 1:2 with lines lw 1 title 'alpha', $h using 1:3 with lines dt 3 lw 2 title 'static trim', $e using 1:2 with lines lw 2 lc rgb 'red' title 'envelope (extrema)', $e using 1:3 with lines lw 2 lc rgb 'red' notitle, $w using 1:2 with lines dt 2 lw 2 lc rgb 'dark-green' title 'free flight, slowly varying (Sommer-Tobak) envelope', $w using 1:3 with lines dt 2 lw 2 lc rgb 'dark-green' notitle
-set ylabel 'dynamic pressure (kPa)'
-unset key
-plot $h using 1:4 with lines lw 2
-set ylabel 'control torque (N m)'
-set y2label 'pitch rate (deg/s)'
-set y2tics
-set key top right
-plot $h using 1:5 with lines lw 2 title 'torque', $h using 1:6 axes x1y2 with lines lw 1 dt 2 title 'pitch rate'
-unset multiplot)",
-                                         t);
-  render_gnuplot_png(path, {h, e, w}, script, 1200, 1200);
 }
 
 // The flags' given derivatives (dynamics::given_derivatives applies them).
@@ -256,45 +196,34 @@ void run_pitch(const PitchArgs& a) {
     D = *lt.diameter;
   }
   const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
-  EntryOptions entry;
-  entry.atmosphere = atm.get();
-  entry.inclination_rad = a.inclination_deg * kDeg;
-  entry.end_altitude_m = a.end_altitude_km * km;
-  const PlanarState s0 = gemini_xii_entry_state(a.entry_altitude_km * km);
-
-  BankProgram bank;
-  bank.roll_start_s = a.roll_start_s;
-  bank.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
-  if (a.roll_rate_deg_s == 0.0) bank.rolling_bank_rad = 90.0 * kDeg;  // no lift in the vertical plane
-  double ld_trim = a.ld;
-  std::function<PitchDerivatives(double)> derivs;
-  std::unique_ptr<EntryAerodynamics> path_aero;
-  if (need_tables) {
-    derivs = tabulated_derivatives(*lt.tables);
-    // The lift-up phase flies the bank that gives the vertical L/D --ld (lift modulation).
-    const LiftUpBank lb = lift_up_bank(s0, a.entry_altitude_km * km, a.inclination_deg * kDeg, *atm, *lt.tables, derivs, a.ld);
-    ld_trim = lb.ld_at_trim;
-    bank.sigma0_rad = lb.sigma0_rad;
-    path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "tables")));
-  } else {
-    check_given(a);
-    const PitchDerivatives d = given_derivatives(given, vehicle, D.m);
-    derivs = [d](double) { return d; };
-    path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
-  }
-  const double A0 = a.amplitude0_deg * kDeg;
-
-  PitchRun run;
-  std::optional<EntryResult> path_entry;
-  if (a.model == "linear") {
-    path_entry = entry_trajectory(s0, *path_aero, bank, entry);
-    run = simulate_linear_pitch(FlightPath::from_entry(*path_entry), vehicle, derivs, A0, control, opt);
-  } else {
-    run = simulate_nonlinear_pitch(s0, vehicle, *lt.tables, bank, A0, control, entry, opt);
-    if (!run.reached_end)
-      throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
-                                   a.end_altitude_km, a.max_time_s));
-  }
+  if (!need_tables) check_given(a);
+  GeminiXiiPitch sc;
+  sc.vehicle = vehicle;
+  sc.control = control;
+  sc.options = opt;
+  sc.nonlinear = a.model == "nonlinear";
+  sc.tables = need_tables ? lt.tables.get() : nullptr;
+  sc.statics = need_tables ? &lt.statics : nullptr;
+  sc.given = given;
+  sc.diameter_m = D.m;
+  sc.atmosphere = atm.get();
+  sc.inclination_rad = a.inclination_deg * kDeg;
+  sc.entry_altitude_m = a.entry_altitude_km * km;
+  sc.end_altitude_m = a.end_altitude_km * km;
+  sc.ld = a.ld;
+  sc.roll_start_s = a.roll_start_s;
+  sc.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
+  sc.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+  sc.amplitude0_rad = a.amplitude0_deg * kDeg;
+  const GeminiXiiPitchRun flown = fly_gemini_xii_pitch(sc);
+  const PitchRun& run = flown.run;
+  const BankProgram& bank = flown.bank;
+  const double ld_trim = flown.ld_at_trim;
+  const auto& derivs = flown.derivatives;
+  const double A0 = sc.amplitude0_rad;
+  if (sc.nonlinear && !run.reached_end)
+    throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
+                                 a.end_altitude_km, a.max_time_s));
   if (run.clamped_mach.any)
     fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; clamped\n",
                run.clamped_mach.min, run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
@@ -387,8 +316,8 @@ void run_pitch(const PitchArgs& a) {
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
                                         need_tables ? "tabulated" : "report", to_string(control));
-  if (!a.plot.empty()) plot_run(a.plot, run, an.envelope, an.slowly_varying, title);
-  if (!a.csv.empty()) write_csv(a.csv, run);
+  if (!a.plot.empty()) plot_pitch_run(a.plot, run, an.envelope, an.slowly_varying, title);
+  if (!a.csv.empty()) capsule::write_file_atomically(a.csv, pitch_history_csv(run));
   if (a.json) {
     print_json(j);
     return;

@@ -204,8 +204,8 @@ PitchTables::PitchTables(const aero::AeroTable& statics, aero::DampingTable damp
     auto differs = [](double x, double y) { return std::abs(x - y) > 1e-9 * std::max(std::abs(x), std::abs(y)); };
     if (differs(dr.area_m2, ref_.area_m2) || differs(dr.length_m, ref_.length_m) ||
         (dr.point_B - ref_.point_B).norm() > 1e-9)
-      throw InputError(fmt::format(
-          "--tables: the damping table's reference (S {} m^2, c {} m, CG {} {} {} m) is not the aerodynamic "
+      throw InputError("tables", fmt::format(
+          "the damping table's reference (S {} m^2, c {} m, CG {} {} {} m) is not the aerodynamic "
           "table's (S {} m^2, c {} m, CG {} {} {} m)",
           dr.area_m2, dr.length_m, dr.point_B.x(), dr.point_B.y(), dr.point_B.z(), ref_.area_m2, ref_.length_m,
           ref_.point_B.x(), ref_.point_B.y(), ref_.point_B.z()));

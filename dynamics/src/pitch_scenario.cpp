@@ -4,10 +4,14 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 
+#include "capsule/aero/damping.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
+#include "capsule/dynamics/aero_tables.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/interpolation.hpp"
 
 namespace capsule::dynamics {
 
@@ -26,20 +30,24 @@ PitchDerivatives given_derivatives(const GivenDerivatives& g, const PitchVehicle
 }
 
 std::function<PitchDerivatives(double)> tabulated_derivatives(const PitchTables& t) {
-  auto rows = std::make_shared<std::vector<std::pair<double, PitchDerivatives>>>();
+  struct Rows {
+    std::vector<double> mach;
+    std::vector<PitchDerivatives> d;
+  };
+  auto rows = std::make_shared<Rows>();
   for (double m : t.mach())
-    if (const auto d = t.derivatives(m)) rows->push_back({m, *d});
-  if (rows->empty()) throw InputError("tables", "the aerodynamic table has no stable trim at any Mach");
+    if (const auto d = t.derivatives(m)) {
+      rows->mach.push_back(m);
+      rows->d.push_back(*d);
+    }
+  if (rows->mach.empty()) throw InputError("tables", "the aerodynamic table has no stable trim at any Mach");
   return [rows](double mach) {
-    const auto& r = *rows;
-    if (mach <= r.front().first || r.size() == 1) return r.front().second;
-    if (mach >= r.back().first) return r.back().second;
-    std::size_t i = 0;
-    while (r[i + 1].first < mach) ++i;
-    const double w = (mach - r[i].first) / (r[i + 1].first - r[i].first);
-    const PitchDerivatives &p = r[i].second, &q = r[i + 1].second;
+    const Bracket b = bracket(rows->mach, mach);  // clamped: held outside
+    const PitchDerivatives &p = rows->d[b.i0], &q = rows->d[b.i1];
+    if (b.w == 0.0) return p;
+    if (b.w == 1.0) return q;
     PitchDerivatives d;
-    auto lerp = [w](double x, double y) { return x + w * (y - x); };
+    auto lerp = [w = b.w](double x, double y) { return x + w * (y - x); };
     d.alpha_trim_rad = lerp(p.alpha_trim_rad, q.alpha_trim_rad);
     d.Cm_alpha = lerp(p.Cm_alpha, q.Cm_alpha);
     d.CL_alpha = lerp(p.CL_alpha, q.CL_alpha);
@@ -62,6 +70,66 @@ LiftUpBank lift_up_bank(const PlanarState& s0, double entry_altitude_m, double i
   b.sigma0_rad = std::abs(ld) < std::abs(b.ld_at_trim) ? std::acos(ld / b.ld_at_trim)
                                                        : (ld * b.ld_at_trim >= 0 ? 0.0 : kPi);
   return b;
+}
+
+BuiltPitchTables build_pitch_tables(const aero::NewtonianSolver& solver, const aero::SplitBody& body,
+                                    const aero::AeroCase& c, const aero::AfterbodyModel& afterbody,
+                                    const std::vector<double>& mach, const std::vector<double>& alpha) {
+  BuiltPitchTables t;
+  t.statics = aero::build_table(solver, mach, alpha, {0.0}, c);
+  t.tables = std::make_unique<PitchTables>(t.statics, aero::build_damping_table(body, c, afterbody, mach));
+  return t;
+}
+
+GeminiXiiPitchRun fly_gemini_xii_pitch(const GeminiXiiPitch& sc) {
+  EntryOptions entry;
+  entry.atmosphere = sc.atmosphere;
+  entry.inclination_rad = sc.inclination_rad;
+  entry.end_altitude_m = sc.end_altitude_m;
+  const PlanarState s0 = gemini_xii_entry_state(sc.entry_altitude_m);
+
+  GeminiXiiPitchRun r;
+  r.bank.roll_start_s = sc.roll_start_s;
+  r.bank.roll_rate_rad_s = sc.roll_rate_rad_s;
+  if (sc.roll_rate_rad_s == 0.0) r.bank.rolling_bank_rad = 90.0 * kDeg;  // no lift in the vertical plane
+  r.ld_at_trim = sc.ld;
+  std::unique_ptr<EntryAerodynamics> path_aero;
+  if (sc.tables) {
+    r.derivatives = tabulated_derivatives(*sc.tables);
+    // The lift-up phase flies the bank that gives the vertical L/D (lift modulation).
+    const LiftUpBank lb = lift_up_bank(s0, sc.entry_altitude_m, sc.inclination_rad, *sc.atmosphere, *sc.tables,
+                                       r.derivatives, sc.ld);
+    r.ld_at_trim = lb.ld_at_trim;
+    r.bank.sigma0_rad = lb.sigma0_rad;
+    path_aero = std::make_unique<TabulatedAerodynamics>(
+        trimmed_aerodynamics(trimmed_rows(*sc.statics, sc.vehicle.mass_kg, "tables")));
+  } else {
+    const PitchDerivatives d = given_derivatives(sc.given, sc.vehicle, sc.diameter_m);
+    r.derivatives = [d](double) { return d; };
+    path_aero = std::make_unique<ConstantAerodynamics>(sc.ballistic_coefficient_m2_kg, sc.ld);
+  }
+  if (!sc.nonlinear) {
+    const EntryResult path = entry_trajectory(s0, *path_aero, r.bank, entry);
+    r.run = simulate_linear_pitch(FlightPath::from_entry(path), sc.vehicle, r.derivatives, sc.amplitude0_rad, sc.control,
+                                  sc.options);
+  } else {
+    r.run = simulate_nonlinear_pitch(s0, sc.vehicle, *sc.tables, r.bank, sc.amplitude0_rad, sc.control, entry, sc.options);
+  }
+  return r;
+}
+
+std::string pitch_history_csv(const PitchRun& run) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t_s,altitude_km,V_m_s,q_Pa,rho_kg_m3,mach,alpha_deg,alpha_trim_deg,delta_alpha_deg,alpha_dot_deg_s,"
+         "pitch_rate_deg_s,omega_n_rad_s,zeta,control_torque_Nm,bank_deg\n";
+  for (const PitchSample& s : run.history)
+    out << s.time_s << ',' << s.altitude_m / 1e3 << ',' << s.speed_m_s << ',' << s.dynamic_pressure_Pa << ','
+        << s.density_kg_m3 << ',' << s.mach << ',' << s.alpha_rad / kDeg << ',' << s.alpha_trim_rad / kDeg << ','
+        << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
+        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ','
+        << std::remainder(s.bank_rad, 2 * kPi) / kDeg << '\n';
+  return out.str();
 }
 
 PitchAnalysis analyse_pitch(const PitchRun& run, double A0, double fit_window_s, const std::vector<double>& fixed_times) {

@@ -117,7 +117,7 @@ struct AfterbodyModel {
 };
 /// "newtonian"; "reattachment" (Prandtl-Meyer for both); "reattachment:turn_deg=N,q_ratio=E,
 /// edge_mach=M,base_cp=C" (any subset, comma-separated); "table:FILE". Throws InputError
-/// naming --afterbody.
+/// of field "afterbody".
 AfterbodyModel parse_afterbody_model(std::string_view text);
 std::string to_string(const AfterbodyModel& model);
 
@@ -334,8 +334,8 @@ struct SplitDerivatives {
 inline constexpr double kDefaultSplitStepRad = 0.5 * kDeg;
 /// The smallest step: below it the float rays' rounding (1e-7 of C_S) would dominate the difference.
 inline constexpr double kMinSplitStepRad = 0.01 * kDeg;
-/// Throws InputError (naming --step-deg) for a step outside [0.01, 5] deg, and for a non-finite alpha0
-/// (naming --alpha0-deg). 17 loads (the centre and 4 steps each side on each axis).
+/// Throws InputError (of field "step_deg") for a step outside [0.01, 5] deg, and for a non-finite alpha0
+/// (of field "alpha0_deg"). 17 loads (the centre and 4 steps each side on each axis).
 SplitDerivatives split_derivatives(const SplitBody& body, double alpha0_rad, const FlowCondition& flow,
                                    const AfterbodyModel& model, const Reference& ref,
                                    double step_rad = kDefaultSplitStepRad);

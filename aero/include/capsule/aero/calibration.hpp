@@ -45,7 +45,7 @@ std::ostream& operator<<(std::ostream& os, const Calibration& c);
 /// For a turn angle nu, the dynamic-pressure ratio eta that makes C_m(target) = 0 (TOMS 748 on
 /// eta in [0, 10]); with an L/D target (the magnitude |L/D| at trim), also nu: a scan of nu over
 /// 2-60 deg every 2 deg (skipping turns no eta trims) and TOMS 748 in the first bracket. Without it, nu = `turn_rad`. Throws
-/// capsule::InputError naming --target-trim-deg when no eta in [0, 10] trims there (the
+/// capsule::InputError of field "target_trim_deg" when no eta in [0, 10] trims there (the
 /// Newtonian capsule already trims below the target, or the afterbody cannot move it so far).
 Calibration calibrate_reattachment(const SplitBody& body, const FlowCondition& flow, const Reference& ref,
                                    double target_trim_rad, std::optional<double> target_ld, double turn_rad);

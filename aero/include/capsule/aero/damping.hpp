@@ -32,9 +32,9 @@
 namespace capsule::aero {
 
 struct DampingOptions {
-  /// The split-model difference step (split_derivatives: [0.01, 5] deg, else InputError naming --step-deg).
+  /// The split-model difference step (split_derivatives: [0.01, 5] deg, else InputError of field "step_deg").
   double step_rad = kDefaultSplitStepRad;
-  /// V_bar / V, the mean convective speed past the shoulder (> 0, else InputError naming --vbar-ratio).
+  /// V_bar / V, the mean convective speed past the shoulder (> 0, else InputError of field "vbar_ratio").
   double vbar_ratio = 1.0;
 };
 
@@ -78,8 +78,8 @@ std::ostream& operator<<(std::ostream& os, const DampingDerivatives& d);
 /// C_m_alpha by central differences at h = kDefaultDerivativeStepRad and h/2 with Richardson
 /// extrapolation; ericsson() and lagged() with opt.vbar_ratio (xi_S taken as 0 when the afterbody
 /// carries no force, x_S being undefined); the forebody's C_m_q as the heat-shield and shoulder
-/// parts of rate_derivatives at (alpha0, 0). Throws capsule::InputError naming --step-deg or
-/// --vbar-ratio.
+/// parts of rate_derivatives at (alpha0, 0). Throws capsule::InputError of field "step_deg" or
+/// "vbar_ratio".
 DampingDerivatives damping_derivatives(const SplitBody& body, double alpha0_rad, const AeroCase& c,
                                        const AfterbodyModel& model, const DampingOptions& opt = {});
 
@@ -133,10 +133,10 @@ class DampingTable {
   std::string afterbody_;
 };
 
-/// One row per Mach number (finite, > 1, strictly ascending, else InputError naming
-/// --table-mach): at c.flow with its Mach set to it (gamma and the Cp_max law kept), the stable
+/// One row per Mach number (finite, > 1, strictly ascending, else InputError of field
+/// "table_mach"): at c.flow with its Mach set to it (gamma and the Cp_max law kept), the stable
 /// trim of the capsule under `model` nearest alpha = 0 in 0..40 deg (find_model_trim; none is an
-/// InputError naming --table-mach and the Mach), and damping_derivatives there. The split body is
+/// InputError of field "table_mach" and the Mach), and damping_derivatives there. The split body is
 /// built once (Mach only scales the pressures). The table carries c.ref and to_string(model).
 DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const AfterbodyModel& model,
                                  const std::vector<double>& mach, const DampingOptions& opt = {});

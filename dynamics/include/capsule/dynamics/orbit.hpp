@@ -25,9 +25,9 @@ struct ReferenceOrbit {
   double circular_speed_m_s = 0.0;///< V_c = sqrt(mu / a)
   Planet planet = kReportEarth;
 };
-/// Throws capsule::InputError (naming --altitude-km) unless 0 < H < 1e8 m.
+/// Throws capsule::InputError (of field "altitude_km") unless 0 < H < 1e8 m.
 ReferenceOrbit circular_orbit(double height_m, const Planet& planet = kReportEarth);
-/// a = r_E + (H_a + H_p)/2, e = (H_a - H_p)/(2a). Throws (naming --apogee-km / --perigee-km)
+/// a = r_E + (H_a + H_p)/2, e = (H_a - H_p)/(2a). Throws (of field "apogee_km" / "perigee_km")
 /// unless 0 < H_p <= H_a.
 ReferenceOrbit orbit_from_apsides(double apogee_height_m, double perigee_height_m,
                                   const Planet& planet = kReportEarth);
@@ -37,7 +37,7 @@ struct RetroBurn {
   double dv_m_s = 0.0;
   double phi_rad = 0.0;
 };
-/// Throws capsule::InputError (naming --dv-mps / --phi-deg) for dV <= 0, NaN, or |phi| >= 90 deg.
+/// Throws capsule::InputError (of field "dv_mps" / "phi_deg") for dV <= 0, NaN, or |phi| >= 90 deg.
 void validate(const RetroBurn& burn);
 
 /// k = n H / dV, the one number the Euler-Hill deorbit depends on besides phi.

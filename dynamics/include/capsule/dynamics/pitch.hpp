@@ -45,7 +45,7 @@ struct PitchVehicle {
   double Iy_kg_m2 = 2178.0 * 1.143 * 1.143;
   double ref_area_m2 = 4.1043;
   double ref_length_m = 1.143;
-  /// Throws capsule::InputError naming --mass-kg, --Iy, --ref-area or --ref-length for a
+  /// Throws capsule::InputError of field "mass_kg", "Iy", "ref_area" or "ref_length" for a
   /// non-finite or non-positive value.
   void validate() const;
 };
@@ -152,8 +152,8 @@ struct FlightPath {
 /// (its own grid; beta = 0 interpolated if it is not a node), and C_m_q + C_m_alphadot (c/V)
 /// over Mach from a damping table. Multilinear interpolation, clamped outside the grid; the
 /// clamped ranges are recorded (PitchRun::clamped_*) rather than warned about per call. A damping
-/// table that carries a reference must share the aero table's S, c and CG (InputError naming
-/// --tables otherwise).
+/// table that carries a reference must share the aero table's S, c and CG (InputError of field
+/// "tables" otherwise).
 class PitchTables {
  public:
   PitchTables(const aero::AeroTable& statics, aero::DampingTable damping);
@@ -268,7 +268,7 @@ PlanarState gemini_xii_entry_state(double entry_altitude_m = 90.0e3);
 
 /// The flight path of the linear model: the point mass (simulate_entry) from `initial` with
 /// `aero` under the bank program, sampled every 0.1 s (EntryOptions' other fields as given;
-/// their bank function is replaced). Throws capsule::InputError naming --ld when the capsule
+/// their bank function is replaced). Throws capsule::InputError of field "ld" when the capsule
 /// does not come down to the end altitude.
 EntryResult entry_trajectory(const PlanarState& initial, const EntryAerodynamics& aero, const BankProgram& bank,
                              const EntryOptions& entry);

@@ -6,10 +6,15 @@
 // SI throughout: angles in rad, times in s, lengths in m.
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <string>
 #include <optional>
 #include <utility>
 #include <vector>
 
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/table.hpp"
+#include "capsule/common/angles.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/dynamics/pitch_analysis.hpp"
@@ -51,6 +56,57 @@ struct LiftUpBank {
 LiftUpBank lift_up_bank(const PlanarState& entry, double entry_altitude_m, double inclination_rad,
                         const Atmosphere& atmosphere, const PitchTables& tables,
                         const std::function<PitchDerivatives(double)>& derivatives, double ld);
+
+/// The nonlinear model's tables built in process from the panel model: the statics of `solver`
+/// over `mach` and `alpha_rad` at beta 0, and the damping of the split model under `afterbody`
+/// at each Mach's trim (aero::build_damping_table), both about c.ref.
+struct BuiltPitchTables {
+  aero::AeroTable statics;
+  std::unique_ptr<PitchTables> tables;
+};
+BuiltPitchTables build_pitch_tables(const aero::NewtonianSolver& solver, const aero::SplitBody& body,
+                                    const aero::AeroCase& c, const aero::AfterbodyModel& afterbody,
+                                    const std::vector<double>& mach, const std::vector<double>& alpha_rad);
+
+/// The Gemini XII entry flown with its pitching motion (TR-651 sec. 6.3): from
+/// gemini_xii_entry_state at the entry altitude to the end altitude, the bank program lift up
+/// (the bank giving the vertical L/D `ld`, from the tables' trim when there are tables) until
+/// roll_start_s, then rolling at roll_rate_rad_s (0: held at 90 deg, no lift in the vertical
+/// plane). The linear model (6.7)-(6.9) flies the point mass's path (the tables' trimmed
+/// aerodynamics, else constant B and L/D) with the tables' derivatives, else the report's with the
+/// given ones; the nonlinear model (6.3) flies the tables along its own point mass.
+struct GeminiXiiPitch {
+  PitchVehicle vehicle;
+  ControlLaw control;
+  PitchOptions options;
+  bool nonlinear = false;
+  const PitchTables* tables = nullptr;      ///< required by the nonlinear model; not owned
+  const aero::AeroTable* statics = nullptr;  ///< the tables' statics, with tables; not owned
+  GivenDerivatives given;                    ///< without tables
+  double diameter_m = 0.0;                   ///< D of NASA's rate convention (given.Cmq_sum_2VD)
+  const Atmosphere* atmosphere = nullptr;    ///< required; not owned
+  double inclination_rad = 30.0 * kDeg;
+  double entry_altitude_m = 90.0e3, end_altitude_m = 15.0e3;
+  double ld = 0.19;
+  double roll_start_s = 170.0, roll_rate_rad_s = 15.0 * kDeg;
+  double ballistic_coefficient_m2_kg = 1.46045e-3;  ///< without tables
+  double amplitude0_rad = 10.0 * kDeg;              ///< the release offset from trim
+};
+struct GeminiXiiPitchRun {
+  PitchRun run;
+  BankProgram bank;
+  double ld_at_trim = 0.0;  ///< the lift-up L/D at the entry Mach's trim (ld without tables)
+  std::function<PitchDerivatives(double mach)> derivatives;
+};
+/// InputError of field "tables" for tables without a stable trim (tabulated_derivatives,
+/// trimmed_rows); what the runs throw. A nonlinear run that does not reach the end altitude
+/// returns with run.reached_end false.
+GeminiXiiPitchRun fly_gemini_xii_pitch(const GeminiXiiPitch& scenario);
+
+/// The history as CSV: t_s, altitude_km, V_m_s, q_Pa, rho_kg_m3, mach, alpha_deg, alpha_trim_deg,
+/// delta_alpha_deg, alpha_dot_deg_s, pitch_rate_deg_s, omega_n_rad_s, zeta, control_torque_Nm,
+/// bank_deg (in (-180, 180]); 10 significant digits.
+std::string pitch_history_csv(const PitchRun& run);
 
 /// A run's analysis (pitch_analysis.hpp applied to the scenario).
 struct PitchAnalysis {

@@ -65,8 +65,8 @@ class EntryAerodynamics {
   virtual bool depends_on_mach() const = 0;
 };
 
-/// Mach-independent B and L/D. Throws capsule::InputError naming "--ballistic-coefficient"
-/// unless B is finite and > 0, naming "--ld" unless L/D is finite with |L/D| <= 5.
+/// Mach-independent B and L/D. Throws capsule::InputError of field "ballistic_coefficient"
+/// unless B is finite and > 0, of field "ld" unless L/D is finite with |L/D| <= 5.
 class ConstantAerodynamics final : public EntryAerodynamics {
  public:
   ConstantAerodynamics(double ballistic_coefficient_m2_kg, double lift_to_drag);

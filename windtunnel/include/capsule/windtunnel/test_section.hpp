@@ -14,7 +14,7 @@ struct TestSectionSpec {
   double T0_K = 500.0;                ///< stagnation temperature (used unless T_K is given)
   std::optional<double> T_K;          ///< static temperature instead
   double gas_constant_J_kgK = 287.05; ///< air
-  /// Throws capsule::InputError naming --mach, --q-Pa, --T0-K, --gamma for impossible values.
+  /// Throws capsule::InputError of field "mach", "q_Pa", "T0_K", "gamma" for impossible values.
   void validate() const;
 };
 

@@ -22,7 +22,7 @@ struct Mount {
   double spring_Nm_rad = 0.0;     ///< K_y > 0
   double damping_Nms_rad = 0.0;   ///< C_y >= 0
   double inertia_kg_m2 = 0.0;     ///< I_y > 0
-  /// Throws capsule::InputError naming --spring, --damping, --inertia.
+  /// Throws capsule::InputError of field "spring", "damping", "inertia".
   void validate() const;
 };
 
@@ -190,7 +190,7 @@ struct ForcedResult {
 Mount identify_mount(const Mount& mount, const RunOptions& options, double omega1_rad_s, double omega2_rad_s);
 
 /// The static equilibrium on the sting, K theta = q S c C_m(theta, 0, theta, 0) (Newton). Throws
-/// capsule::InputError naming --spring when there is none near theta = 0.
+/// capsule::InputError of field "spring" when there is none near theta = 0.
 double static_equilibrium(const TestSection& section, const ModelScale& model, const Mount& mount,
                           const PitchMoment& moment);
 
