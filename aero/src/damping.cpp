@@ -192,13 +192,8 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
   std::optional<double> diameter;
   bool magic = false, have_ref = false, have_header = false;
   std::vector<DampingRow> rows;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
+  for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
     if (line[0] == '#') {
       if (line.rfind(kMagic, 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
@@ -222,13 +217,13 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
         if (open != std::string::npos && rest.back() == ')') diameter_source = rest.substr(open + 2, rest.size() - open - 3);
       }
       if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
-      continue;
+      return;
     }
     if (!have_header) {
       if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line before the data)");
       if (line != kHeader) throw InputError(at_line + ": unexpected header row (expected '" + kHeader + "')");
       have_header = true;
-      continue;
+      return;
     }
     const auto f = split_csv_line(line);
     if (f.size() != kFields) throw InputError(at_line + ": expected " + std::to_string(kFields) + " fields");
@@ -244,7 +239,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
     if (std::abs(v[6] - (v[4] + v[5])) > 1e-9 * std::max(1.0, std::abs(v[4]) + std::abs(v[5])))
       throw InputError(at_line + ": Cmq_plus_Cmalphadot_cV " + f[6] + " is not Cmq_cV + Cmalphadot_cV");
     rows.push_back(r);
-  }
+  });
   if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line)");
   if (!have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
   if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||

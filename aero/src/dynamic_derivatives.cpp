@@ -49,14 +49,17 @@ std::ostream& operator<<(std::ostream& os, const EricssonDerivatives& d) {
 double force_rate_2VD_from_cV(double x, double c, double D) { return x * 2.0 * c / D; }
 
 void FlightCondition::validate() const {
-  auto positive = [](double v, const char* flag) {
-    if (!(std::isfinite(v) && v > 0)) throw InputError(std::string(flag) + ": must be a positive number, got " + std::to_string(v));
+  auto ok = [](double v) { return std::isfinite(v) && v > 0; };
+  auto positive = [&](double v, const char* field) {
+    if (!ok(v)) throw InputError(field, "must be a positive number, got " + std::to_string(v));
   };
-  positive(q_Pa, "--q-Pa");
-  positive(rho_kg_m3, "--rho");
-  positive(V_m_s, "--q-Pa and --rho (V = sqrt(2 q / rho))");
-  positive(mass_kg, "--mass");
-  positive(Iy_kg_m2, "--Iy");
+  positive(q_Pa, "q_Pa");
+  positive(rho_kg_m3, "rho");
+  // V follows from two fields: the message names both.
+  if (!ok(V_m_s))
+    throw InputError("--q-Pa and --rho (V = sqrt(2 q / rho)): must be a positive number, got " + std::to_string(V_m_s));
+  positive(mass_kg, "mass");
+  positive(Iy_kg_m2, "Iy");
 }
 
 StabilityPicture stability(const FlightCondition& f, double S, double c, double CL_alpha, double Cm_alpha, double Cmq,

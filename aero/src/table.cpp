@@ -139,8 +139,6 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
   const std::string where = "aero table '" + path.string() + "'";
-  std::string line;
-  int lineno = 0;
   Reference ref;
   bool magic = false, have_ref = false;
   std::string description;
@@ -151,11 +149,8 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
     std::array<double, kNumCoefs> v;
   };
   std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    ++lineno;
+  for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
     if (line[0] == '#') {
       if (line.rfind("# capsule aero table 1", 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
@@ -169,14 +164,14 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
         have_ref = true;
       }
       if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
-      continue;
+      return;
     }
     if (header.empty()) {
       header = split_csv_line(line);
       std::vector<std::string> expect = {"mach", "alpha_deg", "beta_deg", "part"};
       for (const char* n : kCoefNames) expect.emplace_back(n);
       if (header != expect) throw InputError(at_line + ": unexpected header row");
-      continue;
+      return;
     }
     const auto f = split_csv_line(line);
     if (f.size() != header.size()) throw InputError(at_line + ": expected " + std::to_string(header.size()) + " fields");
@@ -190,7 +185,7 @@ AeroTable AeroTable::read(const std::filesystem::path& path) {
     if (r.slot < 0) throw InputError(at_line + ": unknown part '" + f[3] + "'");
     for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_csv_number(f[4 + j], at_line);
     rows.push_back(r);
-  }
+  });
   if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
   if (!have_ref) throw InputError(where + ": no reference line");
   if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||

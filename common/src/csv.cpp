@@ -8,6 +8,16 @@
 
 namespace capsule {
 
+void for_each_csv_line(std::istream& in, const std::function<void(int, const std::string&)>& on_line) {
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty()) on_line(number, line);
+  }
+}
+
 std::vector<std::string> split_csv_line(const std::string& line, char sep) {
   std::vector<std::string> out;
   std::string cur;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <utility>
 
 #include "capsule/aero/trim.hpp"
 #include "capsule/common/angles.hpp"
@@ -67,6 +69,10 @@ TEST_CASE("csv: the line reader on hostile input", "[csv]") {
   CHECK(split_csv_line(",") == std::vector<std::string>{"", ""});
   CHECK(split_csv_line("a,,b") == std::vector<std::string>{"a", "", "b"});
   CHECK(split_csv_line(" 1 ;2", ';') == std::vector<std::string>{" 1 ", "2"});
+  std::istringstream text("a,1\r\n\n\r\n# c\nb,2");
+  std::vector<std::pair<int, std::string>> lines;
+  for_each_csv_line(text, [&](int n, const std::string& l) { lines.emplace_back(n, l); });
+  CHECK(lines == std::vector<std::pair<int, std::string>>{{1, "a,1"}, {4, "# c"}, {5, "b,2"}});
   CHECK(parse_csv_number(" 2.5\r", "x") == 2.5);
   CHECK(parse_csv_number("\t-1e3 ", "x") == -1000.0);
   for (const char* bad : {"", " ", "1.5x", "nan", "inf", "1,5", "--1", "1e999"})

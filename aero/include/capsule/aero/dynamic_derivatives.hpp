@@ -19,7 +19,7 @@ struct EricssonInput {
   double CLbar_alpha = 0.0;  ///< the front panel's own C_L_alpha, per rad
   double Cmbar_alpha = 0.0;  ///< the front panel's own C_m_alpha about the CG, per rad
   double vbar_ratio = 1.0;   ///< V_bar / V_inf, the mean convective speed past the shoulder; > 0
-  /// Throws capsule::InputError naming --vbar-ratio for V_bar/V <= 0 or NaN.
+  /// Throws capsule::InputError of field "vbar_ratio" for V_bar/V <= 0 or NaN.
   void validate() const;
 };
 
@@ -46,7 +46,7 @@ EricssonDerivatives ericsson(const EricssonInput& in);
 /// force) this is (6.31); the difference is what (6.31) drops: the motion of x_S with the
 /// attitudes, the moment of the afterbody's axial force about a CG off the axis, and in C_L the
 /// terms -C_S0 sin(alpha0) and the axial force's lift. It is the linearisation of the time-domain
-/// model the virtual tunnel runs (windtunnel/tunnel.hpp). Throws InputError naming --vbar-ratio.
+/// model the virtual tunnel runs (windtunnel/tunnel.hpp). Throws InputError of field "vbar_ratio".
 struct LaggedCoefficient {
   double alpha = 0.0;        ///< per rad
   double q_cV = 0.0;         ///< per unit q c/V
@@ -61,7 +61,7 @@ double force_rate_2VD_from_cV(double x_cV, double c_m, double D_m);
 /// A flight condition for the stability picture.
 struct FlightCondition {
   double q_Pa = 0.0, rho_kg_m3 = 0.0, V_m_s = 0.0, mass_kg = 0.0, Iy_kg_m2 = 0.0;
-  /// Throws capsule::InputError naming --q-Pa, --rho, --mass, --Iy for non-positive values.
+  /// Throws capsule::InputError of field "q_Pa", "rho", "mass", "Iy" for non-positive values (V: naming both flags).
   void validate() const;
 };
 
