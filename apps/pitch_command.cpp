@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include <fmt/core.h>
 
@@ -11,8 +10,6 @@
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/table.hpp"
-#include "capsule/dynamics/aero_tables.hpp"
-#include "capsule/dynamics/pitch.hpp"
 #include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"

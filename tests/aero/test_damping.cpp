@@ -381,8 +381,8 @@ TEST_CASE("damping: bad tables are input errors", "[damping][table]") {
   AeroCase mirror = c;
   mirror.ref.point_B.z() = -0.038;
   const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}));
-  CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}),
-                    Contains("--table-mach") && Contains("no stable trim") && Contains("20"));
+  CHECK(flag_of([&] { (void)build_damping_table(mirrored, mirror, newt, {20}); }) == "--table-mach");
+  CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}), Contains("no stable trim") && Contains("20"));
 }
 
 TEST_CASE("damping: a bad table file is an input error naming the file", "[damping][table]") {
