@@ -1,5 +1,8 @@
 #include "capsule/aero/coefficients.hpp"
 
+#include <string>
+#include <sstream>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -52,6 +55,19 @@ void Reference::validate() const {
   if (!std::isfinite(length_m) || !(length_m > 0.0))
     throw InputError("--ref-length must be a positive length in m (got " + std::to_string(length_m) + ")");
   if (!point_B.allFinite()) throw InputError("--cg must be three finite numbers X,Y,Z in metres");
+}
+
+Reference parse_reference_line(const std::string& line, const std::string& at_line) {
+  std::string s = line.rfind("# ", 0) == 0 ? line.substr(2) : line;
+  std::replace(s.begin(), s.end(), ',', ' ');
+  std::istringstream is(s);
+  std::string k1, eq1, k2, eq2, k3, eq3;
+  Reference ref;
+  if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >> ref.point_B.y() >>
+        ref.point_B.z()) ||
+      k1 != "ref_area_m2" || k2 != "ref_length_m" || k3 != "moment_ref_m")
+    throw InputError(at_line + ": malformed reference line");
+  return ref;
 }
 
 Eigen::Vector3d transfer_moment(const Eigen::Vector3d& M_o, const Eigen::Vector3d& F, const Eigen::Vector3d& o,

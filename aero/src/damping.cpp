@@ -197,14 +197,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
     if (line[0] == '#') {
       if (line.rfind(kMagic, 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
-        std::string s = line.substr(2);
-        std::replace(s.begin(), s.end(), ',', ' ');
-        std::istringstream is(s);
-        std::string k1, eq1, k2, eq2, k3, eq3;
-        if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >>
-              ref.point_B.y() >> ref.point_B.z()) ||
-            k2 != "ref_length_m" || k3 != "moment_ref_m")
-          throw InputError(at_line + ": malformed reference line");
+        ref = parse_reference_line(line, at_line);
         have_ref = true;
       }
       if (line.rfind("# afterbody = ", 0) == 0) afterbody = line.substr(14);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "capsule/aero/coefficients.hpp"
 #include "capsule/aero/trim.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/csv.hpp"
@@ -96,4 +97,14 @@ TEST_CASE("interpolation bracket: inside, at the nodes, clamped and extrapolated
   CHECK((b.w == 2.0 && !b.clamped));
   b = bracket({7.0}, 7.5);
   CHECK((b.i0 == 0 && b.i1 == 0 && b.w == 0.0 && b.clamped));
+}
+
+TEST_CASE("table files: the one reference line reader", "[csv]") {
+  const Reference r = parse_reference_line("# ref_area_m2 = 4.1043, ref_length_m = 1.143, moment_ref_m = 1.145 0 0.038", "f");
+  CHECK(r.area_m2 == 4.1043);
+  CHECK(r.length_m == 1.143);
+  CHECK((r.point_B.x() == 1.145 && r.point_B.y() == 0.0 && r.point_B.z() == 0.038));
+  for (const char* bad : {"# ref_area_m2 = 4.1, ref_length_m = 1.1", "# ref_area_m2 = 4.1, length = 1.1, moment_ref_m = 1 0 0",
+                          "# ref_area_m2 = x, ref_length_m = 1.1, moment_ref_m = 1 0 0"})
+    CHECK_THROWS_WITH(parse_reference_line(bad, "f line 2"), "f line 2: malformed reference line");
 }

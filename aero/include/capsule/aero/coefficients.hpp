@@ -47,6 +47,12 @@ struct Reference {
   void validate() const;
 };
 
+/// The reference line of the project's table files (aero and damping tables), "# ref_area_m2 = S,
+/// ref_length_m = c, moment_ref_m = x y z": S, c and the CG. Throws capsule::InputError
+/// "<at_line>: malformed reference line" when it does not read so (keys included). Values are
+/// not checked here (Reference::validate).
+Reference parse_reference_line(const std::string& line, const std::string& at_line);
+
 struct Coefficients {
   Eigen::Vector3d CF_B = Eigen::Vector3d::Zero();  ///< F/(qS), body axes
   Eigen::Vector3d CM_B = Eigen::Vector3d::Zero();  ///< M_ref/(qSc), body axes
