@@ -6,9 +6,11 @@ add_executable(capsule
   render_command.cpp
   aero_commands.cpp
   flight_commands.cpp
+  entry_command.cpp
   stability_commands.cpp
   tunnel_command.cpp
   pitch_command.cpp
+  pitch_plot.cpp
   database_command.cpp
   whatif_command.cpp
   report_command.cpp

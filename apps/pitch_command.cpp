@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include <fmt/core.h>
 
@@ -11,14 +10,12 @@
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/table.hpp"
-#include "capsule/dynamics/aero_tables.hpp"
-#include "capsule/dynamics/pitch.hpp"
-#include "capsule/dynamics/pitch_analysis.hpp"
+#include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "plot.hpp"
+#include "pitch_plot.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -94,108 +91,27 @@ LoadedTables load_tables(const PitchArgs& a) {
   const aero::AeroCase c = o.aero_case();
   t.diameter = rate_diameter(std::nullopt, mesh);
   const aero::NewtonianSolver solver(mesh, o.shadow_options());
-  const std::vector<double> mach = {1.5, 2, 3, 5, 10, 20, 30};
   std::vector<double> alpha;
   for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
-  t.statics = aero::build_table(solver, mach, alpha, {0.0}, c);
   const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
-  const aero::SplitBody body(mesh, c.ref.point_B, o.shadow_options());
-  t.tables = std::make_unique<PitchTables>(t.statics, aero::build_damping_table(body, c, model, mach));
+  const aero::SplitBody body(mesh, o.shadow_options());
+  BuiltPitchTables built = build_pitch_tables(solver, body, c, model, {1.5, 2, 3, 5, 10, 20, 30}, alpha);
+  t.statics = std::move(built.statics);
+  t.tables = std::move(built.tables);
   t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
   return t;
 }
 
-// The derivatives of the tables at their Mach rows, linear in Mach between (held outside).
-std::function<PitchDerivatives(double)> tabulated_derivatives(const PitchTables& t) {
-  auto rows = std::make_shared<std::vector<std::pair<double, PitchDerivatives>>>();
-  for (double m : t.mach())
-    if (const auto d = t.derivatives(m)) rows->push_back({m, *d});
-  if (rows->empty()) throw InputError("--tables: the aerodynamic table has no stable trim at any Mach");
-  return [rows](double mach) {
-    const auto& r = *rows;
-    if (mach <= r.front().first || r.size() == 1) return r.front().second;
-    if (mach >= r.back().first) return r.back().second;
-    std::size_t i = 0;
-    while (r[i + 1].first < mach) ++i;
-    const double w = (mach - r[i].first) / (r[i + 1].first - r[i].first);
-    const PitchDerivatives &p = r[i].second, &q = r[i + 1].second;
-    PitchDerivatives d;
-    auto lerp = [w](double x, double y) { return x + w * (y - x); };
-    d.alpha_trim_rad = lerp(p.alpha_trim_rad, q.alpha_trim_rad);
-    d.Cm_alpha = lerp(p.Cm_alpha, q.Cm_alpha);
-    d.CL_alpha = lerp(p.CL_alpha, q.CL_alpha);
-    d.Cmq_cV = lerp(p.Cmq_cV, q.Cmq_cV);
-    d.Cmalphadot_cV = lerp(p.Cmalphadot_cV, q.Cmalphadot_cV);
-    return d;
-  };
+// The flags' given derivatives (dynamics::given_derivatives applies them).
+GivenDerivatives given_of(const PitchArgs& a) {
+  GivenDerivatives g{a.damping_bracket_given, a.cm_alpha, a.cl_alpha, a.cmq_sum, a.cmq_sum_2VD, std::nullopt};
+  if (a.alpha_trim_deg) g.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
+  return g;
 }
 
-void write_csv(const std::string& path, const PitchRun& run) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "t_s,altitude_km,V_m_s,q_Pa,rho_kg_m3,mach,alpha_deg,alpha_trim_deg,delta_alpha_deg,alpha_dot_deg_s,"
-         "pitch_rate_deg_s,omega_n_rad_s,zeta,control_torque_Nm,bank_deg\n";
-  for (const PitchSample& s : run.history)
-    out << s.time_s << ',' << s.altitude_m / km << ',' << s.speed_m_s << ',' << s.dynamic_pressure_Pa << ','
-        << s.density_kg_m3 << ',' << s.mach << ',' << s.alpha_rad / kDeg << ',' << s.alpha_trim_rad / kDeg << ','
-        << s.delta_alpha_rad / kDeg << ',' << s.alpha_dot_rad_s / kDeg << ',' << s.pitch_rate_rad_s / kDeg << ','
-        << s.omega_n_rad_s << ',' << s.zeta << ',' << s.control_torque_Nm << ','
-        << std::remainder(s.bank_rad, 2 * kPi) / kDeg << '\n';
-  capsule::write_file_atomically(path, out.str());
-}
-
-void plot_run(const std::string& path, const PitchRun& run, const std::vector<AmplitudePoint>& env,
-              const std::vector<AmplitudePoint>& wkb, const std::string& title) {
-  PlotData h{"h", {}}, e{"e", {}}, w{"w", {}};
-  // At most ~20000 rows: every k-th sample.
-  const std::size_t k = std::max<std::size_t>(1, run.history.size() / 20000);
-  for (std::size_t i = 0; i < run.history.size(); i += k) {
-    const PitchSample& s = run.history[i];
-    h.rows.push_back({s.time_s, s.alpha_rad / kDeg, s.alpha_trim_rad / kDeg, s.dynamic_pressure_Pa / 1e3,
-                      s.control_torque_Nm, s.pitch_rate_rad_s / kDeg});
-  }
-  // The envelope drawn about the local trim.
-  auto trim_at = [&](double t) {
-    for (const PitchSample& s : run.history)
-      if (s.time_s >= t) return s.alpha_trim_rad;
-    return run.final.alpha_trim_rad;
-  };
-  for (const AmplitudePoint& p : env) {
-    const double tr = trim_at(p.time_s);
-    e.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
-  }
-  for (const AmplitudePoint& p : wkb) {
-    const double tr = trim_at(p.time_s);
-    w.rows.push_back({p.time_s, (tr + p.amplitude_rad) / kDeg, (tr - p.amplitude_rad) / kDeg});
-  }
-  std::string t = title;
-  for (char& c : t)
-    if (c == '\'' || c == '"') c = ' ';
-  const std::string script = fmt::format(R"(set multiplot layout 3,1 title '{}'
-set grid
-set key top right
-set xlabel 't (s)'
-set ylabel 'alpha (deg)'
-plot $h using 1:2 with lines lw 1 title 'alpha', $h using 1:3 with lines dt 3 lw 2 title 'static trim', $e using 1:2 with lines lw 2 lc rgb 'red' title 'envelope (extrema)', $e using 1:3 with lines lw 2 lc rgb 'red' notitle, $w using 1:2 with lines dt 2 lw 2 lc rgb 'dark-green' title 'free flight, slowly varying (Sommer-Tobak) envelope', $w using 1:3 with lines dt 2 lw 2 lc rgb 'dark-green' notitle
-set ylabel 'dynamic pressure (kPa)'
-unset key
-plot $h using 1:4 with lines lw 2
-set ylabel 'control torque (N m)'
-set y2label 'pitch rate (deg/s)'
-set y2tics
-set key top right
-plot $h using 1:5 with lines lw 2 title 'torque', $h using 1:6 axes x1y2 with lines lw 1 dt 2 title 'pitch rate'
-unset multiplot)",
-                                         t);
-  render_gnuplot_png(path, {h, e, w}, script, 1200, 1200);
-}
-
-// The report's derivatives, with the ones given on the command line instead. A given C_L_alpha
-// keeps the damping bracket (C_mq follows it) unless C_mq + C_malphadot is given too.
-PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v, const Diameter& D) {
+void check_given(const PitchArgs& a) {
   if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket_given.has_value()) > 1)
     throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
-  PitchDerivatives d = report_gemini_derivatives(v, a.damping_bracket());
   auto finite = [](const std::optional<double>& x, const char* flag) {
     if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
   };
@@ -205,15 +121,6 @@ PitchDerivatives given_derivatives(const PitchArgs& a, const PitchVehicle& v, co
   finite(a.cmq_sum_2VD, "--cmq-plus-cmalphadot-2VD");
   if (a.alpha_trim_deg && !(std::isfinite(*a.alpha_trim_deg) && std::abs(*a.alpha_trim_deg) < 60))
     throw InputError(fmt::format("--alpha-trim-deg: must lie in (-60, 60), got {}", *a.alpha_trim_deg));
-  if (a.cm_alpha) d.Cm_alpha = *a.cm_alpha;
-  if (a.cl_alpha) {
-    d.CL_alpha = *a.cl_alpha;
-    d.Cmq_cV = v.Iy_kg_m2 / (v.mass_kg * v.ref_length_m * v.ref_length_m) * (d.CL_alpha + a.damping_bracket());
-  }
-  if (a.cmq_sum) d.Cmq_cV = *a.cmq_sum;
-  if (a.cmq_sum_2VD) d.Cmq_cV = *a.cmq_sum_2VD / aero::cmq_2VD_from_cV(1.0, v.ref_length_m, D.m);  // to c/V
-  if (a.alpha_trim_deg) d.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
-  return d;
 }
 
 void run_pitch(const PitchArgs& a) {
@@ -222,9 +129,8 @@ void run_pitch(const PitchArgs& a) {
     throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
   if (a.derivatives != "report" && a.derivatives != "computed")
     throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  const bool given =
-      a.damping_bracket_given || a.cm_alpha || a.cl_alpha || a.cmq_sum || a.cmq_sum_2VD || a.alpha_trim_deg;
-  if (given && (a.model == "nonlinear" || a.derivatives == "computed"))
+  const GivenDerivatives given = given_of(a);
+  if (given.any() && (a.model == "nonlinear" || a.derivatives == "computed"))
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot(-2VD) and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
   if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
@@ -287,48 +193,34 @@ void run_pitch(const PitchArgs& a) {
     D = *lt.diameter;
   }
   const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
-  EntryOptions entry;
-  entry.atmosphere = atm.get();
-  entry.inclination_rad = a.inclination_deg * kDeg;
-  entry.end_altitude_m = a.end_altitude_km * km;
-  const PlanarState s0 = gemini_xii_entry_state(a.entry_altitude_km * km);
-
-  BankProgram bank;
-  bank.roll_start_s = a.roll_start_s;
-  bank.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
-  if (a.roll_rate_deg_s == 0.0) bank.rolling_bank_rad = 90.0 * kDeg;  // no lift in the vertical plane
-  double ld_trim = a.ld;
-  std::function<PitchDerivatives(double)> derivs;
-  std::unique_ptr<EntryAerodynamics> path_aero;
-  if (need_tables) {
-    derivs = tabulated_derivatives(*lt.tables);
-    // The lift-up phase flies the bank that gives the vertical L/D --ld (lift modulation).
-    const double w = kReportEarth.omega_rad_s * std::cos(a.inclination_deg * kDeg) * s0.radius_m;
-    const double V0 = std::hypot(s0.radial_speed_m_s, s0.along_track_speed_m_s - w);  // air-relative
-    const double M0 = V0 / atm->state(a.entry_altitude_km * km).speed_of_sound_m_s;
-    const PitchDerivatives d0 = derivs(M0);
-    const auto s = lt.tables->at(M0, d0.alpha_trim_rad);
-    ld_trim = -s.CL / s.CD;
-    bank.sigma0_rad = std::abs(a.ld) < std::abs(ld_trim) ? std::acos(a.ld / ld_trim) : (a.ld * ld_trim >= 0 ? 0.0 : kPi);
-    path_aero = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trimmed_rows(lt.statics, a.mass_kg, "--tables")));
-  } else {
-    const PitchDerivatives d = given_derivatives(a, vehicle, D);
-    derivs = [d](double) { return d; };
-    path_aero = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
-  }
-  const double A0 = a.amplitude0_deg * kDeg;
-
-  PitchRun run;
-  std::optional<EntryResult> path_entry;
-  if (a.model == "linear") {
-    path_entry = entry_trajectory(s0, *path_aero, bank, entry);
-    run = simulate_linear_pitch(FlightPath::from_entry(*path_entry), vehicle, derivs, A0, control, opt);
-  } else {
-    run = simulate_nonlinear_pitch(s0, vehicle, *lt.tables, bank, A0, control, entry, opt);
-    if (!run.reached_end)
-      throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
-                                   a.end_altitude_km, a.max_time_s));
-  }
+  if (!need_tables) check_given(a);
+  GeminiXiiPitch sc;
+  sc.vehicle = vehicle;
+  sc.control = control;
+  sc.options = opt;
+  sc.nonlinear = a.model == "nonlinear";
+  sc.tables = need_tables ? lt.tables.get() : nullptr;
+  sc.statics = need_tables ? &lt.statics : nullptr;
+  sc.given = given;
+  sc.diameter_m = D.m;
+  sc.atmosphere = atm.get();
+  sc.inclination_rad = a.inclination_deg * kDeg;
+  sc.entry_altitude_m = a.entry_altitude_km * km;
+  sc.end_altitude_m = a.end_altitude_km * km;
+  sc.ld = a.ld;
+  sc.roll_start_s = a.roll_start_s;
+  sc.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
+  sc.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+  sc.amplitude0_rad = a.amplitude0_deg * kDeg;
+  const GeminiXiiPitchRun flown = fly_gemini_xii_pitch(sc);
+  const PitchRun& run = flown.run;
+  const BankProgram& bank = flown.bank;
+  const double ld_trim = flown.ld_at_trim;
+  const auto& derivs = flown.derivatives;
+  const double A0 = sc.amplitude0_rad;
+  if (sc.nonlinear && !run.reached_end)
+    throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
+                                 a.end_altitude_km, a.max_time_s));
   if (run.clamped_mach.any)
     fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; clamped\n",
                run.clamped_mach.min, run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
@@ -342,50 +234,23 @@ void run_pitch(const PitchArgs& a) {
                lt.tables->alpha_rad().back() / kDeg);
 
   // ---- analysis ----
-  const PitchSample* mq = &run.history.front();
-  for (const PitchSample& s : run.history)
-    if (s.dynamic_pressure_Pa > mq->dynamic_pressure_Pa) mq = &s;
-  const std::vector<Extremum> ext = extrema(run.history);
-  const std::vector<AmplitudePoint> env = amplitude_envelope(ext);
-  const double t0 = run.history.front().time_s, A0abs = std::abs(A0);
-  nlohmann::json amp = nlohmann::json::object();
   const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
-  for (double t : fixed_times)
-    amp[fmt::format("{:g}", t)] = t <= run.final.time_s ? nlohmann::json(amplitude_at(env, t, t0, A0abs) / kDeg)
-                                                        : nlohmann::json(nullptr);
-  const auto fit = fit_frequency(run.history, mq->time_s, std::min(mq->time_s + a.fit_window_s, run.final.time_s));
-  const double amp_max_q = amplitude_at(env, mq->time_s, t0, A0abs);
-  const double amp_end = amplitude_at(env, run.final.time_s, t0, A0abs);
-  const bool divergent = amp_end > amp_max_q;
-  // The slowly-varying envelope from the first measured amplitude where omega_n changes slowly
-  // (|d omega_n/dt| < 0.05 omega_n^2: twenty cycles per e-fold of the frequency and more).
-  std::optional<AmplitudePoint> anchor;
-  for (std::size_t i = 1; i < run.history.size() && !anchor; ++i) {
-    const PitchSample &p = run.history[i - 1], &s = run.history[i];
-    const double w = s.omega_n_rad_s, dw = (s.omega_n_rad_s - p.omega_n_rad_s) / (s.time_s - p.time_s);
-    if (std::isfinite(w) && w > 0 && std::abs(dw) < 0.05 * w * w)
-      for (const AmplitudePoint& e : env)
-        if (e.time_s >= s.time_s) {
-          anchor = e;
-          break;
-        }
-  }
-  std::vector<AmplitudePoint> wkb;
+  const PitchAnalysis an = analyse_pitch(run, A0, a.fit_window_s, fixed_times);
+  const PitchSample* mq = &run.history[an.max_q_index];
+  const auto& fit = an.fit;
+  nlohmann::json amp = nlohmann::json::object();
+  for (std::size_t i = 0; i < fixed_times.size(); ++i)
+    amp[fmt::format("{:g}", fixed_times[i])] = an.amplitude_at_fixed_rad[i] ? nlohmann::json(*an.amplitude_at_fixed_rad[i] / kDeg)
+                                                                            : nlohmann::json(nullptr);
   nlohmann::json wkb_json = nullptr;
-  if (anchor) {
-    std::vector<double> times;
-    for (double t = anchor->time_s; t <= run.final.time_s; t += 2.0) times.push_back(t);
-    wkb = slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, times);
+  if (an.anchor) {
     nlohmann::json at = nlohmann::json::object();
-    for (double t : fixed_times)
-      if (t >= anchor->time_s && t <= run.final.time_s)
-        at[fmt::format("{:g}", t)] =
-            number_or_null(slowly_varying_envelope(run.history, anchor->time_s, anchor->amplitude_rad, {t})[0].amplitude_rad / kDeg);
-    wkb_json = {{"anchor_time_s", anchor->time_s}, {"anchor_amplitude_deg", anchor->amplitude_rad / kDeg},
+    for (const AmplitudePoint& p : an.slowly_varying_at_fixed) at[fmt::format("{:g}", p.time_s)] = number_or_null(p.amplitude_rad / kDeg);
+    wkb_json = {{"anchor_time_s", an.anchor->time_s}, {"anchor_amplitude_deg", an.anchor->amplitude_rad / kDeg},
                 {"alpha_amplitude_deg", at}};
   }
   nlohmann::json peaks = nlohmann::json::array();
-  for (const Extremum& e : ext)
+  for (const Extremum& e : an.extrema)
     if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
 
   const PitchDerivatives dmq = derivs(mq->mach);
@@ -420,15 +285,15 @@ void run_pitch(const PitchArgs& a) {
     j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
   }
   j["alpha_amplitude_deg"] = amp;
-  j["alpha_amplitude_at_max_q_deg"] = amp_max_q / kDeg;
-  j["alpha_amplitude_at_end_deg"] = amp_end / kDeg;
+  j["alpha_amplitude_at_max_q_deg"] = an.amplitude_at_max_q_rad / kDeg;
+  j["alpha_amplitude_at_end_deg"] = an.amplitude_at_end_rad / kDeg;
   j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : nlohmann::json(nullptr);
   if (fit)
     j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
                                     {"slope_rad_s2", fit->slope_rad_s2}};
   j["slowly_varying_envelope"] = wkb_json;
   j["peaks_after_max_q"] = peaks;
-  j["divergent"] = divergent;
+  j["divergent"] = an.divergent;
   // On-time means pulses: for the continuous pd law it is null (the torque is never off).
   j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? nlohmann::json(nullptr) : nlohmann::json(run.thruster_on_time_s);
   j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
@@ -448,8 +313,8 @@ void run_pitch(const PitchArgs& a) {
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
                                         need_tables ? "tabulated" : "report", to_string(control));
-  if (!a.plot.empty()) plot_run(a.plot, run, env, wkb, title);
-  if (!a.csv.empty()) write_csv(a.csv, run);
+  if (!a.plot.empty()) plot_pitch_run(a.plot, run, an.envelope, an.slowly_varying, title);
+  if (!a.csv.empty()) capsule::write_file_atomically(a.csv, pitch_history_csv(run));
   if (a.json) {
     print_json(j);
     return;
@@ -465,7 +330,7 @@ void run_pitch(const PitchArgs& a) {
   fmt::print("\n");
   if (fit)
     fmt::print("  after max q: omega_n {:.4f} {:+.5f} t rad/s, equivalent zeta (6.24) {:.4g}; {}\n", fit->omega_rad_s,
-               fit->slope_rad_s2, fit->zeta_eq, divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
+               fit->slope_rad_s2, fit->zeta_eq, an.divergent ? "the amplitude grows (divergent)" : "the amplitude decays");
   if (control.kind == ControlLaw::Kind::pd)
     fmt::print("  control: angular impulse {:.1f} N m s (continuous torque)\n", run.thruster_angular_impulse_Nms);
   else if (control.kind != ControlLaw::Kind::none)

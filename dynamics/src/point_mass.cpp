@@ -501,10 +501,10 @@ PlanarState planar_state_from_relative(double altitude_m, double relative_speed_
 ConstantAerodynamics::ConstantAerodynamics(double ballistic_coefficient_m2_kg, double lift_to_drag)
     : b_m2_kg_(ballistic_coefficient_m2_kg), ld_(lift_to_drag) {
   if (!(std::isfinite(b_m2_kg_) && b_m2_kg_ > 0.0))
-    throw InputError("--ballistic-coefficient: B = C_D S/(2m) must be a positive finite number in m^2/kg, got " +
+    throw InputError("ballistic_coefficient", "B = C_D S/(2m) must be a positive finite number in m^2/kg, got " +
                      num(b_m2_kg_));
   if (!(std::isfinite(ld_) && std::abs(ld_) <= kMaxLiftToDrag))
-    throw InputError("--ld: L/D must be finite with |L/D| <= 5, got " + num(ld_));
+    throw InputError("ld", "L/D must be finite with |L/D| <= 5, got " + num(ld_));
 }
 
 TabulatedAerodynamics::TabulatedAerodynamics(std::vector<double> mach, std::vector<double> ballistic_coefficient_m2_kg,
@@ -549,6 +549,18 @@ EntryResult simulate_entry(const PlanarState& initial, const EntryAerodynamics& 
   }
   DopriIntegrator integ(model, options, x0, initial.time_s);
   return run(integ, model, options, x0, initial.time_s);
+}
+
+ReportSegment report_segment(const EntryResult& r, double start_altitude_m) {
+  ReportSegment s;
+  s.start = r.history.front();
+  for (const EntryEvent& e : r.altitude_crossings)
+    if (std::abs(e.at.altitude_m - start_altitude_m) < 1.0) s.start = e.at;
+  s.time_s = r.final.time_s - s.start.time_s;
+  s.range_inertial_m = r.final.range_inertial_m - s.start.range_inertial_m;
+  s.range_earth_m = r.final.range_earth_m - s.start.range_earth_m;
+  s.heat_load_J_m2 = r.final.heat_load_J_m2 - s.start.heat_load_J_m2;
+  return s;
 }
 
 std::vector<EntryEvent> entry_events(const EntryResult& r) {

@@ -21,6 +21,7 @@
 #include "capsule/geometry/shapes.hpp"
 #include "../reference/dynamic_references.hpp"
 #include "../support/run_program.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -32,7 +33,7 @@ namespace {
 // The default 180-segment Gemini: at 72 segments single panels entering the turned stream make
 // C_S(alpha_N) too steppy for the 1-deg split difference (docs/dynamic_stability.md).
 SplitBody& gemini_split() {
-  static SplitBody body(geometry::generate_shape("gemini"), case_preset("gemini").ref.point_B);
+  static SplitBody body(geometry::generate_shape("gemini"));
   return body;
 }
 AeroCase gemini() { return case_preset("gemini"); }  // M 20, modified Newtonian, the report's CG and reference
@@ -135,12 +136,12 @@ TEST_CASE("damping: the totals are the sums of their parts, each computed on its
   // Bad options name their flags.
   DampingOptions bad;
   bad.vbar_ratio = 0.0;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--vbar-ratio"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--vbar-ratio");
   bad = DampingOptions{};
   bad.step_rad = 10 * kDeg;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--step-deg");
   bad.step_rad = 0.005 * kDeg;
-  CHECK_THROWS_WITH(damping_derivatives(body, a0, c, model, bad), Contains("--step-deg"));
+  CHECK(flag_of([&] { (void)damping_derivatives(body, a0, c, model, bad); }) == "--step-deg");
 }
 
 TEST_CASE("damping: the heat shield's rotational damping is its sphere centre's plunge", "[damping]") {
@@ -365,16 +366,16 @@ TEST_CASE("damping: bad tables are input errors", "[damping][table]") {
   const SplitBody& body = gemini_split();
   const AeroCase c = gemini();
   const AfterbodyModel newt = parse_afterbody_model("newtonian");
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {0.5}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {std::numeric_limits<double>::infinity()}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {10, 5}), Contains("--table-mach"));
-  CHECK_THROWS_WITH(build_damping_table(body, c, newt, {}), Contains("--table-mach"));
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {0.5}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {std::numeric_limits<double>::infinity()}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {10, 5}); }) == "--table-mach");
+  CHECK(flag_of([&] { (void)build_damping_table(body, c, newt, {}); }) == "--table-mach");
   // The mirror image of the report's CG (toward -z_B) trims at negative alpha: none in 0..40 deg.
   AeroCase mirror = c;
   mirror.ref.point_B.z() = -0.038;
-  const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}), mirror.ref.point_B);
-  CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}),
-                    Contains("--table-mach") && Contains("no stable trim") && Contains("20"));
+  const SplitBody mirrored(geometry::generate_shape("gemini", {}, geometry::Resolution{72, 0.0}));
+  CHECK(flag_of([&] { (void)build_damping_table(mirrored, mirror, newt, {20}); }) == "--table-mach");
+  CHECK_THROWS_WITH(build_damping_table(mirrored, mirror, newt, {20}), Contains("no stable trim") && Contains("20"));
 }
 
 TEST_CASE("damping: a bad table file is an input error naming the file", "[damping][table]") {

@@ -15,6 +15,7 @@
 #include "capsule/aero/calibration.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {
@@ -48,25 +49,6 @@ std::string number_text(double x) {
   return os.str();
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(line);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-double parse_number(const std::string& text, const std::string& where) {
-  std::string t = text;
-  t.erase(0, t.find_first_not_of(" \t"));
-  t.erase(t.find_last_not_of(" \t\r") + 1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
-    throw InputError(where + ": '" + text + "' is not a finite number");
-  return v;
-}
 
 }  // namespace
 
@@ -210,48 +192,36 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
   std::optional<double> diameter;
   bool magic = false, have_ref = false, have_header = false;
   std::vector<DampingRow> rows;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
+  for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
     if (line[0] == '#') {
       if (line.rfind(kMagic, 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
-        std::string s = line.substr(2);
-        std::replace(s.begin(), s.end(), ',', ' ');
-        std::istringstream is(s);
-        std::string k1, eq1, k2, eq2, k3, eq3;
-        if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >>
-              ref.point_B.y() >> ref.point_B.z()) ||
-            k2 != "ref_length_m" || k3 != "moment_ref_m")
-          throw InputError(at_line + ": malformed reference line");
+        ref = parse_reference_line(line, at_line);
         have_ref = true;
       }
       if (line.rfind("# afterbody = ", 0) == 0) afterbody = line.substr(14);
       if (line.rfind("# diameter_m = ", 0) == 0) {
         const std::string rest = line.substr(15);
         const std::size_t open = rest.find(" (");
-        const double D = parse_number(rest.substr(0, open), at_line + " (the diameter)");
+        const double D = parse_csv_number(rest.substr(0, open), at_line + " (the diameter)");
         if (!(D > 0)) throw InputError(at_line + ": the diameter must be positive");
         diameter = D;
         if (open != std::string::npos && rest.back() == ')') diameter_source = rest.substr(open + 2, rest.size() - open - 3);
       }
       if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
-      continue;
+      return;
     }
     if (!have_header) {
       if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line before the data)");
       if (line != kHeader) throw InputError(at_line + ": unexpected header row (expected '" + kHeader + "')");
       have_header = true;
-      continue;
+      return;
     }
-    const auto f = split(line, ',');
+    const auto f = split_csv_line(line);
     if (f.size() != kFields) throw InputError(at_line + ": expected " + std::to_string(kFields) + " fields");
     std::array<double, kFields> v{};
-    for (std::size_t k = 0; k < kFields; ++k) v[k] = parse_number(f[k], at_line);
+    for (std::size_t k = 0; k < kFields; ++k) v[k] = parse_csv_number(f[k], at_line);
     DampingRow r{v[0], v[1] * kDeg, v[2], v[3], v[4], v[5]};
     if (!(r.mach > 1.0)) throw InputError(at_line + ": the Mach number " + f[0] + " is not above 1");
     if (!rows.empty() && !(r.mach > rows.back().mach))
@@ -262,7 +232,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
     if (std::abs(v[6] - (v[4] + v[5])) > 1e-9 * std::max(1.0, std::abs(v[4]) + std::abs(v[5])))
       throw InputError(at_line + ": Cmq_plus_Cmalphadot_cV " + f[6] + " is not Cmq_cV + Cmalphadot_cV");
     rows.push_back(r);
-  }
+  });
   if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line)");
   if (!have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
   if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
@@ -279,12 +249,12 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
 
 DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const AfterbodyModel& model,
                                  const std::vector<double>& mach, const DampingOptions& opt) {
-  if (mach.empty()) throw InputError("--table-mach: empty list");
+  if (mach.empty()) throw InputError("table_mach", "empty list");
   for (std::size_t i = 0; i < mach.size(); ++i) {
     if (!(std::isfinite(mach[i]) && mach[i] > 1.0))
-      throw InputError("--table-mach: the damping table's Mach numbers must be finite and above 1, got " +
+      throw InputError("table_mach", "the damping table's Mach numbers must be finite and above 1, got " +
                        number_text(mach[i]));
-    if (i > 0 && !(mach[i] > mach[i - 1])) throw InputError("--table-mach: the Mach numbers must ascend strictly");
+    if (i > 0 && !(mach[i] > mach[i - 1])) throw InputError("table_mach", "the Mach numbers must ascend strictly");
   }
   std::vector<DampingRow> rows;
   rows.reserve(mach.size());
@@ -294,7 +264,7 @@ DampingTable build_damping_table(const SplitBody& body, const AeroCase& c, const
     cm.flow.validate();
     const auto t = find_model_trim(body, cm.flow, model, cm.ref);
     if (!t)
-      throw InputError("--table-mach: no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
+      throw InputError("table_mach", "no stable trim in 0..40 deg at Mach " + number_text(m) + " with --afterbody " +
                        to_string(model));
     const DampingDerivatives d = damping_derivatives(body, t->alpha_rad, cm, model, opt);
     rows.push_back({m, t->alpha_rad, d.CL_alpha, d.Cm_alpha, d.Cmq_cV, d.Cmalphadot_cV});

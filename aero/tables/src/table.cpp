@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "capsule/common/atomic_file.hpp"
+#include "capsule/common/csv.hpp"
+#include "capsule/common/interpolation.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::aero {
@@ -27,60 +29,11 @@ void check_axis(const std::vector<double>& axis, const char* name) {
   }
 }
 
-// Bracketing index and weight along one axis, clamped.
-struct Bracket {
-  std::size_t i0 = 0, i1 = 0;
-  double w = 0.0;  // weight of i1
-  bool clamped = false;
-};
-Bracket bracket(const std::vector<double>& axis, double x) {
-  Bracket b;
-  if (axis.size() == 1) {
-    b.clamped = x != axis[0];
-    return b;
-  }
-  if (x <= axis.front()) {
-    b.i1 = 1;
-    b.clamped = x < axis.front();
-    return b;
-  }
-  if (x >= axis.back()) {
-    b.i0 = axis.size() - 2;
-    b.i1 = axis.size() - 1;
-    b.w = 1.0;
-    b.clamped = x > axis.back();
-    return b;
-  }
-  const auto it = std::upper_bound(axis.begin(), axis.end(), x);
-  b.i1 = static_cast<std::size_t>(it - axis.begin());
-  b.i0 = b.i1 - 1;
-  b.w = (x - axis[b.i0]) / (axis[b.i1] - axis[b.i0]);
-  return b;
-}
 
 std::string slot_name(int slot) {
   return slot == 0 ? "total" : std::string(geometry::to_string(geometry::kAllParts[slot - 1]));
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(line);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-double parse_number(const std::string& text, const std::string& where) {
-  std::string t = text;
-  t.erase(0, t.find_first_not_of(" \t"));
-  t.erase(t.find_last_not_of(" \t\r") + 1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v))
-    throw InputError(where + ": '" + text + "' is not a finite number");
-  return v;
-}
 
 std::size_t find_index(const std::vector<double>& axis, double v) {
   const auto it = std::lower_bound(axis.begin(), axis.end(), v - 1e-9 * (1 + std::abs(v)));
@@ -184,8 +137,6 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
   const std::string where = "aero table '" + path.string() + "'";
-  std::string line;
-  int lineno = 0;
   Reference ref;
   bool magic = false, have_ref = false;
   std::string description;
@@ -196,46 +147,37 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
     std::array<double, kNumCoefs> v;
   };
   std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    ++lineno;
+  for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
     if (line[0] == '#') {
       if (line.rfind("# capsule aero table 1", 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
-        std::string s = line.substr(2);
-        std::replace(s.begin(), s.end(), ',', ' ');
-        std::istringstream is(s);
-        std::string k1, eq1, k2, eq2, k3, eq3;
-        if (!(is >> k1 >> eq1 >> ref.area_m2 >> k2 >> eq2 >> ref.length_m >> k3 >> eq3 >> ref.point_B.x() >>
-              ref.point_B.y() >> ref.point_B.z()))
-          throw InputError(at_line + ": malformed reference line");
+        ref = parse_reference_line(line, at_line);
         have_ref = true;
       }
       if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
-      continue;
+      return;
     }
     if (header.empty()) {
-      header = split(line, ',');
+      header = split_csv_line(line);
       std::vector<std::string> expect = {"mach", "alpha_deg", "beta_deg", "part"};
       for (const char* n : kCoefNames) expect.emplace_back(n);
       if (header != expect) throw InputError(at_line + ": unexpected header row");
-      continue;
+      return;
     }
-    const auto f = split(line, ',');
+    const auto f = split_csv_line(line);
     if (f.size() != header.size()) throw InputError(at_line + ": expected " + std::to_string(header.size()) + " fields");
     Row r;
-    r.m = parse_number(f[0], at_line);
-    r.a = parse_number(f[1], at_line) * kDeg;
-    r.b = parse_number(f[2], at_line) * kDeg;
+    r.m = parse_csv_number(f[0], at_line);
+    r.a = parse_csv_number(f[1], at_line) * kDeg;
+    r.b = parse_csv_number(f[2], at_line) * kDeg;
     r.slot = -1;
     for (int s = 0; s < kSlots; ++s)
       if (f[3] == slot_name(s)) r.slot = s;
     if (r.slot < 0) throw InputError(at_line + ": unknown part '" + f[3] + "'");
-    for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_number(f[4 + j], at_line);
+    for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_csv_number(f[4 + j], at_line);
     rows.push_back(r);
-  }
+  });
   if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
   if (!have_ref) throw InputError(where + ": no reference line");
   if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||

@@ -65,8 +65,8 @@ class EntryAerodynamics {
   virtual bool depends_on_mach() const = 0;
 };
 
-/// Mach-independent B and L/D. Throws capsule::InputError naming "--ballistic-coefficient"
-/// unless B is finite and > 0, naming "--ld" unless L/D is finite with |L/D| <= 5.
+/// Mach-independent B and L/D. Throws capsule::InputError of field "ballistic_coefficient"
+/// unless B is finite and > 0, of field "ld" unless L/D is finite with |L/D| <= 5.
 class ConstantAerodynamics final : public EntryAerodynamics {
  public:
   ConstantAerodynamics(double ballistic_coefficient_m2_kg, double lift_to_drag);
@@ -118,7 +118,7 @@ enum class HeatingLaw { chapman, sutton_graves };
 struct EntryOptions {
   const Atmosphere* atmosphere = nullptr;  ///< required; not owned
   Planet planet = kReportEarth;
-  double inclination_rad = 30.0 * kPi / 180.0;  ///< orbit inclination (report: 30 deg)
+  double inclination_rad = 30.0 * kDeg;  ///< orbit inclination (report: 30 deg)
   bool rotating_atmosphere = true;
   GravityModel gravity = GravityModel::inverse_square;
   double constant_gravity_m_s2 = 9.587;  ///< GravityModel::constant only; >= 0
@@ -204,6 +204,19 @@ struct EntryResult {
 /// non-finite (a bank function or aerodynamics returning NaN).
 EntryResult simulate_entry(const PlanarState& initial, const EntryAerodynamics& aero,
                            const EntryOptions& options);
+
+/// The report's 90-15 km segment of a point-mass entry (TR-651 sec. 5.2), what ChapmanResult's
+/// time_s, ranges and heat load are for Chapman's equations: from the crossing of
+/// `start_altitude_m` (the run must have had it among EntryOptions::altitude_events_m; the first
+/// sample when no crossing lies within 1 m of it, an entry that starts at or below it) to the end.
+struct ReportSegment {
+  EntrySample start;
+  double time_s = 0.0;
+  double range_inertial_m = 0.0;
+  double range_earth_m = 0.0;
+  double heat_load_J_m2 = 0.0;  ///< stagnation-point heat load over the segment, J/m^2
+};
+ReportSegment report_segment(const EntryResult& result, double start_altitude_m);
 
 /// All events of a result in time order: the three maxima and the altitude crossings.
 std::vector<EntryEvent> entry_events(const EntryResult& result);
