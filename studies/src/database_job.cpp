@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/core.h>
@@ -439,6 +440,8 @@ DatabaseRun run_database(const DatabaseRequest& a) {
     else todo.push_back(k);
   }
   std::size_t computed = 0;
+  // One split body for every CG: it does not depend on the CG (each call takes the reference).
+  std::optional<aero::SplitBody> split;
   for (std::size_t k : todo) {
     if (a.max_chunks && static_cast<long long>(computed) >= *a.max_chunks) break;
     if (k < m.attitude_chunks) {
@@ -446,9 +449,9 @@ DatabaseRun run_database(const DatabaseRequest& a) {
     } else {
       const std::size_t i = k - m.attitude_chunks;
       aero::AeroCase ac{grid.flow, grid.model, grid.refs[i]};
-      const aero::SplitBody body(mesh, grid.refs[i].point_B, c.shadow);
+      if (!split) split.emplace(mesh, c.shadow);  // a mesh without its parts fails the run, as before
       try {
-        const aero::DampingTable t = aero::build_damping_table(body, ac, c.afterbody.model, grid.mach);
+        const aero::DampingTable t = aero::build_damping_table(*split, ac, c.afterbody.model, grid.mach);
         t.write(dir / "chunks" / task_file(m, k));
       } catch (const InputError& e) {
         // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot

@@ -22,6 +22,9 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/table.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/studies/output_kinds.hpp"
@@ -789,9 +792,10 @@ std::string Page::csv_kind(const std::string& name) const {
   std::ifstream in(folder_.dir / name, std::ios::binary);
   std::string first;
   std::getline(in, first);
-  if (first.rfind("# capsule aero table", 0) == 0) return "aero_table";
-  if (first.rfind("# capsule damping table", 0) == 0) return "damping_table";
-  if (first.rfind("# capsule split-model table", 0) == 0) return "split_table";
+  // The tables' own first lines, declared by the libraries that write and read them.
+  if (first.rfind(aero::kAeroTableMagic, 0) == 0) return "aero_table";
+  if (first.rfind(aero::kDampingTableMagic, 0) == 0) return "damping_table";
+  if (first.rfind(aero::kSplitTableMagic, 0) == 0) return "split_table";
   return "other";
 }
 

@@ -421,11 +421,11 @@ WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress) {
         p.x_cp_minus_cg_m = t.x_cp_minus_ref_m;
         const aero::AeroCase here{c.aero.flow, c.aero.model, refs[j]};
         if (c.damping.enabled) {
-          // The split-model experiment rotates the front panel and the afterbody about the CG
-          // itself: its pivot is this point's CG, so it is built per point.
+          // The split body takes the CG from each call's reference (here refs[j]); it is built
+          // per point only so that the parallel points share no lazily built state.
           std::optional<aero::SplitBody> body;
           try {
-            body.emplace(mesh, refs[j].point_B, c.shadow);
+            body.emplace(mesh, c.shadow);
           } catch (const InputError& e) {
             throw InputError("damping", std::string(e.what()) + " (or set [damping] enabled = false)");
           }

@@ -707,7 +707,7 @@ AfterbodyTable SplitTable::as_table() const {
 void SplitTable::write(const std::filesystem::path& path) const {
   std::ostringstream out;
   out.precision(12);
-  out << "# capsule split-model table: afterbody C_S and action point x_S over (alpha_S, alpha_N)\n";
+  out << kSplitTableMagic << "\n";
   out << "alpha_S_deg,alpha_N_deg,CS,xS_m\n";
   for (std::size_t i = 0; i < alpha_S_rad.size(); ++i)
     for (std::size_t j = 0; j < alpha_N_rad.size(); ++j) {

@@ -21,7 +21,6 @@
 namespace capsule::aero {
 namespace {
 
-constexpr const char* kMagic = "# capsule damping table 1";
 constexpr const char* kHeader =
     "mach,alpha_trim_deg,CL_alpha_per_rad,Cm_alpha_per_rad,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV";
 constexpr std::size_t kFields = 7;
@@ -160,7 +159,7 @@ void DampingTable::write(const std::filesystem::path& path) const {
                      "': the reference area and length must be positive and the moment reference finite");
   std::ostringstream out;
   out.precision(std::numeric_limits<double>::max_digits10);
-  out << kMagic << "\n";
+  out << kDampingTableMagic << "\n";
   out << "# ref_area_m2 = " << ref_.area_m2 << ", ref_length_m = " << ref_.length_m << ", moment_ref_m = "
       << ref_.point_B.x() << " " << ref_.point_B.y() << " " << ref_.point_B.z() << "\n";
   std::string ab = afterbody_, d = description;
@@ -195,7 +194,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
   for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
     if (line[0] == '#') {
-      if (line.rfind(kMagic, 0) == 0) magic = true;
+      if (line.rfind(kDampingTableMagic, 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
         ref = parse_reference_line(line, at_line);
         have_ref = true;
@@ -213,7 +212,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
       return;
     }
     if (!have_header) {
-      if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line before the data)");
+      if (!magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line before the data)");
       if (line != kHeader) throw InputError(at_line + ": unexpected header row (expected '" + kHeader + "')");
       have_header = true;
       return;
@@ -233,7 +232,7 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
       throw InputError(at_line + ": Cmq_plus_Cmalphadot_cV " + f[6] + " is not Cmq_cV + Cmalphadot_cV");
     rows.push_back(r);
   });
-  if (!magic) throw InputError(where + ": not a capsule damping table (no '" + kMagic + "' line)");
+  if (!magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line)");
   if (!have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
   if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
       !ref.point_B.allFinite())

@@ -110,7 +110,7 @@ void AeroTable::write(const std::filesystem::path& path) const {
   {
     std::ostringstream out;
     out.precision(17);
-    out << "# capsule aero table 1\n";
+    out << kAeroTableMagic << "\n";
     out << "# ref_area_m2 = " << ref_.area_m2 << ", ref_length_m = " << ref_.length_m << ", moment_ref_m = "
         << ref_.point_B.x() << " " << ref_.point_B.y() << " " << ref_.point_B.z() << "\n";
     std::string d = description;
@@ -150,7 +150,7 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
     if (line[0] == '#') {
-      if (line.rfind("# capsule aero table 1", 0) == 0) magic = true;
+      if (line.rfind(kAeroTableMagic, 0) == 0) magic = true;
       if (line.rfind("# ref_area_m2 = ", 0) == 0) {
         ref = parse_reference_line(line, at_line);
         have_ref = true;

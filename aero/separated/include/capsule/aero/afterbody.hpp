@@ -75,6 +75,10 @@ class RayScene;
 
 namespace capsule::aero {
 
+/// The first line of the split-model table's CSV (write_split_table): what marks a file as one.
+inline constexpr std::string_view kSplitTableMagic =
+    "# capsule split-model table: afterbody C_S and action point x_S over (alpha_S, alpha_N)";
+
 /// Prandtl-Meyer function nu(M) [rad], M >= 1.
 double prandtl_meyer_rad(double mach, double gamma);
 /// Its inverse: the Mach number whose nu is `nu_rad` (0 <= nu < nu_max). Throws InputError beyond.
@@ -176,12 +180,6 @@ class SplitBody {
   /// sets the whole-body solver's mode; on the afterbody, panels that a shadow edge crosses get
   /// K x K sub-samples (K = shadow.subsamples in subsample mode, else 4) whatever the mode.
   explicit SplitBody(const geometry::Mesh& mesh, const ShadowOptions& shadow = {});
-  /// The same; `pivot_B` is not used (the CG is the calls' Reference). Kept for the callers not yet
-  /// moved (apps/database_command.cpp).
-  SplitBody(const geometry::Mesh& mesh, const Eigen::Vector3d& pivot_B, const ShadowOptions& shadow = {})
-      : SplitBody(mesh, shadow) {
-    (void)pivot_B;
-  }
   ~SplitBody();
   SplitBody(SplitBody&&) noexcept;
   SplitBody& operator=(SplitBody&&) noexcept;

@@ -1,4 +1,5 @@
 #pragma once
+#include <string_view>
 // The capsule's dynamic derivatives at one angle of attack (TR-651 sec. 6.4): the split-model
 // experiment's partials of C_S, Ericsson's time-lag relations (6.30)-(6.31) for the afterbody,
 // and the front panel's quasi-steady rotational damping (rate_derivatives.hpp); and the
@@ -30,6 +31,9 @@
 #include "capsule/aero/trim.hpp"
 
 namespace capsule::aero {
+
+/// The first line of the damping table's CSV: what marks a file as one.
+inline constexpr std::string_view kDampingTableMagic = "# capsule damping table 1";
 
 struct DampingOptions {
   /// The split-model difference step (split_derivatives: [0.01, 5] deg, else InputError of field "step_deg").

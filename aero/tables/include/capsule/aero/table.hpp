@@ -1,4 +1,5 @@
 #pragma once
+#include <string_view>
 // Aerodynamic tables over (Mach, alpha, beta): the contract between `aero` and its users.
 // The tunnel, the separated-flow model, the pitch integrator and the database read tables,
 // so a trajectory never re-traces rays and a user can feed tables measured in a tunnel.
@@ -21,6 +22,10 @@
 #include "capsule/aero/trim.hpp"
 
 namespace capsule::aero {
+
+/// The first line of the aerodynamic table's CSV: what marks a file as one (its readers and
+/// the report's recognition use this).
+inline constexpr std::string_view kAeroTableMagic = "# capsule aero table 1";
 
 /// The tabulated coefficients, in this order.
 enum class Coef { CA, CY, CN, Cl, Cm, Cn, CL, CD, CC };
