@@ -44,7 +44,7 @@ struct EntryArgs {
   double emissivity = 0.8;
   double bank_deg = 0.0;
   std::string aero_table;
-  double mass_kg = 2178.0;
+  double mass_kg = aero::GeminiCase::mass_kg;
   std::string csv, plot;
   bool json = false;
 };

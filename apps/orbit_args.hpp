@@ -21,7 +21,7 @@ inline nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohm
 
 struct OrbitArgs {
   std::optional<double> apogee_km, perigee_km, altitude_km;
-  double dv_mps = 97.6;
+  double dv_mps = aero::GeminiCase::deorbit_dv_m_s;
   std::optional<double> phi_deg;
   double inclination_deg = 30.0;
 
@@ -41,7 +41,7 @@ struct OrbitArgs {
       throw UsageError("--apogee-km and --perigee-km go together");
     if (altitude_km) return dynamics::circular_orbit(*altitude_km * km);
     if (apogee_km) return dynamics::orbit_from_apsides(*apogee_km * km, *perigee_km * km);
-    return dynamics::orbit_from_apsides(287.06 * km, 260.76 * km);
+    return dynamics::orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m);
   }
   double inclination_rad() const {
     if (!(std::isfinite(inclination_deg) && std::abs(inclination_deg) <= 180.0))

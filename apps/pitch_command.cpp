@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/aero/cases.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
@@ -42,7 +43,7 @@ struct PitchArgs {
   double ld = 0.19;
   double roll_start_s = 170.0, roll_rate_deg_s = 15.0;
   double ballistic_coefficient = 1.46045e-3;
-  double mass_kg = 2178.0;
+  double mass_kg = aero::GeminiCase::mass_kg;
   std::optional<double> Iy;
   double entry_altitude_km = 90.0, end_altitude_km = 15.0;
   double inclination_deg = 30.0;

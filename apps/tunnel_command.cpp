@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/aero/cases.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/units.hpp"
 #include "capsule/aero/calibration.hpp"
@@ -87,7 +88,7 @@ void run_tunnel(const TunnelArgs& a) {
   } else {
     // A uniform solid of the scaled mesh: mass 2178 kg F^3 unless given, about the scaled CG.
     const geometry::Mesh scaled = geometry::scaled(mesh, a.scale);
-    const double m = a.model_mass_kg ? *a.model_mass_kg : 2178.0 * std::pow(a.scale, 3);
+    const double m = a.model_mass_kg ? *a.model_mass_kg : aero::GeminiCase::mass_kg * std::pow(a.scale, 3);
     const auto mp = geometry::solid_mass_properties(scaled, {m, 0.0});
     mount.inertia_kg_m2 = mp.inertia_about(c.ref.point_B * a.scale)(1, 1);
   }

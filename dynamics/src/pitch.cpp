@@ -644,8 +644,8 @@ PitchRun simulate_nonlinear_pitch(const PlanarState& initial, const PitchVehicle
 }
 
 PlanarState gemini_xii_entry_state(double entry_altitude_m) {
-  const ReferenceOrbit o = orbit_from_apsides(287.06e3, 260.76e3);
-  const double dv = 97.6;
+  const ReferenceOrbit o = orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m);
+  const double dv = aero::GeminiCase::deorbit_dv_m_s;
   const auto phi = optimal_phi_rad(o, dv);
   if (!phi) throw InputError("gemini-xii: no optimal burn angle");
   const KeplerArc arc = kepler_after_burn(o, RetroBurn{dv, *phi});

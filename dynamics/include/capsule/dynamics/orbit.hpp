@@ -13,6 +13,7 @@
 #include <ostream>
 
 #include "capsule/dynamics/constants.hpp"
+#include "capsule/aero/cases.hpp"
 
 namespace capsule::dynamics {
 
@@ -142,7 +143,7 @@ struct TwoBurnInput {
   double total_impulse_Ns = 252663.0;    ///< f dt of the four motors
   double capsule_mass_kg = 2177.56;      ///< re-entry module without retro pack
   double propellant_kg = 100.0;          ///< about half burnt in burn 1
-  double single_burn_dv_m_s = 97.6;      ///< fixes the retro-pack mass: (m + m_r) dV = f dt
+  double single_burn_dv_m_s = aero::GeminiCase::deorbit_dv_m_s;      ///< fixes the retro-pack mass: (m + m_r) dV = f dt
   double single_burn_phi_rad = 0.0;      ///< phi of the single-burn arc that burn 2 must join
 };
 struct TwoBurnResult {

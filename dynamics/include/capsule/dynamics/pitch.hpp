@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "capsule/aero/damping.hpp"
+#include "capsule/aero/cases.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/constants.hpp"
@@ -41,10 +42,10 @@ namespace capsule::dynamics {
 /// Mass properties and reference quantities. Defaults: the report's Gemini (sec. 6.3):
 /// m = 2178 kg, S = 4.1043 m^2, c = 1.143 m (maximum radius), I_y = m c^2 = 2845 kg m^2.
 struct PitchVehicle {
-  double mass_kg = 2178.0;
-  double Iy_kg_m2 = 2178.0 * 1.143 * 1.143;
-  double ref_area_m2 = 4.1043;
-  double ref_length_m = 1.143;
+  double mass_kg = aero::GeminiCase::mass_kg;
+  double Iy_kg_m2 = aero::GeminiCase::pitch_inertia_kg_m2;
+  double ref_area_m2 = aero::GeminiCase::area_m2;
+  double ref_length_m = aero::GeminiCase::length_m;
   /// Throws capsule::InputError of field "mass_kg", "Iy", "ref_area" or "ref_length" for a
   /// non-finite or non-positive value.
   void validate() const;
