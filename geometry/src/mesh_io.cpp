@@ -722,13 +722,38 @@ int json_nesting_depth(std::string_view text, int bound) {
 }
 
 /// glTF's JSON: nested at most kMaxJsonDepth levels, its node hierarchy at most kMaxNodeDepth
-/// deep, both before assimp (which recurses on each) reads it. Syntax errors, cycles and
-/// indices out of range are left to assimp's own checks, which refuse them.
+/// deep, both before assimp (which recurses on each) reads it; valid JSON; no line-loop or
+/// line-strip primitive. Cycles and indices out of range are left to assimp's own checks,
+/// which refuse them.
 void check_gltf_json(const fs::path& path, std::string_view text) {
   if (json_nesting_depth(text, kMaxJsonDepth) > kMaxJsonDepth)
     fail(path, "its JSON is nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) return;
+  // glTF is UTF-8 JSON (glTF 2.0, sec. 3.2); assimp's reader takes some text that is not,
+  // and the checks below must see what it sees.
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    std::string why = e.what();
+    for (char& c : why)
+      if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+    fail(path, "cannot be read: its JSON is not valid (glTF needs UTF-8 JSON): " + why);
+  }
+  if (!j.is_object()) fail(path, "its JSON is not an object");
+  // Line loops and line strips (modes 2, 3) carry no triangles, and assimp 5.2 dereferences a
+  // null pointer on some of them (found by tests/fuzz): refused before it reads them.
+  if (const auto meshes = j.find("meshes"); meshes != j.end() && meshes->is_array())
+    for (std::size_t m = 0; m < meshes->size(); ++m) {
+      const nlohmann::json& mesh = (*meshes)[m];
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (const nlohmann::json& prim : mesh["primitives"]) {
+        if (!prim.is_object() || !prim.contains("mode") || !prim["mode"].is_number_integer()) continue;
+        const auto mode = prim["mode"].get<long long>();
+        if (mode == 2 || mode == 3)
+          fail(path, "mesh " + std::to_string(m) + " has a line " + (mode == 2 ? "loop" : "strip") +
+                         " primitive (glTF mode " + std::to_string(mode) + "), which is not read (capsule reads triangles)");
+      }
+    }
   const auto nodes = j.find("nodes");
   if (nodes == j.end() || !nodes->is_array()) return;
   const std::size_t n = nodes->size();

@@ -215,3 +215,18 @@ TEST_CASE("mesh_io hostile: messages name the real fault") {
     CHECK_THROWS_WITH(read_mesh(dir.model("zero.gltf")), Contains("zero.gltf") && Contains("singular"));
   }
 }
+
+TEST_CASE("mesh_io hostile: glTF line loops and strips are refused before assimp reads them") {
+  // tests/fuzz found a GLB whose line-loop primitive made assimp 5.2 read through a null pointer
+  // (tests/fuzz/regressions/mesh_glb/); a line primitive carries no triangle in any case.
+  HostileDir dir;
+  write_bytes(dir.model("tetra.bin"), tetra_buffer());
+  for (const char* mode : {"2", "3"}) {
+    CAPTURE(mode);
+    std::string g = tetra_gltf("tetra.bin");
+    const std::string tri = R"("indices": 1})";
+    g.replace(g.find(tri), tri.size(), std::string(R"("indices": 1, "mode": )") + mode + "}");
+    write_bytes(dir.model("lines.gltf"), g);
+    CHECK_THROWS_WITH(read_mesh(dir.model("lines.gltf")), Contains("lines.gltf") && Contains("line"));
+  }
+}
