@@ -97,7 +97,7 @@ void run_database(const DatabaseArgs& a) {
   rq.progress = Progress();
   rq.warning = [](const std::string& w) { fmt::print(stderr, "warning: {}\n", w); };
   const studies::DatabaseRun r = with_output_flag([&] { return studies::run_database(rq); });
-  if (isatty(2) && r.computed < r.todo) fmt::print(stderr, "\n");
+  if (isatty(2) && r.computed < r.pending) fmt::print(stderr, "\n");
   if (a.json) {
     print_json(r.summary);
     return;

@@ -432,17 +432,17 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   capsule::write_file_atomically(mpath, mj.dump(2) + "\n");
 
   // The tasks of this shard still to do.
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> pending;
   std::size_t done_before = 0;
   const auto mine = aero::shard_chunks(m.tasks(), shard_i, shard_n);
   for (std::size_t k : mine) {
     if (task_done(dir, m, k)) ++done_before;
-    else todo.push_back(k);
+    else pending.push_back(k);
   }
   std::size_t computed = 0;
   // One split body for every CG: it does not depend on the CG (each call takes the reference).
   std::optional<aero::SplitBody> split;
-  for (std::size_t k : todo) {
+  for (std::size_t k : pending) {
     if (a.max_chunks && static_cast<long long>(computed) >= *a.max_chunks) break;
     if (k < m.attitude_chunks) {
       capsule::write_file_atomically(dir / "chunks" / task_file(m, k), aero::database_chunk_csv(solver, grid, k));
@@ -494,7 +494,7 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   r.computed = computed;
   r.done = have;
   r.total = m.tasks();
-  r.todo = todo.size();
+  r.pending = pending.size();
   if (r.complete) r.files = side["files"].get<std::vector<std::string>>();
   r.output_dir = dir.string();
   return r;

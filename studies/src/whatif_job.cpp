@@ -268,7 +268,7 @@ std::string gp_text(std::string s) {
 std::string axis_value_text(const SweepAxis& a, double v) { return fmt::format("{} = {:g}", a.key, v); }
 
 /// True if column `col` (1-based) of any row of `data` is finite: gnuplot stops on a panel whose
-/// every point is undefined, so such a panel is drawn as `placeholder()` instead.
+/// every point is undefined, so such a panel is drawn as `empty_panel()` instead.
 bool any_finite(const std::vector<PlotData>& data, int col) {
   for (const auto& d : data)
     for (const auto& row : d.rows)
@@ -276,7 +276,7 @@ bool any_finite(const std::vector<PlotData>& data, int col) {
   return false;
 }
 
-std::string placeholder(const std::string& ylabel, const std::string& why) {
+std::string empty_panel(const std::string& ylabel, const std::string& why) {
   return "set ylabel '" + ylabel + "'\nset label 9 '" + gp_text(why) +
          "' at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\nunset label 9\n";
 }
@@ -337,7 +337,7 @@ void plot_trim(const fs::path& png, const WhatIfResult& r, std::size_t ax, const
   const bool any_unstable = !unstable.rows.empty();
   if (any_unstable) data.push_back(unstable);
   auto panel = [&](int col, const std::string& ylabel) {
-    if (!any_finite(data, col)) return placeholder(ylabel, "no trim in the range at any point");
+    if (!any_finite(data, col)) return empty_panel(ylabel, "no trim in the range at any point");
     std::string s = "set ylabel '" + ylabel + "'\nplot ";
     for (std::size_t f = 0; f < fam.size(); ++f)
       s += fmt::format("{}$c{} using 1:{} with linespoints lw 2 pt 7 ps 0.8 title '{}'", f ? ", " : "", f, col,
@@ -494,7 +494,7 @@ void plot_deorbit(const fs::path& png, const std::vector<DeorbitPoint>& d, doubl
   auto panel = [&](std::initializer_list<int> cols, const std::string& ylabel, const std::string& plot) {
     bool any = false;
     for (int col : cols) any = any || any_finite(data, col);
-    if (!any) return placeholder(ylabel, "not reached at any dV and phi");
+    if (!any) return empty_panel(ylabel, "not reached at any dV and phi");
     return "set ylabel '" + ylabel + "'\n" + plot;
   };
   const std::string script = "set termoption noenhanced\nset multiplot layout 2,2 title '" + gp_text(title) +

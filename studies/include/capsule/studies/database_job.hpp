@@ -42,7 +42,7 @@ struct DatabaseRun {
   std::string name, body;
   std::size_t mach = 0, alpha = 0, beta = 0, cgs = 0, rows = 0;
   std::size_t attitude_chunks = 0, chunk_attitudes = 0, damping_tasks = 0;
-  std::size_t computed = 0, done = 0, total = 0, todo = 0;
+  std::size_t computed = 0, done = 0, total = 0, pending = 0;
   bool complete = false;
   std::vector<std::string> files;  ///< written when complete
   std::string output_dir;
