@@ -21,6 +21,7 @@
 #include "capsule/common/angles.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/fingerprint.hpp"
 #include "capsule/studies/case.hpp"
 #include "capsule/studies/json.hpp"
 #include "capsule/common/source_identity.hpp"
@@ -42,14 +43,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-std::string fnv(std::string_view s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return fmt::format("{:016x}", h);
-}
+std::string fnv(std::string_view s) { return fnv1a64_hex(s); }
 
 // ---- the case: its grid ----------------------------------------------------------------------
 
@@ -345,14 +339,6 @@ nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, cons
           {"source_identity", source_identity()}};
 }
 
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &utc);
-  return buf;
-}
 
 }  // namespace
 

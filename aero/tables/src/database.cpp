@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "capsule/common/fingerprint.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
 
@@ -246,18 +247,11 @@ std::vector<TableTrim> table_trims(const AeroTable& t) {
 }
 
 std::string mesh_fingerprint(const geometry::Mesh& mesh) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto eat = [&h](const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 1099511628211ull;
-    }
-  };
-  for (const auto& v : mesh.vertices_B) eat(v.data(), 3 * sizeof(double));
-  for (const auto& t : mesh.triangles) eat(t.data(), sizeof(t));
-  for (const auto& p : mesh.parts) eat(&p, sizeof(p));
-  return fmt::format("fnv1a64:{:016x}", h);
+  Fnv1a64 h;
+  for (const auto& v : mesh.vertices_B) h.add(v.data(), 3 * sizeof(double));
+  for (const auto& t : mesh.triangles) h.add(t.data(), sizeof(t));
+  for (const auto& p : mesh.parts) h.add(&p, sizeof(p));
+  return "fnv1a64:" + h.hex();
 }
 
 }  // namespace capsule::aero

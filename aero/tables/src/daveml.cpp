@@ -1,4 +1,5 @@
 // DAVE-ML 2.0 (AIAA S-119-2011) and JSBSim output of aerodynamic tables, and the DAVE-ML reader.
+#include "capsule/common/fingerprint.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/units.hpp"
 #include "capsule/aero/daveml.hpp"
@@ -96,14 +97,6 @@ std::string collapse_space(const std::string& s) {
   return out;
 }
 
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
-}
 
 // The checks both writers make; `where` names the file.
 void check_writable(const AeroTable& t, const std::string& where) {
