@@ -1,9 +1,10 @@
 # capsule_common: what every library uses: the input error, units at the edges (lengths,
-# degrees), the angle constants, atomic file writes. Depends on nothing of the project.
+# degrees), the angle constants, atomic file writes, bounded reads of input files. Depends on nothing of the project.
 add_library(capsule_common
   src/units.cpp
   src/atomic_file.cpp
   src/csv.cpp
+  src/input_file.cpp
 )
 add_library(capsule::common ALIAS capsule_common)
 target_include_directories(capsule_common PUBLIC

@@ -52,6 +52,7 @@ add_executable(test_aero
   aero/test_database.cpp
   aero/test_daveml.cpp
   aero/test_trim_finder.cpp
+  common/test_input_file.cpp
 )
 target_link_libraries(test_aero PRIVATE capsule::aero pugixml::pugixml capsule_test_support capsule_catch_main capsule_warnings)
 # test_render.cpp runs the program too: which shared libraries a command loads (the image codecs

@@ -31,6 +31,7 @@
 
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 
 namespace capsule::geometry {
 namespace {
@@ -109,15 +110,7 @@ std::string printable(std::string_view token) {
 
 /// The first `count` bytes of the file (all of it if shorter).
 std::string read_prefix(const fs::path& path, std::uintmax_t count) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) fail(path, "cannot be opened for reading");
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
-  if (size < 0 || !in) fail(path, "cannot be read");
-  std::string data(static_cast<std::size_t>(std::min<std::uintmax_t>(count, static_cast<std::uintmax_t>(size))), '\0');
-  in.read(data.data(), static_cast<std::streamsize>(data.size()));
-  if (static_cast<std::size_t>(in.gcount()) != data.size()) fail(path, "read error");
-  return data;
+  return read_input_prefix(path, "mesh file", count);
 }
 
 std::string read_whole_file(const fs::path& path) { return read_prefix(path, std::numeric_limits<std::uintmax_t>::max()); }

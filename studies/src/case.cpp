@@ -13,6 +13,7 @@
 #include "capsule/aero/flow.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/common/units.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
@@ -663,11 +664,10 @@ void finish_whatif(const Reader& R, const toml::table& root, Case& cs) {
 
 Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
   const Reader R(path.string());
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) R.fail("no such case file (or not a regular file)");
+  const std::string text = read_input_file(path, "case file", kMaxCaseFileBytes);
   toml::table root;
   try {
-    root = toml::parse_file(path.string());
+    root = toml::parse(text, path.string());
   } catch (const toml::parse_error& e) {
     R.fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
   }

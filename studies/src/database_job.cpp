@@ -25,6 +25,7 @@
 #include "capsule/studies/case.hpp"
 #include "capsule/studies/json.hpp"
 #include "capsule/common/source_identity.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/version.hpp"
 
 namespace capsule::studies {
@@ -36,11 +37,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError("cannot read '" + p.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_input_file(p, "database file", kMaxTableFileBytes);
 }
 
 std::string fnv(std::string_view s) { return fnv1a64_hex(s); }

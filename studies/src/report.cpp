@@ -27,6 +27,7 @@
 #include "capsule/aero/table.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/studies/output_kinds.hpp"
 #include "capsule/version.hpp"
 
@@ -303,8 +304,7 @@ struct CsvInfo {
 };
 
 CsvInfo csv_info(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read");
+  std::istringstream in(read_input_file(p, "results file", kMaxTableFileBytes));
   CsvInfo info;
   std::string line;
   bool header_seen = false;
@@ -329,8 +329,7 @@ CsvInfo csv_info(const fs::path& p) {
 std::optional<CoefficientCurves> read_coefficient_curves(const ResultsFolder& folder) {
   if (!folder.has("aero.csv")) return std::nullopt;
   const fs::path p = folder.dir / "aero.csv";
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read");
+  std::istringstream in(read_input_file(p, "results file", kMaxTableFileBytes));
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::string> header;
@@ -396,10 +395,9 @@ std::optional<CoefficientCurves> read_coefficient_curves(const ResultsFolder& fo
 namespace {
 
 json read_json(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read");
+  const std::string text = read_input_file(p, "results file", kMaxTableFileBytes);
   try {
-    return json::parse(in);
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(p.string() + ": not valid JSON (" + one_line(e.what()) + ")");
   }
@@ -487,9 +485,15 @@ struct PngSize {
 };
 
 std::optional<PngSize> png_size(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
+  std::string head;
+  try {
+    head = read_input_prefix(p, "picture", 24);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
   std::array<unsigned char, 24> b{};
-  if (!in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(b.size()))) return std::nullopt;
+  if (head.size() < b.size()) return std::nullopt;
+  std::copy(head.begin(), head.end(), b.begin());
   static constexpr std::array<unsigned char, 8> kSignature{0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
   if (!std::equal(kSignature.begin(), kSignature.end(), b.begin())) return std::nullopt;
   if (!(b[12] == 'I' && b[13] == 'H' && b[14] == 'D' && b[15] == 'R')) return std::nullopt;
@@ -789,9 +793,13 @@ class Page {
 };
 
 std::string Page::csv_kind(const std::string& name) const {
-  std::ifstream in(folder_.dir / name, std::ios::binary);
   std::string first;
-  std::getline(in, first);
+  try {
+    std::istringstream in(read_input_prefix(folder_.dir / name, "results file", 4096));
+    std::getline(in, first);
+  } catch (const InputError&) {
+    return "";
+  }
   // The tables' own first lines, declared by the libraries that write and read them.
   if (first.rfind(aero::kAeroTableMagic, 0) == 0) return "aero_table";
   if (first.rfind(aero::kDampingTableMagic, 0) == 0) return "damping_table";

@@ -19,6 +19,7 @@
 #include "capsule/common/angles.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "png_codec.hpp"
@@ -519,15 +520,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
 }
 
 Image read_png(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string() + ": no such image file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
-  in.seekg(0);
-  if (size < 0 || !in) throw InputError(path.string() + ": cannot open the image file");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (static_cast<std::size_t>(in.gcount()) != bytes.size()) throw InputError(path.string() + ": read error");
+  const std::string bytes = read_input_file(path, "image file", kMaxTableFileBytes);
   detail::DecodedImage d;
   std::string why;
   if (!detail::decode_image(bytes, d, why)) throw InputError(path.string() + ": not a readable 8-bit image (" + why + ")");

@@ -16,6 +16,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/geometry/convex_hull.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
@@ -208,8 +209,7 @@ std::pair<double, double> AfterbodyTable::lookup(double aS, double aN) const {
 }
 
 AfterbodyTable AfterbodyTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open the afterbody table");
+  std::istringstream in(read_input_file(path, "afterbody table", kMaxTableFileBytes));
   std::string line, header;
   std::size_t line_no = 0;
   std::vector<std::array<double, 4>> rows;

@@ -17,6 +17,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 
 namespace capsule::aero {
 namespace {
@@ -183,8 +184,7 @@ void DampingTable::write(const std::filesystem::path& path) const {
 }
 
 DampingTable DampingTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open damping table '" + path.string() + "'");
+  std::istringstream in(read_input_file(path, "damping table", kMaxTableFileBytes));
   const std::string where = "damping table '" + path.string() + "'";
   Reference ref;
   std::string afterbody, description, diameter_source;

@@ -20,6 +20,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/interpolation.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/geometry/mesh.hpp"
 
 namespace capsule::aero {
@@ -435,17 +436,7 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
 
 DaveMLModel DaveMLModel::read(const fs::path& path) {
   Reader rd{path, {}};
-  {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw InputError("cannot open DAVE-ML file '" + path.string() + "'");
-    const std::streamoff size = in.tellg();
-    in.seekg(0);
-    if (size < 0 || !in) throw InputError("cannot read DAVE-ML file '" + path.string() + "'");
-    rd.text.assign(static_cast<std::size_t>(size), '\0');
-    in.read(rd.text.data(), static_cast<std::streamsize>(rd.text.size()));
-    if (static_cast<std::size_t>(in.gcount()) != rd.text.size())
-      throw InputError("cannot read DAVE-ML file '" + path.string() + "'");
-  }
+  rd.text = read_input_file(path, "DAVE-ML file", kMaxTableFileBytes);
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(rd.text.data(), rd.text.size(), pugi::parse_default);
   if (!parsed)
@@ -844,11 +835,12 @@ AeroTable DaveMLModel::to_aero_table() const {
 
 bool is_daveml_file(const fs::path& path) {
   if (lower(path.extension().string()) == ".dml") return true;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::string head(512, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::string head;
+  try {
+    head = read_input_prefix(path, "DAVE-ML file", 512);
+  } catch (const InputError&) {
+    return false;  // not a readable file: the table reader it falls to names the problem
+  }
   std::size_t p = head.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
   while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
   const std::string_view h = std::string_view(head).substr(p);

@@ -14,6 +14,7 @@
 #include "capsule/common/csv.hpp"
 #include "capsule/common/interpolation.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 
 namespace capsule::aero {
 namespace {
@@ -134,8 +135,7 @@ void AeroTable::write(const std::filesystem::path& path) const {
 }
 
 AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open aero table '" + path.string() + "'");
+  std::istringstream in(read_input_file(path, "aero table", kMaxTableFileBytes));
   const std::string where = "aero table '" + path.string() + "'";
   Reference ref;
   bool magic = false, have_ref = false;
