@@ -2,6 +2,7 @@
 add_executable(capsule
   main.cpp
   cli.cpp
+  config.cpp
   mesh_commands.cpp
   render_command.cpp
   aero_commands.cpp

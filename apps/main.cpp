@@ -22,6 +22,7 @@
 #include "capsule/common/source_identity.hpp"
 #include "capsule/version.hpp"
 #include "cli.hpp"
+#include "config.hpp"
 #include "commands.hpp"
 
 namespace capsule::cli {
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{"capsule: hypersonic aerodynamics and flight dynamics of blunt re-entry capsules"};
   app.require_subcommand(1);
-  app.set_config("--config", "", "read flags from a TOML file (flags on the command line override it)");
+  add_config_option(app);
   add_mesh_commands(app);
   add_render_command(app);
   add_aero_commands(app);

@@ -32,7 +32,7 @@ target_link_libraries(test_geometry PRIVATE capsule::geometry capsule_test_suppo
 catch_discover_tests(test_geometry ${CAPSULE_CATCH_PROPERTIES})
 
 # The program's command-line contract, run against the real executable.
-add_executable(test_cli apps/test_cli.cpp)
+add_executable(test_cli apps/test_cli.cpp apps/test_config.cpp)
 # capsule::aero only to read back the files the program writes (DampingTable::read).
 target_link_libraries(test_cli PRIVATE capsule::aero pugixml::pugixml capsule_test_support capsule_catch_main nlohmann_json::nlohmann_json capsule_warnings)
 add_dependencies(test_cli capsule)

@@ -357,7 +357,7 @@ void read_flow_and_laws(const Reader& R, const toml::table& root, CaseJob job, C
   const toml::table* damping = R.table(root, "damping", "");
   if (flow) {
     std::vector<std::string> keys = {"mach", "gamma", "cp_max", "leeward", "shadow"};
-    if (job == CaseJob::database) keys.insert(keys.begin() + 1, {"alpha_deg", "beta_deg"});
+    if (job != CaseJob::whatif) keys.insert(keys.begin() + 1, {"alpha_deg", "beta_deg"});
     R.check_keys(*flow, "[flow]", keys);
     if (const toml::node* m = flow->get("mach")) {
       const auto* s = m->as_string();
@@ -377,6 +377,8 @@ void read_flow_and_laws(const Reader& R, const toml::table& root, CaseJob job, C
         c.mach = R.range(*m, "flow.mach", "Mach numbers");
       }
       if (job == CaseJob::database) c.mach = ascending(c.mach);
+      if (job == CaseJob::command && c.mach.size() != 1)
+        R.fail(m->source(), "flow.mach: a command takes one Mach number (a list is for a database case)");
       c.aero.flow.mach = c.mach.front();
       c.given.mach = true;
     }
@@ -387,7 +389,7 @@ void read_flow_and_laws(const Reader& R, const toml::table& root, CaseJob job, C
         deg = R.range(*n, std::string("flow.") + key, "deg");
         for (double d : deg)
           if (!(std::abs(d) <= 180)) R.fail(n->source(), fmt::format("flow.{}: {} deg is outside [-180, 180]", key, d));
-        deg = ascending(deg);
+        if (job == CaseJob::database) deg = ascending(deg);
       }
       (std::string(key) == "alpha_deg" ? c.alpha_deg : c.beta_deg) = deg;
     }
@@ -699,6 +701,157 @@ Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
     finish_whatif(R, root, c);
   }
   return c;
+}
+
+// ---- a command's --config file ------------------------------------------------------------------
+
+namespace {
+
+bool is_prefix(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return a.size() <= b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+std::string join(const std::vector<std::string>& v, std::string_view sep) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : std::string(sep)) + x;
+  return s;
+}
+
+std::string numbers_text(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ",") + fmt::format("{}", x);
+  return s;
+}
+
+/// The settings of the shared sections, from their typed values (read and checked before).
+void shared_settings(const Reader& R, const toml::table& root, const Case& c, std::vector<ConfigSetting>& out) {
+  auto put = [&](const std::string& key, const std::string& field, std::vector<std::string> values, const toml::node& n) {
+    out.push_back({{}, key, field, std::move(values), fmt::format("{}:{}", R.file(), n.source().begin.line)});
+  };
+  const toml::table* ref = root.get_as<toml::table>("reference");
+  if (const toml::node* n = root.get("case")) put("case", "case", {c.preset}, *n);
+  if (const toml::node* n = ref ? ref->get("case") : nullptr) put("reference.case", "case", {c.preset}, *n);
+  if (const toml::table* body = root.get_as<toml::table>("body")) {
+    const Body& b = *c.body;
+    if (const toml::node* n = body->get("shape")) put("body.shape", "shape", {b.shape}, *n);
+    if (const toml::node* n = body->get("mesh")) put("body.mesh", "mesh", {b.mesh_file.string()}, *n);
+    if (const toml::node* n = body->get("units")) put("body.units", "units", {n->as_string()->get()}, *n);
+    if (const toml::node* n = body->get("segments")) put("body.segments", "segments", {std::to_string(b.resolution.azimuthal_segments)}, *n);
+    if (const toml::node* n = body->get("max_edge_m")) put("body.max_edge_m", "max_edge", {fmt::format("{}", b.resolution.max_edge_m)}, *n);
+    if (const toml::table* params = body->get_as<toml::table>("parameters")) {
+      const geometry::ShapePreset& preset = geometry::shape_preset(b.shape);
+      for (const auto& [k, v] : *params) {
+        const std::string name = *parameter_of_key(preset, std::string(k.str()));
+        std::string field = name;
+        std::replace(field.begin(), field.end(), '-', '_');
+        put("body.parameters." + std::string(k.str()), field, {fmt::format("{}", b.parameters.at(name))}, v);
+      }
+    }
+  }
+  if (ref) {
+    if (const toml::node* n = ref->get("area_m2")) put("reference.area_m2", "ref_area", {fmt::format("{}", c.aero.ref.area_m2)}, *n);
+    if (const toml::node* n = ref->get("length_m")) put("reference.length_m", "ref_length", {fmt::format("{}", c.aero.ref.length_m)}, *n);
+    if (const toml::node* n = ref->get("cg_m")) {
+      if (c.cgs_m.size() != 1) R.fail(n->source(), "reference.cg_m: a command takes one CG, [x, y, z] in metres (several are for a database case)");
+      const Eigen::Vector3d& g = c.cgs_m.front();
+      put("reference.cg_m", "cg", {fmt::format("{},{},{}", g.x(), g.y(), g.z())}, *n);
+    }
+  }
+  const toml::table* flow = root.get_as<toml::table>("flow");
+  const toml::table* laws = root.get_as<toml::table>("laws");
+  const toml::table* damping = root.get_as<toml::table>("damping");
+  if (flow) {
+    if (const toml::node* n = flow->get("mach")) put("flow.mach", "mach", {fmt::format("{}", c.mach.front())}, *n);
+    if (const toml::node* n = flow->get("gamma")) put("flow.gamma", "gamma", {fmt::format("{}", c.aero.flow.gamma)}, *n);
+    if (const toml::node* n = flow->get("cp_max")) put("flow.cp_max", "cp_max", {*c.cp_max_text}, *n);
+    if (const toml::node* n = flow->get("alpha_deg")) put("flow.alpha_deg", "alpha_deg", {numbers_text(c.alpha_deg)}, *n);
+    if (const toml::node* n = flow->get("beta_deg")) put("flow.beta_deg", "beta_deg", {numbers_text(c.beta_deg)}, *n);
+  }
+  for (const auto& [table, name] : {std::pair{flow, "flow"}, std::pair{laws, "laws"}}) {
+    if (!table) continue;
+    if (const toml::node* n = table->get("leeward")) put(std::string(name) + ".leeward", "leeward", {c.leeward_text}, *n);
+    if (const toml::node* n = table->get("shadow")) put(std::string(name) + ".shadow", "shadow", {c.shadow_text}, *n);
+  }
+  for (const auto& [table, name] : {std::pair{laws, "laws"}, std::pair{damping, "damping"}})
+    if (const toml::node* n = table ? table->get("afterbody") : nullptr) put(std::string(name) + ".afterbody", "afterbody", {c.afterbody.text}, *n);
+  if (const toml::node* n = laws ? laws->get("damping") : nullptr) put("laws.damping", "damping", {*c.damping ? "true" : "false"}, *n);
+}
+
+/// The text of one value of a command section: a string as it is, a number, a boolean.
+std::string scalar_text(const Reader& R, const toml::node& n, const std::string& key) {
+  if (const auto* s = n.as_string()) return s->get();
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (n.is_floating_point()) return fmt::format("{}", R.number(n, key));
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  R.fail(n.source(), key + ": must be a string, a number, true or false, or an array of them");
+}
+
+void command_settings(const Reader& R, const toml::table& t, const std::vector<std::string>& path,
+                      const std::vector<std::vector<std::string>>& commands, std::vector<ConfigSetting>& out) {
+  const bool is_command = std::find(commands.begin(), commands.end(), path) != commands.end();
+  const std::string section = join(path, ".");
+  for (const auto& [k, v] : t) {
+    std::string name(k.str());
+    std::vector<std::string> sub = path;
+    sub.push_back(name);
+    const bool leads_to_command =
+        std::any_of(commands.begin(), commands.end(), [&](const auto& c) { return is_prefix(sub, c); });
+    const std::string key = section + "." + name;
+    if (v.is_table()) {
+      if (!leads_to_command) R.fail(v.source(), fmt::format("{}: `capsule {}` has no subcommand '{}'", key, join(path, " "), name));
+      command_settings(R, *v.as_table(), sub, commands, out);
+      continue;
+    }
+    if (!is_command)
+      R.fail(v.source(), fmt::format("{}: `capsule {}` takes a subcommand: give its flags in its own section ([{}.SUBCOMMAND])",
+                                     key, join(path, " "), section));
+    if (name.starts_with("--")) name.erase(0, 2);
+    std::string field = name;
+    std::replace(field.begin(), field.end(), '-', '_');
+    std::vector<std::string> values;
+    if (const auto* a = v.as_array()) {
+      if (a->empty()) R.fail(v.source(), key + ": empty array");
+      for (const auto& e : *a) values.push_back(scalar_text(R, e, key));
+    } else {
+      values.push_back(scalar_text(R, v, key));
+    }
+    out.push_back({path, key, field, std::move(values), fmt::format("{}:{}", R.file(), v.source().begin.line)});
+  }
+}
+
+}  // namespace
+
+CommandConfig read_command_config(const fs::path& path, const std::vector<std::vector<std::string>>& commands) {
+  const Reader R(path.string());
+  const std::string text = read_input_file(path, "config file", kMaxCaseFileBytes);
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error& e) {
+    R.fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
+  }
+  std::vector<std::string> known = {"case", "body", "reference", "flow", "laws", "damping"};
+  for (const auto& c : commands)
+    if (!c.empty() && std::find(known.begin(), known.end(), c.front()) == known.end()) known.push_back(c.front());
+  R.check_keys(root, "the config file's top level (the case's sections and the commands)", known);
+
+  CommandConfig out;
+  Case& c = out.shared;
+  c.file = path.string();
+  const toml::table* ref = R.table(root, "reference", "");
+  read_preset(R, root, ref, c);
+  if (const toml::table* body = R.table(root, "body", "")) read_body(R, *body, path.parent_path(), c.body.emplace());
+  if (ref) read_reference(R, *ref, c);
+  if (const toml::table* d = R.table(root, "damping", "")) R.check_keys(*d, "[damping]", {"afterbody"});
+  read_flow_and_laws(R, root, CaseJob::command, c);
+  shared_settings(R, root, c, out.settings);
+  for (const auto& [k, v] : root) {
+    const std::string name(k.str());
+    if (std::find(known.begin(), known.begin() + 6, name) != known.begin() + 6) continue;
+    if (!v.is_table()) R.fail(v.source(), fmt::format("{}: a command's flags go in its section ([{}])", name, name));
+    command_settings(R, *v.as_table(), {name}, commands, out.settings);
+  }
+  return out;
 }
 
 }  // namespace capsule::studies

@@ -51,8 +51,9 @@ struct Afterbody {
   aero::AfterbodyModel model;
 };
 
-/// Which program reads the case: it decides the sections a file may have.
-enum class CaseJob { database, whatif };
+/// Which program reads the case: it decides the sections a file may have. `command` is a
+/// single command's --config file (read_command_config).
+enum class CaseJob { database, whatif, command };
 
 /// The outputs of a database ([outputs]).
 struct DatabaseOutputs {
@@ -93,6 +94,33 @@ struct Case {
 /// naming the file, line and key for a syntax error, an unknown key, a value of the wrong type
 /// or out of range, and the job's missing requirements.
 Case read_case(const std::filesystem::path& file, const std::filesystem::path& folder, CaseJob job);
+
+/// One value a --config file gives (`capsule --config FILE COMMAND ...`): the case-layer field it
+/// sets, as text for the program to hand to the field's flag (field_as_flag) or positional
+/// argument of that name. Flags given on the command line override it.
+struct ConfigSetting {
+  std::vector<std::string> command;  ///< the command section it came from ({"aero"}, {"mesh", "generate"}); empty for the shared sections
+  std::string key;                   ///< the file's key ("flow.mach", "aero.alpha-deg")
+  std::string field;                 ///< the case-layer field ("mach", "alpha_deg", "nose_radius")
+  std::vector<std::string> values;   ///< one text per value (an array's elements); a flag's is "true" or "false"
+  std::string where;                 ///< "FILE:LINE", for messages
+};
+
+/// A --config file as read: the shared sections as typed, validated values, and every value
+/// as a setting, in the file's order.
+struct CommandConfig {
+  Case shared;
+  std::vector<ConfigSetting> settings;
+};
+
+/// Reads a --config file. It holds the shared sections of the case dialect (case, [body],
+/// [reference] with one CG, [flow] with one Mach, [laws], [damping] afterbody), read and
+/// checked as read_case does, and a section per command, named as the command is ([aero],
+/// [mesh.generate]), whose keys are the command's flags without their dashes (alpha-deg or
+/// alpha_deg). `commands` lists every command's path; any other top-level key is an error, and
+/// so is a value of a type no flag takes. A relative body.mesh is taken relative to the file's
+/// folder. Whether the command has the flag is the program's check.
+CommandConfig read_command_config(const std::filesystem::path& file, const std::vector<std::vector<std::string>>& commands);
 
 /// The key of the case file a library field was read from ("mach" -> "flow.mach"); the field
 /// itself when the file has no such key.
