@@ -87,6 +87,7 @@ add_executable(test_studies
   studies/test_whatif.cpp
   studies/test_report.cpp
   studies/test_output_kinds.cpp
+  studies/test_plot.cpp
 )
 target_link_libraries(test_studies PRIVATE capsule::studies capsule_test_support capsule_catch_main capsule_warnings)
 target_compile_definitions(test_studies PRIVATE CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -259,12 +259,6 @@ nlohmann::json deorbit_json(const std::vector<DeorbitPoint>& d) {
 
 // ---- figures ---------------------------------------------------------------------------------
 
-std::string gp_text(std::string s) {
-  for (char& ch : s)
-    if (ch == '\'' || ch == '"' || ch == '\n') ch = ' ';
-  return s;
-}
-
 std::string axis_value_text(const SweepAxis& a, double v) { return fmt::format("{} = {:g}", a.key, v); }
 
 /// True if column `col` (1-based) of any row of `data` is finite: gnuplot stops on a panel whose
@@ -277,7 +271,7 @@ bool any_finite(const std::vector<PlotData>& data, int col) {
 }
 
 std::string empty_panel(const std::string& ylabel, const std::string& why) {
-  return "set ylabel '" + ylabel + "'\nset label 9 '" + gp_text(why) +
+  return "set ylabel '" + ylabel + "'\nset label 9 '" + gnuplot_text(why) +
          "' at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\nunset label 9\n";
 }
 
@@ -341,12 +335,12 @@ void plot_trim(const fs::path& png, const WhatIfResult& r, std::size_t ax, const
     std::string s = "set ylabel '" + ylabel + "'\nplot ";
     for (std::size_t f = 0; f < fam.size(); ++f)
       s += fmt::format("{}$c{} using 1:{} with linespoints lw 2 pt 7 ps 0.8 title '{}'", f ? ", " : "", f, col,
-                       gp_text(fam[f].first));
+                       gnuplot_text(fam[f].first));
     if (any_unstable)
       s += fmt::format(", $u using 1:{} with points pt 6 ps 2 lw 2 lc rgb 'red' title 'statically unstable trim'", col);
     return s + "\n";
   };
-  std::string script = "set termoption noenhanced\nset multiplot layout 2,2 title '" + gp_text(title) + "'\nset grid\n";
+  std::string script = "set termoption noenhanced\nset multiplot layout 2,2 title '" + gnuplot_text(title) + "'\nset grid\n";
   script += "set key outside right top font ',8'\nset xlabel '" + axis_label(r.axes[ax]) + "'\n";
   script += panel(2, "trim alpha (deg)");
   script += panel(3, "L/D at trim (C_L/C_D, signed)");
@@ -427,7 +421,7 @@ plot {7} \
      $cl using 1:2:(sprintf('%.3g', $3)) every 6::2 with labels boxed font ',8' notitle, \
      $g using 1:2 with points pt 7 ps 0.4 lc rgb 'gray50' title 'points'
 unset multiplot)",
-                                         gp_text(title), x0, x1, z0, z1, axis_label(X), axis_label(Z), cells, tables);
+                                         gnuplot_text(title), x0, x1, z0, z1, axis_label(X), axis_label(Z), cells, tables);
   draw_gnuplot_png(png, {g}, script, 1400, 650, "output");
 }
 
@@ -445,11 +439,11 @@ void plot_cm_curves(const fs::path& png, const WhatIfResult& r, const std::strin
     for (std::size_t ax = 0; ax < r.axes.size(); ++ax)
       if (r.axes[ax].values.size() > 1) label += (label.empty() ? "" : ", ") + axis_value_text(r.axes[ax], r.axes[ax].values[p.index[ax]]);
     if (label.empty()) label = "the case";
-    plot += fmt::format("$m{} using 1:2 with lines lw 2 title '{}', ", k, gp_text(label));
+    plot += fmt::format("$m{} using 1:2 with lines lw 2 title '{}', ", k, gnuplot_text(label));
   }
   plot += "0 with lines lc rgb 'black' dt 2 notitle\n";
   std::string t = title + (pick.size() < r.points.size() ? fmt::format(" ({} of {} points)", pick.size(), r.points.size()) : "");
-  const std::string script = "set termoption noenhanced\nset title '" + gp_text(t) +
+  const std::string script = "set termoption noenhanced\nset title '" + gnuplot_text(t) +
                              "'\nset grid\nset key outside right font ',8'\nset xlabel 'alpha (deg)'\n"
                              "set ylabel 'C_m about the CG (positive nose-up)'\n" + plot;
   draw_gnuplot_png(png, data, script, 1300, 700, "output");
@@ -497,7 +491,7 @@ void plot_deorbit(const fs::path& png, const std::vector<DeorbitPoint>& d, doubl
     if (!any) return empty_panel(ylabel, "not reached at any dV and phi");
     return "set ylabel '" + ylabel + "'\n" + plot;
   };
-  const std::string script = "set termoption noenhanced\nset multiplot layout 2,2 title '" + gp_text(title) +
+  const std::string script = "set termoption noenhanced\nset multiplot layout 2,2 title '" + gnuplot_text(title) +
                              "'\nset grid\nset key top right font ',8'\nset xlabel 'burn angle phi below retrograde (deg)'\n" +
                              panel({2, 4}, "time from the burn to the ground (min)", t_plot) +
                              panel({3, 5}, "range to the ground (km)", r_plot) + "set key bottom right\n" +
