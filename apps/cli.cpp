@@ -133,7 +133,7 @@ geometry::Mesh AeroOptions::mesh() const {
     if (value) throw UsageError("--" + name + " only applies with --shape");
   if (shape_options.segments || shape_options.max_edge_m) throw UsageError("--segments/--max-edge only apply with --shape");
   geometry::ReadOptions ro;
-  ro.units = capsule::parse_length_unit(units, "--units");
+  ro.units = capsule::parse_length_unit(units);
   return geometry::read_mesh(mesh_file, ro);
 }
 

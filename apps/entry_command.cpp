@@ -200,7 +200,7 @@ void run_entry(const EntryArgs& a) {
                       s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
                       form == ChapmanForm::original ? s.range_inertial_m : s.range_earth_m, s.heat_load_J_m2});
   } else {
-    const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
+    const auto atm = make_atmosphere(a.atmosphere);
     std::unique_ptr<EntryAerodynamics> aerodynamics;
     if (a.aero_table.empty()) {
       aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);

@@ -235,7 +235,7 @@ struct AtmosphereArgs {
 };
 
 void run_atmosphere(const AtmosphereArgs& a) {
-  const auto atm = make_atmosphere(a.model, "--model");
+  const auto atm = make_atmosphere(a.model, "model");
   nlohmann::json rows = nlohmann::json::array();
   for (double h : altitude_list_m(a.altitudes_km, "--altitudes-km")) {
     if (h > atm->ceiling_m())

@@ -107,7 +107,7 @@ void run_check(const CheckArgs& a) {
   if (!a.repair && !a.output.empty()) throw UsageError("-o is only used with --repair");
   if (a.repair) require_writable_output(a.output);
   geometry::ReadOptions ro;
-  ro.units = capsule::parse_length_unit(a.units, "--units");
+  ro.units = capsule::parse_length_unit(a.units);
   geometry::ReadReport rr;
   Mesh mesh = geometry::read_mesh(a.input, ro, &rr);
   const geometry::MeshCheck check = geometry::check_mesh(mesh);
@@ -213,7 +213,7 @@ struct ConvertArgs {
 void run_convert(const ConvertArgs& a) {
   require_writable_output(a.output);
   geometry::ReadOptions ro;
-  ro.units = capsule::parse_length_unit(a.units, "--units");
+  ro.units = capsule::parse_length_unit(a.units);
   geometry::ReadReport rr;
   const Mesh mesh = geometry::read_mesh(a.input, ro, &rr);
   geometry::write_mesh(mesh, a.output);

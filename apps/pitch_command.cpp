@@ -193,7 +193,7 @@ void run_pitch(const PitchArgs& a) {
   } else if (lt.diameter) {
     D = *lt.diameter;
   }
-  const auto atm = make_atmosphere(a.atmosphere, "--atmosphere");
+  const auto atm = make_atmosphere(a.atmosphere);
   if (!need_tables) check_given(a);
   GeminiXiiPitch sc;
   sc.vehicle = vehicle;

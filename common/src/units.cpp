@@ -32,11 +32,10 @@ std::string_view to_string(LengthUnit unit) {
   return "m";
 }
 
-LengthUnit parse_length_unit(std::string_view text, std::string_view what) {
+LengthUnit parse_length_unit(std::string_view text, std::string_view field) {
   for (LengthUnit u : {LengthUnit::m, LengthUnit::cm, LengthUnit::mm, LengthUnit::in, LengthUnit::ft})
     if (to_string(u) == text) return u;
-  throw InputError(std::string(what) + ": unknown length unit '" + std::string(text) +
-                   "' (expected one of m, cm, mm, in, ft)");
+  throw InputError(field, "unknown length unit '" + std::string(text) + "' (expected one of m, cm, mm, in, ft)");
 }
 
 double degrees_as_given(double rad) {

@@ -45,11 +45,10 @@ AtmosphereState ExponentialAtmosphere::state(double altitude_m) const {
 
 double ExponentialAtmosphere::ceiling_m() const { return std::numeric_limits<double>::infinity(); }
 
-std::unique_ptr<Atmosphere> make_atmosphere(std::string_view name, std::string_view what) {
+std::unique_ptr<Atmosphere> make_atmosphere(std::string_view name, std::string_view field) {
   if (name == "exponential") return std::make_unique<ExponentialAtmosphere>();
   if (name == "us76") return std::make_unique<StandardAtmosphere1976>();
-  throw InputError(std::string(what) + ": unknown atmosphere '" + std::string(name) +
-                   "' (expected exponential or us76)");
+  throw InputError(field, "unknown atmosphere '" + std::string(name) + "' (expected exponential or us76)");
 }
 
 }  // namespace capsule::dynamics

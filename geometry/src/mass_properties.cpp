@@ -28,10 +28,10 @@ Eigen::Matrix3d inertia_from_second_moment(const Eigen::Matrix3d& S) {
 
 double mass_from(const MassSpec& spec, double measure, const char* what_measure) {
   const bool has_mass = spec.mass_kg != 0.0, has_density = spec.density != 0.0;
-  if (has_mass == has_density) throw InputError("give exactly one of a mass (--mass) or a density (--density)");
+  if (has_mass == has_density) throw InputError("mass", "give exactly one of a mass or a density");
   const double v = has_mass ? spec.mass_kg : spec.density;
   if (!std::isfinite(v) || v <= 0.0)
-    throw InputError(std::string(has_mass ? "--mass" : "--density") + " must be positive and finite");
+    throw InputError(has_mass ? "mass" : "density", "must be positive and finite (got " + number_text(v) + ")");
   if (!(measure > 0.0))
     throw InputError(std::string("the mesh has no positive ") + what_measure +
                      " (is it closed and outward? see 'capsule mesh check')");

@@ -256,13 +256,13 @@ Mesh revolve(const Profile& profile, const Resolution& resolution) {
   double step_m = 0.0;
   if (resolution.max_edge_m != 0.0) {
     if (!std::isfinite(resolution.max_edge_m) || resolution.max_edge_m <= 0.0)
-      throw InputError("--max-edge must be a positive length in metres");
+      throw InputError("max_edge", "must be a positive length in metres (got " + number_text(resolution.max_edge_m) + ")");
     // Quad sides <= M / sqrt(2) keep the diagonals <= M as well.
     const double side = resolution.max_edge_m / std::sqrt(2.0);
     n_phi_d = std::max(8.0, std::ceil(2 * kPi * r_max / side));
     step_m = side;
   } else {
-    if (n_phi_d < 3) throw InputError("--segments must be at least 3 (got " + std::to_string(resolution.azimuthal_segments) + ")");
+    if (n_phi_d < 3) throw InputError("segments", "must be at least 3 (got " + std::to_string(resolution.azimuthal_segments) + ")");
     step_m = 2 * kPi * r_max / n_phi_d;
   }
   // Estimate the size in double before any integer conversion or allocation.

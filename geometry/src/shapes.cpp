@@ -1,5 +1,6 @@
 #include "capsule/geometry/shapes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -12,6 +13,12 @@
 namespace capsule::geometry {
 namespace {
 
+/// A shape parameter's case-layer field: its name with '_' for '-' ("nose-radius" -> "nose_radius").
+std::string field_of(std::string name) {
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
 
 // Parameter values of one preset: defaults, then the user's overrides.
 class Params {
@@ -21,10 +28,10 @@ class Params {
     for (const auto& [name, value] : overrides) {
       if (!values_.count(name)) {
         std::string known;
-        for (const auto& p : preset.parameters) known += (known.empty() ? "" : ", ") + ("--" + p.name);
-        throw InputError("shape '" + preset.name + "' has no parameter --" + name + " (its parameters: " + known + ")");
+        for (const auto& p : preset.parameters) known += (known.empty() ? "" : ", ") + p.name;
+        throw InputError(field_of(name), "shape '" + preset.name + "' has no such parameter (its parameters: " + known + ")");
       }
-      if (!std::isfinite(value)) throw InputError("--" + name + " must be a finite number");
+      if (!std::isfinite(value)) throw InputError(field_of(name), "must be a finite number");
       values_[name] = value;
     }
   }
@@ -34,19 +41,22 @@ class Params {
   double length(const std::string& name, bool allow_zero = false) const {
     const double v = values_.at(name);
     if (v < 0.0 || (!allow_zero && v == 0.0))
-      throw InputError("shape '" + preset_.name + "': --" + name + " must be " + (allow_zero ? "non-negative" : "positive") +
-                       " (got " + std::to_string(v) + " m)");
+      fail(name, std::string("must be ") + (allow_zero ? "non-negative" : "positive") + " (got " + number_text(v) + " m)");
     return v;
   }
   /// An angle in degrees, strictly inside (lo, hi), returned in radians.
   double angle(const std::string& name, double lo_deg, double hi_deg) const {
     const double v = values_.at(name);
     if (!(v > lo_deg && v < hi_deg))
-      throw InputError("shape '" + preset_.name + "': --" + name + " must lie strictly between " + std::to_string(lo_deg) +
-                       " and " + std::to_string(hi_deg) + " deg (got " + std::to_string(v) + ")");
+      fail(name, "must lie strictly between " + number_text(lo_deg) + " and " + number_text(hi_deg) + " deg (got " +
+                     number_text(v) + ")");
     return v * kDeg;
   }
   [[noreturn]] void fail(const std::string& why) const { throw InputError("shape '" + preset_.name + "': " + why); }
+  /// An error about parameter `name`'s value (its field: the name with '_' for '-').
+  [[noreturn]] void fail(const std::string& name, const std::string& why) const {
+    throw InputError(field_of(name), "shape '" + preset_.name + "': " + why);
+  }
 
  private:
   const ShapePreset& preset_;
@@ -78,8 +88,8 @@ struct Torus {
 
 Forebody forebody(const Params& P, double R_n, double R_max, double r_sh,
                   const std::function<double(const Torus&)>& psi_end_of) {
-  if (!(R_n > R_max)) P.fail("--nose-radius must exceed --max-radius (a cap cannot reach a radius beyond its sphere's)");
-  if (!(r_sh < R_max)) P.fail("--shoulder-radius must be smaller than --max-radius");
+  if (!(R_n > R_max)) P.fail("nose-radius", "must exceed max-radius (a cap cannot reach a radius beyond its sphere's)");
+  if (!(r_sh < R_max)) P.fail("shoulder-radius", "must be smaller than max-radius");
   const double phi_t = std::asin((R_max - r_sh) / (R_n - r_sh));
   Forebody fb;
   fb.segments.push_back(arc({R_n, 0.0}, R_n, 0.0, phi_t, Part::heat_shield, "heat-shield cap"));
@@ -126,11 +136,11 @@ Profile gemini_stepped(const Params& P) {
   const double r_rcs = P.length("rcs-radius"), s_rcs = P.length("rcs-aft-station");
   const double L = P.length("length"), r_tail = P.length("tail-radius", true);
   Forebody fb = forebody(P, R_n, R_max, r_sh, [&](const Torus&) { return psi_fixed(kPi / 2 + delta); });
-  if (!(r_rcs < fb.end.r_m)) P.fail("--rcs-radius must be smaller than the shoulder's radius");
+  if (!(r_rcs < fb.end.r_m)) P.fail("rcs-radius", "must be smaller than the shoulder's radius");
   const MeridianPoint cabin_end{fb.end.s_m + (fb.end.r_m - r_rcs) / std::tan(delta), r_rcs};
-  if (!(s_rcs > cabin_end.s_m)) P.fail("--rcs-aft-station must lie aft of the cabin cone's end");
-  if (!(L > s_rcs)) P.fail("--length must exceed --rcs-aft-station");
-  if (!(r_tail <= r_rcs)) P.fail("--tail-radius must not exceed --rcs-radius");
+  if (!(s_rcs > cabin_end.s_m)) P.fail("rcs-aft-station", "must lie aft of the cabin cone's end");
+  if (!(L > s_rcs)) P.fail("length", "must exceed rcs-aft-station");
+  if (!(r_tail <= r_rcs)) P.fail("tail-radius", "must not exceed rcs-radius");
   auto segs = std::move(fb.segments);
   segs.push_back(line(fb.end, cabin_end, Part::afterbody, "cabin cone"));
   segs.push_back(line(cabin_end, {s_rcs, r_rcs}, Part::afterbody, "RCS cylinder"));
@@ -166,7 +176,7 @@ Profile sphere(const Params& P) {
 Profile sphere_cone(const Params& P) {
   const double R_n = P.length("nose-radius"), R_b = P.length("max-radius"), r_sh = P.length("shoulder-radius", true);
   const double theta = P.angle("cone-half-angle-deg", 0.0, 90.0);
-  if (!(r_sh < R_b)) P.fail("--shoulder-radius must be smaller than --max-radius");
+  if (!(r_sh < R_b)) P.fail("shoulder-radius", "must be smaller than max-radius");
   const double psi_c = kPi / 2 - theta;  // outward normal of the cone
   const MeridianPoint nose_end{R_n - R_n * std::cos(psi_c), R_n * std::sin(psi_c)};
   // Along the cone, r grows by sin(theta) per metre; it meets the torus where the torus's
@@ -204,7 +214,7 @@ Profile disc(const Params& P) {
 
 Profile spherical_cap(const Params& P) {
   const double R_n = P.length("nose-radius"), R_b = P.length("max-radius");
-  if (!(R_n >= R_b)) P.fail("--nose-radius must be at least --max-radius");
+  if (!(R_n >= R_b)) P.fail("nose-radius", "must be at least max-radius");
   const double th = std::asin(R_b / R_n);
   const MeridianPoint rim{R_n - R_n * std::cos(th), R_b};
   return Profile({arc({R_n, 0.0}, R_n, 0.0, th, Part::heat_shield, "spherical cap"),
@@ -213,7 +223,7 @@ Profile spherical_cap(const Params& P) {
 
 Profile hemisphere_cylinder(const Params& P) {
   const double R = P.length("radius"), L = P.length("length");
-  if (!(L > R)) P.fail("--length (overall, nose to base) must exceed --radius");
+  if (!(L > R)) P.fail("length", "(overall, nose to base) must exceed radius");
   return Profile({arc({R, 0.0}, R, 0.0, kPi / 2, Part::heat_shield, "hemispherical nose"),
                   line({R, R}, {L, R}, Part::afterbody, "cylinder"),
                   line({L, R}, {L, 0.0}, Part::base, "flat base")});

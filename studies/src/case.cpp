@@ -36,7 +36,8 @@ std::string case_key(std::string_view field) {
       {"cg_m", "reference.cg_m"}, {"area_m2", "reference.area_m2"}, {"length_m", "reference.length_m"},
       {"ref_area", "reference.area_m2"}, {"ref_length", "reference.length_m"}, {"cg", "reference.cg_m"},
       {"shadow", "laws.shadow"},  {"leeward", "laws.leeward"}, {"afterbody", "laws.afterbody"},
-      {"chunk_attitudes", "outputs.chunk_attitudes"}};
+      {"chunk_attitudes", "outputs.chunk_attitudes"}, {"segments", "body.segments"}, {"max_edge", "body.max_edge_m"},
+      {"units", "body.units"}};
   const auto it = keys.find(field);
   return it == keys.end() ? std::string(field) : it->second;
 }

@@ -356,8 +356,12 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   try {
     mesh_.emplace(build_mesh(*c.body));
     solver_.emplace(*mesh_, c.shadow);
-  } catch (const std::exception& e) {
-    throw InputError(a.case_file + ": [body]: " + e.what());
+  } catch (const InputError& e) {
+    // A value's error under its key: a shape parameter's is body.parameters.KEY.
+    if (e.field().empty()) throw InputError(a.case_file + ": [body]: " + e.what());
+    const std::string key = case_key(e.field());
+    throw InputError(a.case_file + ": " + (key != e.field() ? key : "body.parameters." + sweep_key(e.field())) + ": " +
+                     e.message());
   }
   const geometry::Mesh& mesh = *mesh_;
   const aero::NewtonianSolver& solver = *solver_;

@@ -183,7 +183,7 @@ void WhatIfCase::validate() const {
         throw InputError("entry.mach", "every Mach number must be finite and above 1 (the modified law), got " + number(m));
       if (i > 0 && !(m > entry.mach[i - 1])) throw InputError("entry.mach", "must ascend strictly");
     }
-    (void)dynamics::make_atmosphere(entry.atmosphere, "[entry] atmosphere");
+    (void)dynamics::make_atmosphere(entry.atmosphere, "entry.atmosphere");
   }
 
   // Every shape point must make a body: cheap (profiles only), and it fails before any work.
@@ -206,8 +206,10 @@ void WhatIfCase::validate() const {
       try {
         (void)geometry::make_profile(body.shape, v);
       } catch (const InputError& e) {
-        if (where.empty()) throw InputError("body", "no valid '" + body.shape + "' body: " + e.what());
-        throw InputError("sweep", "at " + where + ": no valid '" + body.shape + "' body: " + e.what());
+        // The parameter's error as the case file's key ("shoulder_radius_m: ...").
+        const std::string why = e.field().empty() ? e.what() : sweep_key(e.field()) + ": " + e.message();
+        if (where.empty()) throw InputError("body", "no valid '" + body.shape + "' body: " + why);
+        throw InputError("sweep", "at " + where + ": no valid '" + body.shape + "' body: " + why);
       }
     }
   }
@@ -285,7 +287,7 @@ EntryOutcome fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver,
     if (!(std::isfinite(B[i]) && B[i] > 0.0 && std::abs(LD[i]) <= 5.0))
       throw InputError("entry", "the trimmed drag at M " + number(mach[i]) + " gives no usable ballistic coefficient");
   const dynamics::TabulatedAerodynamics aero(mach, B, LD);
-  const auto atm = dynamics::make_atmosphere(e.atmosphere, "[entry] atmosphere");
+  const auto atm = dynamics::make_atmosphere(e.atmosphere, "entry.atmosphere");
   dynamics::EntryOptions o;
   o.atmosphere = atm.get();
   o.inclination_rad = e.inclination_rad;

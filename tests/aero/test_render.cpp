@@ -313,7 +313,7 @@ TEST_CASE("render: invalid options and unwritable paths are InputErrors naming t
   RenderOptions ro;
   ro.width = 10;
   ro.height = 10;
-  CHECK_THROWS_WITH(ro.validate(), Catch::Matchers::Contains("--size"));
+  CHECK(flag_of([&] { ro.validate(); }) == "--size");
   CHECK(flag_of([&] { (void)parse_render_view("top"); }) == "--view");
   CHECK(flag_of([&] { (void)parse_render_field("mach"); }) == "--field");
   CHECK(flag_of([&] { (void)parse_colormap("jet"); }) == "--colormap");

@@ -366,6 +366,6 @@ TEST_CASE("make_atmosphere: names", "[atmosphere]") {
   CHECK(us->density_kg_m3(100e3) == us76().density_kg_m3(100e3));  // shared tables
   CHECK(make_atmosphere("exponential")->name() == "exponential");
   CHECK_THROWS_AS(make_atmosphere("bad"), capsule::InputError);
-  CHECK_THROWS_WITH(make_atmosphere("bad", "--atmosphere"),
-                    Catch::Contains("--atmosphere") && Catch::Contains("'bad'"));
+  CHECK_THROWS_WITH(make_atmosphere("bad", "atmosphere"),
+                    Catch::Contains("atmosphere: unknown atmosphere") && Catch::Contains("'bad'"));
 }

@@ -8,6 +8,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../input_error_flag.hpp"
 
 using capsule::kPi;
 using namespace capsule::geometry;
@@ -221,12 +222,13 @@ TEST_CASE("shapes: resolution controls", "[shapes]") {
 
 TEST_CASE("shapes: impossible parameters are input errors that say why", "[shapes]") {
   CHECK_THROWS_WITH(make_profile("gemin"), Contains("unknown shape 'gemin'"));
-  CHECK_THROWS_WITH(make_profile("sphere", {{"shoulder-radius", 0.1}}), Contains("--shoulder-radius"));
-  CHECK_THROWS_WITH(make_profile("gemini", {{"shoulder-radius", 1.2}}), Contains("--shoulder-radius"));
-  CHECK_THROWS_WITH(make_profile("gemini", {{"nose-radius", 1.0}}), Contains("--nose-radius"));
-  CHECK_THROWS_WITH(make_profile("sphere", {{"radius", -1.0}}), Contains("--radius"));
-  CHECK_THROWS_WITH(make_profile("sphere", {{"radius", std::nan("")}}), Contains("--radius"));
-  CHECK_THROWS_WITH(make_profile("cone", {{"cone-half-angle-deg", 95.0}}), Contains("--cone-half-angle-deg"));
+  CHECK(flag_of([] { make_profile("sphere", {{"shoulder-radius", 0.1}}); }) == "--shoulder-radius");
+  CHECK(flag_of([] { make_profile("gemini", {{"shoulder-radius", 1.2}}); }) == "--shoulder-radius");
+  CHECK_THROWS_WITH(make_profile("gemini", {{"shoulder-radius", 1.2}}), Contains("must be smaller than max-radius"));
+  CHECK(flag_of([] { make_profile("gemini", {{"nose-radius", 1.0}}); }) == "--nose-radius");
+  CHECK(flag_of([] { make_profile("sphere", {{"radius", -1.0}}); }) == "--radius");
+  CHECK(flag_of([] { make_profile("sphere", {{"radius", std::nan("")}}); }) == "--radius");
+  CHECK(flag_of([] { make_profile("cone", {{"cone-half-angle-deg", 95.0}}); }) == "--cone-half-angle-deg");
   CHECK_THROWS_AS(make_profile("gemini", {{"length", 0.1}}), capsule::InputError);
   CHECK_THROWS_AS(make_profile("apollo", {{"afterbody-length", 10.0}}), capsule::InputError);
 }

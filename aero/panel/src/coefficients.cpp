@@ -31,7 +31,7 @@ LeewardLaw parse_leeward_law(std::string_view text) {
     const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), cp);
     if (ec == std::errc() && ptr == v.data() + v.size() && std::isfinite(cp)) return {LeewardLaw::Kind::base, cp};
   }
-  throw InputError("--leeward must be 'zero', 'vacuum' or 'base:CP' (got '" + std::string(text) + "')");
+  throw InputError("leeward", "must be 'zero', 'vacuum' or 'base:CP' (got '" + std::string(text) + "')");
 }
 
 std::string to_string(const LeewardLaw& law) {
@@ -51,10 +51,10 @@ PressureModel PressureModel::uniform(const LeewardLaw& law) {
 
 void Reference::validate() const {
   if (!std::isfinite(area_m2) || !(area_m2 > 0.0))
-    throw InputError("--ref-area must be a positive area in m^2 (got " + std::to_string(area_m2) + ")");
+    throw InputError("ref_area", "must be a positive area in m^2 (got " + number_text(area_m2) + ")");
   if (!std::isfinite(length_m) || !(length_m > 0.0))
-    throw InputError("--ref-length must be a positive length in m (got " + std::to_string(length_m) + ")");
-  if (!point_B.allFinite()) throw InputError("--cg must be three finite numbers X,Y,Z in metres");
+    throw InputError("ref_length", "must be a positive length in m (got " + number_text(length_m) + ")");
+  if (!point_B.allFinite()) throw InputError("cg", "must be three finite numbers X,Y,Z in metres");
 }
 
 Reference parse_reference_line(const std::string& line, const std::string& at_line) {

@@ -34,13 +34,13 @@ double sutherland_viscosity_Pa_s(double temperature_K) {
 
 void FlowCondition::validate() const {
   if (!std::isfinite(mach) && !(std::isinf(mach) && mach > 0))
-    throw InputError("--mach must be a number > 0 (got " + std::to_string(mach) + ")");
-  if (!(mach > 0.0)) throw InputError("--mach must be > 0 (got " + std::to_string(mach) + ")");
-  if (!std::isfinite(gamma) || !(gamma > 1.0)) throw InputError("--gamma must be finite and > 1 (got " + std::to_string(gamma) + ")");
+    throw InputError("mach", "must be a number > 0 (got " + number_text(mach) + ")");
+  if (!(mach > 0.0)) throw InputError("mach", "must be > 0 (got " + number_text(mach) + ")");
+  if (!std::isfinite(gamma) || !(gamma > 1.0)) throw InputError("gamma", "must be finite and > 1 (got " + number_text(gamma) + ")");
   if (cp_max_law == CpMaxLaw::modified && !(mach > 1.0))
-    throw InputError("--mach must be > 1 for the modified Newtonian law (got " + std::to_string(mach) + ")");
+    throw InputError("mach", "must be > 1 for the modified Newtonian law (got " + number_text(mach) + ")");
   if (cp_max_law == CpMaxLaw::given && (!std::isfinite(cp_max_given) || !(cp_max_given > 0.0)))
-    throw InputError("--cp-max must be 'newtonian', 'modified' or a positive number");
+    throw InputError("cp_max", "must be 'newtonian', 'modified' or a positive number");
 }
 
 double cp_max(const FlowCondition& flow) {
@@ -61,7 +61,7 @@ FlowCondition with_cp_max_law(FlowCondition flow, std::string_view text) {
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v) || !(v > 0.0))
-      throw InputError("--cp-max must be 'newtonian', 'modified' or a positive number (got '" + std::string(text) + "')");
+      throw InputError("cp_max", "must be 'newtonian', 'modified' or a positive number (got '" + std::string(text) + "')");
     flow.cp_max_law = CpMaxLaw::given;
     flow.cp_max_given = v;
   }

@@ -106,7 +106,7 @@ void facing_pass(const Panels& P, std::size_t begin, std::size_t end, float vx, 
 
 void ShadowOptions::validate() const {
   if (mode == ShadowMode::subsample && (subsamples < 1 || subsamples > 64))
-    throw InputError("--shadow subsample:K needs 1 <= K <= 64 (got " + std::to_string(subsamples) + ")");
+    throw InputError("shadow", "subsample:K needs 1 <= K <= 64 (got " + std::to_string(subsamples) + ")");
 }
 
 ShadowOptions parse_shadow_options(std::string_view text) {
@@ -124,7 +124,7 @@ ShadowOptions parse_shadow_options(std::string_view text) {
       return o;
     }
   }
-  throw InputError("--shadow must be 'centroid' or 'subsample:K' (got '" + std::string(text) + "')");
+  throw InputError("shadow", "must be 'centroid' or 'subsample:K' (got '" + std::string(text) + "')");
 }
 
 std::string to_string(const ShadowOptions& o) {

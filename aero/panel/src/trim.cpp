@@ -126,8 +126,8 @@ StaticDerivatives static_derivatives(const NewtonianSolver& solver, const Attitu
 
 void TrimOptions::validate() const {
   if (!std::isfinite(alpha_min_rad) || !std::isfinite(alpha_max_rad) || !(alpha_max_rad > alpha_min_rad))
-    throw InputError("--alpha-range-deg must be A:B with finite A < B");
-  if (alpha_min_rad < -3.15 || alpha_max_rad > 3.15) throw InputError("--alpha-range-deg must lie within -180:180");
+    throw InputError("alpha_range_deg", "must be A:B with finite A < B");
+  if (alpha_min_rad < -3.15 || alpha_max_rad > 3.15) throw InputError("alpha_range_deg", "must lie within -180:180");
   if (!(scan_step_rad > 0.0)) throw InputError("trim scan step must be positive");
 }
 

@@ -222,10 +222,10 @@ Camera frame_camera(std::span<const Eigen::Vector3d> points_B, RenderView view, 
 
 void RenderOptions::validate() const {
   if (width < 160 || height < 120 || width > 8192 || height > 8192)
-    throw InputError("--size " + std::to_string(width) + "x" + std::to_string(height) +
+    throw InputError("size", std::to_string(width) + "x" + std::to_string(height) +
                      ": width 160..8192 and height 120..8192 pixels");
   if (supersample < 1 || supersample > 4)
-    throw InputError("render: supersample must be 1..4 (got " + std::to_string(supersample) + ")");
+    throw InputError("supersample", "must be 1..4 (got " + std::to_string(supersample) + ")");
 }
 
 std::array<std::array<std::uint8_t, 3>, 256> colormap_lut(ColorMap map) {

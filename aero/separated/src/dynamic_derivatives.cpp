@@ -57,7 +57,7 @@ void FlightCondition::validate() const {
   positive(rho_kg_m3, "rho");
   // V follows from two fields: the message names both.
   if (!ok(V_m_s))
-    throw InputError("--q-Pa and --rho (V = sqrt(2 q / rho)): must be a positive number, got " + std::to_string(V_m_s));
+    throw InputError("q_Pa", "with rho, V = sqrt(2 q / rho) must be a positive number, got " + number_text(V_m_s));
   positive(mass_kg, "mass");
   positive(Iy_kg_m2, "Iy");
 }

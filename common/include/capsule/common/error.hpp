@@ -9,6 +9,7 @@
 // "cg_m"). The programs map the field to their own vocabulary: the command line to
 // "--alpha-range-deg" (underscores to dashes, see field_as_flag), a TOML reader to
 // "[section] key". Errors about a file name the file instead and carry no field.
+#include <charconv>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -43,6 +44,14 @@ class InputError : public std::runtime_error {
   std::string message_;
   std::string whole_ = what();
 };
+
+/// A number as a message shows it: the shortest text that reads back as the same double
+/// ("5e-324", "1e+308", "0.1"), never a fixed six decimals ("0.000000") or 309 digits.
+inline std::string number_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
 
 /// The command-line spelling of a field: "--" and the field with '_' as '-'
 /// ("alpha_range_deg" -> "--alpha-range-deg").

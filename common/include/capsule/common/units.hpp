@@ -9,9 +9,9 @@ enum class LengthUnit { m, cm, mm, in, ft };
 
 /// Metres per unit: m 1, cm 0.01, mm 0.001, in 0.0254, ft 0.3048 (exact by definition).
 double metres_per(LengthUnit unit);
-/// Parses "m", "cm", "mm", "in", "ft"; throws capsule::InputError naming `what` (e.g.
-/// "--units") and the accepted values otherwise.
-LengthUnit parse_length_unit(std::string_view text, std::string_view what = "--units");
+/// Parses "m", "cm", "mm", "in", "ft"; throws capsule::InputError about `field` naming the
+/// accepted values otherwise.
+LengthUnit parse_length_unit(std::string_view text, std::string_view field = "units");
 std::string_view to_string(LengthUnit unit);
 
 /// The angle in degrees a user wrote, from the radians it became (deg * pi / 180): the shortest

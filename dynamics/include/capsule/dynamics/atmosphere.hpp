@@ -110,7 +110,7 @@ class StandardAtmosphere1976 final : public Atmosphere {
 /// Sutherland's law of the standard (mu = beta_s T^1.5 / (T + S), beta_s = 1.458e-6, S = 110.4 K).
 double sutherland_viscosity_Pa_s(double temperature_K);
 
-/// "exponential" or "us76"; throws capsule::InputError naming `what` otherwise.
-std::unique_ptr<Atmosphere> make_atmosphere(std::string_view name, std::string_view what = "--atmosphere");
+/// "exponential" or "us76"; throws capsule::InputError about `field` otherwise.
+std::unique_ptr<Atmosphere> make_atmosphere(std::string_view name, std::string_view field = "atmosphere");
 
 }  // namespace capsule::dynamics
