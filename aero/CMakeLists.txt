@@ -12,55 +12,47 @@
 #   render/     capsule_aero_render     pressure-map pictures (OpenCV) and VTK surfaces
 # capsule::aero is all four.
 
-add_library(capsule_aero_panel
+capsule_library(capsule_aero_panel ALIAS aero_panel INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/panel/include
+  SOURCES
   panel/src/flow.cpp
   panel/src/panels.cpp
   panel/src/solver.cpp
   panel/src/coefficients.cpp
   panel/src/trim.cpp
   panel/src/cases.cpp
-)
-add_library(capsule::aero_panel ALIAS capsule_aero_panel)
-target_include_directories(capsule_aero_panel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/panel/include>)
-target_link_libraries(capsule_aero_panel
   PUBLIC capsule::geometry TBB::tbb
-  PRIVATE capsule_warnings fmt::fmt)
+  PRIVATE fmt::fmt
+)
 
-add_library(capsule_aero_separated
+capsule_library(capsule_aero_separated ALIAS aero_separated INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/separated/include
+  SOURCES
   separated/src/rate_derivatives.cpp
   separated/src/dynamic_derivatives.cpp
   separated/src/afterbody.cpp
   separated/src/calibration.cpp
   separated/src/damping.cpp
-)
-add_library(capsule::aero_separated ALIAS capsule_aero_separated)
-target_include_directories(capsule_aero_separated PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/separated/include>)
-target_link_libraries(capsule_aero_separated
   PUBLIC capsule::aero_panel
-  PRIVATE capsule_warnings fmt::fmt)
+  PRIVATE fmt::fmt
+)
 
-add_library(capsule_aero_tables
+capsule_library(capsule_aero_tables ALIAS aero_tables INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/tables/include
+  SOURCES
   tables/src/table.cpp
   tables/src/daveml.cpp
   tables/src/table_file.cpp
   tables/src/database.cpp
-)
-add_library(capsule::aero_tables ALIAS capsule_aero_tables)
-target_include_directories(capsule_aero_tables PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tables/include>)
-target_link_libraries(capsule_aero_tables
   PUBLIC capsule::aero_separated capsule::aero_panel
-  PRIVATE capsule_warnings fmt::fmt pugixml::pugixml)
+  PRIVATE fmt::fmt pugixml::pugixml
+)
 
-add_library(capsule_aero_render
+capsule_library(capsule_aero_render ALIAS aero_render INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/render/include
+  SOURCES
   render/src/render.cpp
   render/src/png_codec.cpp
   render/src/vtk.cpp
-)
-add_library(capsule::aero_render ALIAS capsule_aero_render)
-target_include_directories(capsule_aero_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/render/include>)
-target_link_libraries(capsule_aero_render
   PUBLIC capsule::aero_panel
-  PRIVATE capsule_warnings fmt::fmt opencv_core opencv_imgproc ${CMAKE_DL_LIBS})
+  PRIVATE fmt::fmt opencv_core opencv_imgproc ${CMAKE_DL_LIBS}
+)
 
 add_library(capsule_aero INTERFACE)
 add_library(capsule::aero ALIAS capsule_aero)

@@ -1,5 +1,6 @@
 # capsule_dynamics: atmosphere, deorbit and coast, entry trajectories, heating.
-add_library(capsule_dynamics
+capsule_library(capsule_dynamics ALIAS dynamics INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES
   src/atmosphere.cpp
   src/us76.cpp
   src/heating.cpp
@@ -10,9 +11,6 @@ add_library(capsule_dynamics
   src/pitch.cpp
   src/pitch_analysis.cpp
   src/pitch_scenario.cpp
-)
-add_library(capsule::dynamics ALIAS capsule_dynamics)
-target_include_directories(capsule_dynamics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(capsule_dynamics
   PUBLIC capsule::aero Eigen3::Eigen Boost::headers
-  PRIVATE capsule_warnings fmt::fmt)
+  PRIVATE fmt::fmt
+)

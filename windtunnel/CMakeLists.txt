@@ -1,10 +1,10 @@
-# capsule_windtunnel: the virtual wind tunnel (issue 6, in progress).
-add_library(capsule_windtunnel
+# capsule_windtunnel: the virtual wind tunnel: test section, free and forced oscillation, the
+# reduction of their records, campaigns.
+capsule_library(capsule_windtunnel ALIAS windtunnel INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES
   src/test_section.cpp
   src/signal_fit.cpp
   src/tunnel.cpp
   src/campaign.cpp
+  PUBLIC capsule::aero Eigen3::Eigen
 )
-add_library(capsule::windtunnel ALIAS capsule_windtunnel)
-target_include_directories(capsule_windtunnel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(capsule_windtunnel PUBLIC capsule::aero Eigen3::Eigen PRIVATE capsule_warnings)
