@@ -54,47 +54,53 @@ MassProperties finish(double mass, double measure, const Eigen::Vector3d& first,
 
 }  // namespace
 
-VolumeIntegrals volume_integrals(const Mesh& mesh) {
+namespace {
+
+/// The measure of the triangles' elements about `o` and its first and second moments there: for
+/// the element of corners a, b, c (relative to o) of measure w, w (a + b + c) / k1 and
+/// w / k2 (a a^T + b b^T + c c^T + s s^T), s = a + b + c. The tetrahedron (o, a, b, c) has
+/// k1 = 4, k2 = 20; the triangle k1 = 3, k2 = 12.
+struct Moments {
+  double measure = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+};
+
+/// The moments about the origin of B, summed about the bounding-box centre o (for accuracy).
+template <class Measure>
+Moments element_moments(const Mesh& mesh, Measure measure_of, double k1, double k2) {
   const Eigen::Vector3d o = bbox_centre(mesh);
-  double V = 0.0;
-  Eigen::Vector3d M = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  Moments m;
   for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
     const Eigen::Vector3d a = mesh.corner(f, 0) - o, b = mesh.corner(f, 1) - o, c = mesh.corner(f, 2) - o;
-    // Tetrahedron (0, a, b, c): volume det/6; int r dV = V (a+b+c)/4;
-    // int r r^T dV = V/20 (a a^T + b b^T + c c^T + (a+b+c)(a+b+c)^T).
-    const double vol = a.dot(b.cross(c)) / 6.0;
+    const double w = measure_of(a, b, c);
     const Eigen::Vector3d sum = a + b + c;
-    V += vol;
-    M += vol * sum / 4.0;
-    S += vol / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+    m.measure += w;
+    m.first += w * sum / k1;
+    m.second += w / k2 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
   }
-  VolumeIntegrals out;
-  out.volume_m3 = V;
-  out.first_moment_m4 = M + V * o;
-  out.second_moment_m5 = shift_second_moment(S, M, V, o);
-  return out;
+  m.second = shift_second_moment(m.second, m.first, m.measure, o);
+  m.first += m.measure * o;
+  return m;
+}
+
+double tetrahedron_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return a.dot(b.cross(c)) / 6.0;  // the tetrahedron (o, a, b, c)
+}
+double triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+}  // namespace
+
+VolumeIntegrals volume_integrals(const Mesh& mesh) {
+  const Moments m = element_moments(mesh, tetrahedron_volume, 4.0, 20.0);
+  return {m.measure, m.first, m.second};
 }
 
 SurfaceIntegrals surface_integrals(const Mesh& mesh) {
-  const Eigen::Vector3d o = bbox_centre(mesh);
-  double A = 0.0;
-  Eigen::Vector3d M = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
-    const Eigen::Vector3d a = mesh.corner(f, 0) - o, b = mesh.corner(f, 1) - o, c = mesh.corner(f, 2) - o;
-    // Triangle: int r dA = A (a+b+c)/3; int r r^T dA = A/12 (a a^T + b b^T + c c^T + s s^T).
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    const Eigen::Vector3d sum = a + b + c;
-    A += area;
-    M += area * sum / 3.0;
-    S += area / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
-  }
-  SurfaceIntegrals out;
-  out.area_m2 = A;
-  out.first_moment_m3 = M + A * o;
-  out.second_moment_m4 = shift_second_moment(S, M, A, o);
-  return out;
+  const Moments m = element_moments(mesh, triangle_area, 3.0, 12.0);
+  return {m.measure, m.first, m.second};
 }
 
 double surface_area_m2(const Mesh& mesh) {

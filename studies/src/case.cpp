@@ -124,6 +124,16 @@ class Reader {
   }
   const std::string& file() const { return file_; }
 
+  /// The TOML document of `path` (a regular file of at most kMaxCaseFileBytes, `what` it is).
+  toml::table parse(const fs::path& path, std::string_view what) const {
+    const std::string text = read_input_file(path, what, kMaxCaseFileBytes);
+    try {
+      return toml::parse(text, path.string());
+    } catch (const toml::parse_error& e) {
+      fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
+    }
+  }
+
   /// Every key of `t` must be one of `known`.
   void check_keys(const toml::table& t, const std::string& section, const std::vector<std::string>& known) const {
     for (const auto& [k, v] : t) {
@@ -667,13 +677,7 @@ void finish_whatif(const Reader& R, const toml::table& root, Case& cs) {
 
 Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
   const Reader R(path.string());
-  const std::string text = read_input_file(path, "case file", kMaxCaseFileBytes);
-  toml::table root;
-  try {
-    root = toml::parse(text, path.string());
-  } catch (const toml::parse_error& e) {
-    R.fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
-  }
+  const toml::table root = R.parse(path, "case file");
   const bool db = job == CaseJob::database;
   R.check_keys(root, "the case file's top level",
                db ? std::vector<std::string>{"name", "description", "case", "body", "reference", "flow", "laws", "damping", "outputs"}
@@ -824,13 +828,7 @@ void command_settings(const Reader& R, const toml::table& t, const std::vector<s
 
 CommandConfig read_command_config(const fs::path& path, const std::vector<std::vector<std::string>>& commands) {
   const Reader R(path.string());
-  const std::string text = read_input_file(path, "config file", kMaxCaseFileBytes);
-  toml::table root;
-  try {
-    root = toml::parse(text, path.string());
-  } catch (const toml::parse_error& e) {
-    R.fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
-  }
+  const toml::table root = R.parse(path, "config file");
   std::vector<std::string> known = {"case", "body", "reference", "flow", "laws", "damping"};
   for (const auto& c : commands)
     if (!c.empty() && std::find(known.begin(), known.end(), c.front()) == known.end()) known.push_back(c.front());

@@ -31,6 +31,29 @@ void put_number(std::string& out, T v) {
   out.append(buf, r.ptr);
 }
 
+/// One value per line, each after `indent`.
+template <class T>
+void put_lines(std::string& out, const std::vector<T>& values, std::string_view indent) {
+  for (const T& v : values) {
+    out += indent;
+    put_number(out, v);
+    out += '\n';
+  }
+}
+
+/// One vector per line, "x y z", each after `indent`.
+void put_lines(std::string& out, const std::vector<Eigen::Vector3d>& vectors, std::string_view indent) {
+  for (const auto& v : vectors) {
+    out += indent;
+    put_number(out, v.x());
+    out += ' ';
+    put_number(out, v.y());
+    out += ' ';
+    put_number(out, v.z());
+    out += '\n';
+  }
+}
+
 std::string xml_escape(std::string_view s) {
   std::string out;
   for (char c : s) {
@@ -121,15 +144,7 @@ std::string xml_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkC
        "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(nf) +
        "\">\n";
   s += "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& v : mesh.vertices_B) {
-    s += "          ";
-    put_number(s, v.x());
-    s += ' ';
-    put_number(s, v.y());
-    s += ' ';
-    put_number(s, v.z());
-    s += '\n';
-  }
+  put_lines(s, mesh.vertices_B, "          ");
   s += "        </DataArray>\n      </Points>\n";
   s += "      <Polys>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const auto& t : mesh.triangles)
@@ -139,29 +154,13 @@ std::string xml_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkC
   s += "        </DataArray>\n      </Polys>\n";
   s += "      <CellData Scalars=\"Cp\" Normals=\"normal\">\n";
   s += "        <DataArray type=\"Float64\" Name=\"Cp\" format=\"ascii\">\n";
-  for (double v : c.cp) {
-    s += "          ";
-    put_number(s, v);
-    s += '\n';
-  }
+  put_lines(s, c.cp, "          ");
   s += "        </DataArray>\n        <DataArray type=\"Float32\" Name=\"wetted_fraction\" format=\"ascii\">\n";
-  for (float v : c.wetted) {
-    s += "          ";
-    put_number(s, v);
-    s += '\n';
-  }
+  put_lines(s, c.wetted, "          ");
   s += "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"part\" format=\"ascii\">\n";
   for (std::size_t f = 0; f < nf; ++f) s += (f % 32 == 0 ? "          " : "") + std::to_string(c.part[f]) + (f % 32 == 31 || f + 1 == nf ? "\n" : " ");
   s += "        </DataArray>\n        <DataArray type=\"Float64\" Name=\"normal\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& n : c.normal) {
-    s += "          ";
-    put_number(s, n.x());
-    s += ' ';
-    put_number(s, n.y());
-    s += ' ';
-    put_number(s, n.z());
-    s += '\n';
-  }
+  put_lines(s, c.normal, "          ");
   s += "        </DataArray>\n      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return s;
 }
@@ -190,39 +189,19 @@ std::string legacy_text(const geometry::Mesh& mesh, const CellArrays& c, const V
     }
   }
   s += "POINTS " + std::to_string(nv) + " double\n";
-  for (const auto& v : mesh.vertices_B) {
-    put_number(s, v.x());
-    s += ' ';
-    put_number(s, v.y());
-    s += ' ';
-    put_number(s, v.z());
-    s += '\n';
-  }
+  put_lines(s, mesh.vertices_B, "");
   s += "POLYGONS " + std::to_string(nf) + " " + std::to_string(4 * nf) + "\n";
   for (const auto& t : mesh.triangles)
     s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
   s += "CELL_DATA " + std::to_string(nf) + "\n";
   s += "SCALARS Cp double 1\nLOOKUP_TABLE default\n";
-  for (double v : c.cp) {
-    put_number(s, v);
-    s += '\n';
-  }
+  put_lines(s, c.cp, "");
   s += "SCALARS wetted_fraction float 1\nLOOKUP_TABLE default\n";
-  for (float v : c.wetted) {
-    put_number(s, v);
-    s += '\n';
-  }
+  put_lines(s, c.wetted, "");
   s += "SCALARS part int 1\nLOOKUP_TABLE default\n";
   for (int v : c.part) s += std::to_string(v) + "\n";
   s += "NORMALS normal double\n";
-  for (const auto& n : c.normal) {
-    put_number(s, n.x());
-    s += ' ';
-    put_number(s, n.y());
-    s += ' ';
-    put_number(s, n.z());
-    s += '\n';
-  }
+  put_lines(s, c.normal, "");
   return s;
 }
 

@@ -18,6 +18,7 @@
 #include "capsule/common/csv.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/common/input_file.hpp"
+#include "capsule/common/interpolation.hpp"
 
 namespace capsule::aero {
 namespace {
@@ -117,6 +118,7 @@ std::ostream& operator<<(std::ostream& os, const DampingRow& r) {
 DampingTable::DampingTable(std::vector<DampingRow> rows, Reference ref, std::string afterbody)
     : rows_(std::move(rows)), ref_(ref), afterbody_(std::move(afterbody)) {
   if (rows_.empty()) throw InputError("damping table: no rows");
+  for (const DampingRow& r : rows_) mach_.push_back(r.mach);
   for (std::size_t i = 0; i < rows_.size(); ++i) {
     const DampingRow& r = rows_[i];
     const std::string row = "damping table: row " + std::to_string(i + 1) + " (M " + number_text(r.mach) + ")";
@@ -131,18 +133,14 @@ DampingTable::DampingTable(std::vector<DampingRow> rows, Reference ref, std::str
 
 DampingRow DampingTable::at(double mach, bool* clamped) const {
   if (!std::isfinite(mach)) throw InputError("damping table lookup at a non-finite Mach number (" + number_text(mach) + ")");
-  if (clamped) *clamped = false;
-  if (mach <= rows_.front().mach || mach >= rows_.back().mach) {
-    const DampingRow& end = mach <= rows_.front().mach ? rows_.front() : rows_.back();
-    if (clamped) *clamped = mach != end.mach;
-    return end;
-  }
-  const auto it = std::upper_bound(rows_.begin(), rows_.end(), mach,
-                                   [](double m, const DampingRow& r) { return m < r.mach; });
-  const DampingRow& b = *it;
-  const DampingRow& a = *(it - 1);
-  const double w = (mach - a.mach) / (b.mach - a.mach);
-  auto lerp = [w](double x0, double x1) { return x0 + w * (x1 - x0); };
+  const Bracket k = bracket(mach_, mach);
+  if (clamped) *clamped = k.clamped;
+  const DampingRow& a = rows_[k.i0];
+  const DampingRow& b = rows_[k.i1];
+  // At or beyond an end the end row itself, bit for bit.
+  if (k.w == 0.0) return a;
+  if (k.w == 1.0) return b;
+  auto lerp = [w = k.w](double x0, double x1) { return x0 + w * (x1 - x0); };
   DampingRow r;
   r.mach = mach;
   r.alpha_trim_rad = lerp(a.alpha_trim_rad, b.alpha_trim_rad);

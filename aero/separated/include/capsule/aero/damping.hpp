@@ -133,6 +133,7 @@ class DampingTable {
 
  private:
   std::vector<DampingRow> rows_;
+  std::vector<double> mach_;  ///< the rows' Mach numbers, the axis at() brackets
   Reference ref_;
   std::string afterbody_;
 };
