@@ -20,12 +20,6 @@ namespace odeint = boost::numeric::odeint;
 using State = std::array<double, 5>;
 using Stepper = odeint::dense_output_runge_kutta<odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>>;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 struct System {
   double lift_to_drag, B, sbr, w_bar, sqrt_beta_g;
   double sqrt_r_over_beta, gr_sqrt, g, beta, rho0, mu;
@@ -90,7 +84,7 @@ std::ostream& operator<<(std::ostream& os, const ChapmanSample& s) {
 
 void ChapmanInput::validate() const {
   auto bad = [](const char* field, const std::string& what, double v) {
-    throw InputError(field, what + ", got " + num(v));
+    throw InputError(field, what + ", got " + rounded_text(v));
   };
   if (!(std::isfinite(lift_to_drag) && std::abs(lift_to_drag) <= 2.0))
     bad("ld", "L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5)", lift_to_drag);
@@ -114,8 +108,8 @@ void ChapmanInput::validate() const {
   if (!(std::isfinite(r_tilde_m) && r_tilde_m > 0)) bad("junction", "r-tilde_m must be positive", r_tilde_m);
   if (!(std::isfinite(u_offset) && u_offset > 0 && u_offset < 0.5 * u_bar_i))
     bad("junction", "the u offset must be positive and small", u_offset);
-  if (!(relative_tolerance > 0 && relative_tolerance < 1e-3)) throw InputError("tolerance: must lie in (0, 1e-3), got " + num(relative_tolerance));
-  if (!(output_step_u > 0)) throw InputError("output step: must be positive, got " + num(output_step_u));
+  if (!(relative_tolerance > 0 && relative_tolerance < 1e-3)) throw InputError("tolerance: must lie in (0, 1e-3), got " + rounded_text(relative_tolerance));
+  if (!(output_step_u > 0)) throw InputError("output step: must be positive, got " + rounded_text(output_step_u));
 }
 
 ChapmanResult solve_chapman(const ChapmanInput& in) {
@@ -263,7 +257,7 @@ ChapmanResult solve_chapman(const ChapmanInput& in) {
       throw InputError("Chapman: the solution leaves its domain (u-bar or z reach zero) before the end altitude");
     const double H_new = sys.altitude(u_new, x_new[0]);
     if (H_new > in.entry_altitude_m + 20e3)
-      throw InputError("ld", "the Chapman solution skips out of the atmosphere (altitude " + num(H_new / 1e3) +
+      throw InputError("ld", "the Chapman solution skips out of the atmosphere (altitude " + rounded_text(H_new / 1e3) +
                        " km above the entry altitude); Chapman's equations do not describe a skip");
 
     // The junction, before any sample below it is formed.
@@ -348,7 +342,7 @@ ChapmanInitialValues chapman_initial_values(const KeplerArc& arc, double entry_a
                                             double inclination_rad) {
   const auto p = arc.at_altitude(entry_altitude_m);
   if (!p)
-    throw InputError("entry_altitude_km", "the coast arc does not pass " + num(entry_altitude_m / 1e3) +
+    throw InputError("entry_altitude_km", "the coast arc does not pass " + rounded_text(entry_altitude_m / 1e3) +
                      " km on its way down");
   const double r = arc.planet().radius_m + entry_altitude_m;
   const double vc = std::sqrt(arc.planet().mu_m3_s2 / r);

@@ -11,12 +11,6 @@
 namespace capsule::dynamics {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 ReferenceOrbit make_orbit(double a_m, double e, const Planet& planet) {
   ReferenceOrbit o;
   o.semi_major_axis_m = a_m;
@@ -39,27 +33,27 @@ double wrap_two_pi(double a) {
 ReferenceOrbit circular_orbit(double height_m, const Planet& planet) {
   if (!(std::isfinite(height_m) && height_m > 0 && height_m < 1e8))
     throw InputError("altitude_km", "the orbit height must be above the ground and finite, got " +
-                     num(height_m / 1e3) + " km");
+                     rounded_text(height_m / 1e3) + " km");
   return make_orbit(planet.radius_m + height_m, 0.0, planet);
 }
 
 ReferenceOrbit orbit_from_apsides(double apogee_height_m, double perigee_height_m, const Planet& planet) {
   if (!(std::isfinite(perigee_height_m) && perigee_height_m > 0))
-    throw InputError("perigee_km", "the perigee height must be above the ground, got " + num(perigee_height_m / 1e3) +
+    throw InputError("perigee_km", "the perigee height must be above the ground, got " + rounded_text(perigee_height_m / 1e3) +
                      " km");
   if (!(std::isfinite(apogee_height_m) && apogee_height_m >= perigee_height_m && apogee_height_m < 1e8))
     throw InputError("apogee_km", "the apogee height must be finite and at least the perigee height, got " +
-                     num(apogee_height_m / 1e3) + " km");
+                     rounded_text(apogee_height_m / 1e3) + " km");
   const double a = planet.radius_m + 0.5 * (apogee_height_m + perigee_height_m);
   return make_orbit(a, (apogee_height_m - perigee_height_m) / (2.0 * a), planet);
 }
 
 void validate(const RetroBurn& burn) {
   if (!(std::isfinite(burn.dv_m_s) && burn.dv_m_s > 0))
-    throw InputError("dv_mps", "the retro increment must be a positive speed, got " + num(burn.dv_m_s) + " m/s");
+    throw InputError("dv_mps", "the retro increment must be a positive speed, got " + rounded_text(burn.dv_m_s) + " m/s");
   if (!(std::isfinite(burn.phi_rad) && std::abs(burn.phi_rad) < 0.5 * kPi))
     throw InputError("phi_deg", "the burn angle below the retrograde direction must lie in (-90, 90) deg, got " +
-                     num(burn.phi_rad / kDeg));
+                     rounded_text(burn.phi_rad / kDeg));
 }
 
 double euler_hill_k(const ReferenceOrbit& orbit, double dv_m_s) {
@@ -147,13 +141,13 @@ KeplerArc::KeplerArc(double radius_m, double speed_m_s, double flight_path_rad, 
     : planet_(planet) {
   if (!(std::isfinite(radius_m) && radius_m > 0 && std::isfinite(speed_m_s) && speed_m_s > 0 &&
         std::isfinite(flight_path_rad) && std::abs(flight_path_rad) < 0.5 * kPi))
-    throw InputError("Kepler arc: the state (r " + num(radius_m) + " m, V " + num(speed_m_s) + " m/s, gamma " +
-                     num(flight_path_rad) + " rad) is not a finite state with horizontal speed");
+    throw InputError("Kepler arc: the state (r " + rounded_text(radius_m) + " m, V " + rounded_text(speed_m_s) + " m/s, gamma " +
+                     rounded_text(flight_path_rad) + " rad) is not a finite state with horizontal speed");
   const double mu = planet.mu_m3_s2;
   K1_ = 0.5 * speed_m_s * speed_m_s - mu / radius_m;      // (4.3)
   K2_ = radius_m * speed_m_s * std::cos(flight_path_rad);  // (4.4)
   if (!(K1_ < 0))
-    throw InputError("Kepler arc: the state is not bound (V " + num(speed_m_s) + " m/s at r " + num(radius_m) +
+    throw InputError("Kepler arc: the state is not bound (V " + rounded_text(speed_m_s) + " m/s at r " + rounded_text(radius_m) +
                      " m is at or above escape speed)");
   p_ = K2_ * K2_ / mu;
   // Stable eccentricity (docs/tr651.md, item 10: (4.7) cancels): the radial and horizontal
@@ -222,7 +216,7 @@ KeplerArc kepler_after_burn(const ReferenceOrbit& orbit, const RetroBurn& burn) 
   const double vx = -burn.dv_m_s * std::sin(burn.phi_rad);       // (4.2)
   const double vy = vc - burn.dv_m_s * std::cos(burn.phi_rad);   // (4.1)
   if (!(vy > 0))
-    throw InputError("dv_mps", "a retro increment of " + num(burn.dv_m_s) +
+    throw InputError("dv_mps", "a retro increment of " + rounded_text(burn.dv_m_s) +
                      " m/s stops or reverses the along-track motion; the Kepler coast needs dV < V_c");
   return KeplerArc(orbit.semi_major_axis_m, std::hypot(vx, vy), std::atan2(vx, vy), orbit.planet);
 }
@@ -245,19 +239,19 @@ RelativeVelocity relative_velocity(double radius_m, double speed_m_s, double fli
 
 TwoBurnResult two_burn(const TwoBurnInput& in, const Planet& planet) {
   auto positive = [](double v, const char* field) {
-    if (!(std::isfinite(v) && v > 0)) throw InputError(field, "must be positive, got " + num(v));
+    if (!(std::isfinite(v) && v > 0)) throw InputError(field, "must be positive, got " + rounded_text(v));
   };
   positive(in.height_m, "altitude_km");
   positive(in.total_impulse_Ns, "impulse_Ns");
   positive(in.capsule_mass_kg, "mass_kg");
   positive(in.single_burn_dv_m_s, "dv_mps");
   if (!(std::isfinite(in.propellant_kg) && in.propellant_kg >= 0))
-    throw InputError("propellant_kg", "must be zero or positive, got " + num(in.propellant_kg));
+    throw InputError("propellant_kg", "must be zero or positive, got " + rounded_text(in.propellant_kg));
   TwoBurnResult r;
   const double mu = planet.mu_m3_s2;
   r.retro_pack_mass_kg = in.total_impulse_Ns / in.single_burn_dv_m_s - in.capsule_mass_kg;
   if (!(r.retro_pack_mass_kg > 0.5 * in.propellant_kg))
-    throw InputError("impulse_Ns", "the impulse over --dv-mps gives a retro pack of " + num(r.retro_pack_mass_kg) +
+    throw InputError("impulse_Ns", "the impulse over --dv-mps gives a retro pack of " + rounded_text(r.retro_pack_mass_kg) +
                      " kg, less than the propellant burnt in burn 1");
   const double m1 = in.capsule_mass_kg + r.retro_pack_mass_kg;
   r.dv1_m_s = 0.5 * in.total_impulse_Ns / m1;

@@ -28,7 +28,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// More points than this is a mistake in a case file, not a study.
 constexpr std::size_t kMaxPoints = 1'000'000;
 
-std::string number(double x) { return fmt::format("{:g}", x); }
 
 /// The field of a swept axis: "sweep.<key>" (the case reader shows it as "[sweep] <key>").
 std::string axis_field(const SweepAxis& a) { return "sweep." + a.key; }
@@ -180,7 +179,7 @@ void WhatIfCase::validate() const {
     for (std::size_t i = 0; i < entry.mach.size(); ++i) {
       const double m = entry.mach[i];
       if (!(std::isfinite(m) && m > (aero.flow.cp_max_law == aero::CpMaxLaw::modified ? 1.0 : 0.0)))
-        throw InputError("entry.mach", "every Mach number must be finite and above 1 (the modified law), got " + number(m));
+        throw InputError("entry.mach", "every Mach number must be finite and above 1 (the modified law), got " + rounded_text(m));
       if (i > 0 && !(m > entry.mach[i - 1])) throw InputError("entry.mach", "must ascend strictly");
     }
     (void)dynamics::make_atmosphere(entry.atmosphere, "entry.atmosphere");
@@ -201,7 +200,7 @@ void WhatIfCase::validate() const {
       std::string where;
       for (std::size_t k = 0; k < shape_axes.size(); ++k) {
         v[shape_axes[k]->parameter] = shape_axes[k]->values[d[k]];
-        where += (where.empty() ? "" : ", ") + shape_axes[k]->key + " = " + number(shape_axes[k]->values[d[k]]);
+        where += (where.empty() ? "" : ", ") + shape_axes[k]->key + " = " + rounded_text(shape_axes[k]->values[d[k]]);
       }
       try {
         (void)geometry::make_profile(body.shape, v);
@@ -285,7 +284,7 @@ EntryOutcome fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver,
   }
   for (std::size_t i = 0; i < B.size(); ++i)
     if (!(std::isfinite(B[i]) && B[i] > 0.0 && std::abs(LD[i]) <= 5.0))
-      throw InputError("entry", "the trimmed drag at M " + number(mach[i]) + " gives no usable ballistic coefficient");
+      throw InputError("entry", "the trimmed drag at M " + rounded_text(mach[i]) + " gives no usable ballistic coefficient");
   const dynamics::TabulatedAerodynamics aero(mach, B, LD);
   const auto atm = dynamics::make_atmosphere(e.atmosphere, "entry.atmosphere");
   dynamics::EntryOptions o;
@@ -478,10 +477,10 @@ void DeorbitStudy::validate() const {
   if (dv_m_s.empty()) throw InputError("deorbit.dv_mps", "empty list");
   if (phi_rad.empty()) throw InputError("deorbit.phi_deg", "empty list");
   for (double v : dv_m_s)
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError("deorbit.dv_mps", "every dV must be a positive speed, got " + number(v));
+    if (!(std::isfinite(v) && v > 0.0)) throw InputError("deorbit.dv_mps", "every dV must be a positive speed, got " + rounded_text(v));
   for (const auto& p : phi_rad)
     if (p && !(std::isfinite(*p) && std::abs(*p) < kPi / 2))
-      throw InputError("deorbit.phi_deg", "every phi must lie within (-90, 90) deg, got " + number(*p / kDeg));
+      throw InputError("deorbit.phi_deg", "every phi must lie within (-90, 90) deg, got " + rounded_text(*p / kDeg));
   if (!(std::isfinite(interface_altitude_m) && interface_altitude_m >= 0.0 && interface_altitude_m < orbit.height_m))
     throw InputError("deorbit.interface_altitude_km", "must lie between the ground and the orbit");
   if (!(std::isfinite(inclination_rad) && std::abs(inclination_rad) <= kPi))

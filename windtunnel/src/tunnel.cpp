@@ -15,13 +15,6 @@
 namespace capsule::windtunnel {
 namespace {
 
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 // Linear interpolation on an ascending axis, clamped.
 double interp(const std::vector<double>& x, const std::vector<double>& y, double v) {
   if (x.size() == 1) return y[0];
@@ -58,11 +51,11 @@ Simulation simulate(const TestSection& s, const ModelScale& m, const Mount& mt, 
   const double dt = per_sample * h;
   const double samples_d = std::floor(t_end / dt) + 1, steps_d = samples_d * static_cast<double>(per_sample);
   if (!(samples_d <= 2e6))
-    throw InputError("sample_rate_hz", "the record would hold " + num(samples_d) +
+    throw InputError("sample_rate_hz", "the record would hold " + rounded_text(samples_d) +
                      " samples (more than 2e6): sample more coarsely or record fewer cycles");
   if (!(steps_d <= 2e7))
-    throw InputError("the run would take " + num(steps_d) + " integration steps (more than 2e7): the convective lag " +
-                     num(tau) + " s is too short against " + num(t_end) + " s of record (--frequency-hz, --cycles, --damping)");
+    throw InputError("the run would take " + rounded_text(steps_d) + " integration steps (more than 2e7): the convective lag " +
+                     rounded_text(tau) + " s is too short against " + rounded_text(t_end) + " s of record (--frequency-hz, --cycles, --damping)");
   const double qSc = s.q_Pa * m.area_m2 * m.length_m, c_over_V = m.length_m / s.V_m_s;
   using RK = DelayRK4<2>;
   RK rk(0.0, {theta0, 0.0}, h, tau, [theta0](double) { return RK::State{theta0, 0.0}; });
@@ -94,7 +87,7 @@ void add_noise(Record& r, double sigma, unsigned seed) {
 
 void validate_options(const RunOptions& o) {
   if (!(std::isfinite(o.amplitude_rad) && o.amplitude_rad > 0 && o.amplitude_rad < 0.6))
-    throw InputError("amplitude_deg", "must lie in (0, 34) deg, got " + num(o.amplitude_rad / kDeg));
+    throw InputError("amplitude_deg", "must lie in (0, 34) deg, got " + rounded_text(o.amplitude_rad / kDeg));
   if (!(std::isfinite(o.noise_rad) && o.noise_rad >= 0)) throw InputError("noise_deg", "must be zero or positive");
   if (!(o.cycles >= 3 && o.cycles <= 10000)) throw InputError("cycles", "must lie in [3, 10000]");
   if (!(std::isfinite(o.sample_rate_hz) && o.sample_rate_hz >= 0)) throw InputError("sample_rate_hz", "must be positive");
@@ -105,19 +98,19 @@ void validate_options(const RunOptions& o) {
 
 void Mount::validate() const {
   if (!(std::isfinite(spring_Nm_rad) && spring_Nm_rad > 0))
-    throw InputError("spring", "the sting's spring constant K_y must be positive, got " + num(spring_Nm_rad) + " N m/rad");
+    throw InputError("spring", "the sting's spring constant K_y must be positive, got " + rounded_text(spring_Nm_rad) + " N m/rad");
   if (!(std::isfinite(damping_Nms_rad) && damping_Nms_rad >= 0))
-    throw InputError("damping", "the mechanical damping C_y must be zero or positive, got " + num(damping_Nms_rad));
+    throw InputError("damping", "the mechanical damping C_y must be zero or positive, got " + rounded_text(damping_Nms_rad));
   if (!(std::isfinite(inertia_kg_m2) && inertia_kg_m2 > 0))
-    throw InputError("inertia", "the model's pitch inertia I_y must be positive, got " + num(inertia_kg_m2) + " kg m^2");
+    throw InputError("inertia", "the model's pitch inertia I_y must be positive, got " + rounded_text(inertia_kg_m2) + " kg m^2");
 }
 
 SeparatedFlowPitchMoment::SeparatedFlowPitchMoment(SeparatedFlowTables tables, double alpha_m, double V, double scale,
                                                    double vbar_ratio)
     : t_(std::move(tables)), alpha_m_(alpha_m), V_(V), scale_(scale), vbar_ratio_(vbar_ratio) {
   if (!(std::isfinite(vbar_ratio) && vbar_ratio > 0))
-    throw InputError("vbar_ratio", "V_bar / V must be positive, got " + num(vbar_ratio));
-  if (!(std::isfinite(scale) && scale > 0)) throw InputError("scale", "must be positive, got " + num(scale));
+    throw InputError("vbar_ratio", "V_bar / V must be positive, got " + rounded_text(vbar_ratio));
+  if (!(std::isfinite(scale) && scale > 0)) throw InputError("scale", "must be positive, got " + rounded_text(scale));
   if (t_.alpha_rad.empty() || t_.front_Cm.size() != t_.alpha_rad.size() || t_.front_Cmq_cV.size() != t_.alpha_rad.size() ||
       t_.split_Cm.size() != t_.split_alpha_S_rad.size() * t_.split_alpha_N_rad.size() || t_.split_Cm.empty())
     throw InputError("separated-flow tables: inconsistent sizes");
@@ -303,13 +296,13 @@ FreeResult free_oscillation(const TestSection& s, const ModelScale& m, const Mou
   const Linearised lin = linearise(s, m, pm, ths);
   const double K_on = mt.spring_Nm_rad - lin.M_theta;
   if (!(K_on > 0))
-    throw InputError("spring", "the wind-on stiffness K_y - M_theta is not positive (" + num(K_on) +
+    throw InputError("spring", "the wind-on stiffness K_y - M_theta is not positive (" + rounded_text(K_on) +
                      " N m/rad): the model diverges statically on this sting; stiffen the spring");
   const double w_on = std::sqrt(K_on / mt.inertia_kg_m2);
   const double fs = o.sample_rate_hz > 0 ? o.sample_rate_hz : 100 * std::max(w0, w_on) / (2 * kPi);
   if (!(fs > 2 * std::max(w0, w_on) / (2 * kPi)))
-    throw InputError("sample_rate_hz", num(fs) + " Hz is below the Nyquist rate of the " +
-                     num(std::max(w0, w_on) / (2 * kPi)) + " Hz oscillation");
+    throw InputError("sample_rate_hz", rounded_text(fs) + " Hz is below the Nyquist rate of the " +
+                     rounded_text(std::max(w0, w_on) / (2 * kPi)) + " Hz oscillation");
   FreeResult r;
   const double T_off = o.cycles * 2 * kPi / w0, T_on = o.cycles * 2 * kPi / w_on;
   Simulation off = simulate(s, m, mt, nullptr, o.amplitude_rad, 0, 0, 1 / fs, o.steps_per_sample, T_off, 2 * kPi / w0);
@@ -338,16 +331,16 @@ ForcedResult forced_oscillation(const TestSection& s, const ModelScale& m, const
   const double I = mt.inertia_kg_m2;
   const double K_on = mt.spring_Nm_rad - lin.M_theta, C_on = mt.damping_Nms_rad - lin.M_thetadot;
   if (!(C_on > 0))
-    throw InputError("damping", "the net damping C_y - M_thetadot is " + num(C_on) +
+    throw InputError("damping", "the net damping C_y - M_thetadot is " + rounded_text(C_on) +
                      " N m s/rad, not positive: the transient of a forced test would not decay (TR-651 sec. 6.4); add "
-                     "mechanical damping (--damping above " + num(lin.M_thetadot) + ")");
+                     "mechanical damping (--damping above " + rounded_text(lin.M_thetadot) + ")");
   if (!(mt.damping_Nms_rad > 0))
     throw InputError("damping", "the wind-off forced run needs mechanical damping C_y > 0 (its transient must decay)");
   if (!(K_on > 0)) throw InputError("spring", "the wind-on stiffness K_y - M_theta is not positive");
   const double omega = o.forcing_omega_rad_s > 0 ? o.forcing_omega_rad_s : std::sqrt(K_on / I);
   const double fs = o.sample_rate_hz > 0 ? o.sample_rate_hz : 100 * omega / (2 * kPi);
   if (!(omega < kPi * fs))
-    throw InputError("frequency_hz", num(omega / (2 * kPi)) + " Hz lies beyond the Nyquist limit " + num(fs / 2) +
+    throw InputError("frequency_hz", rounded_text(omega / (2 * kPi)) + " Hz lies beyond the Nyquist limit " + rounded_text(fs / 2) +
                      " Hz of the sampling (--sample-rate-hz)");
   const double T = o.forcing_torque_Nm > 0 ? o.forcing_torque_Nm : o.amplitude_rad * omega * C_on;
   // Settle until the slower transient has decayed to 1e-6: e^(-C t / (2 I)).

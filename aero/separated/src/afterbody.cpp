@@ -28,12 +28,6 @@ namespace {
 bool is_front(Part p) { return p == Part::heat_shield || p == Part::shoulder; }
 bool is_aft(Part p) { return p == Part::afterbody || p == Part::base; }
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 geometry::Mesh select(const geometry::Mesh& mesh, bool (*keep)(Part)) {
   geometry::Mesh out;
   std::vector<std::int64_t> index(mesh.vertices_B.size(), -1);
@@ -118,7 +112,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> table_load(const AfterbodyTable& t, 
 // ---- Prandtl-Meyer ---------------------------------------------------------------------------
 
 double prandtl_meyer_rad(double mach, double gamma) {
-  if (!(mach >= 1.0)) throw InputError("Prandtl-Meyer: M must be >= 1, got " + num(mach));
+  if (!(mach >= 1.0)) throw InputError("Prandtl-Meyer: M must be >= 1, got " + rounded_text(mach));
   const double g = std::sqrt((gamma + 1) / (gamma - 1)), m = std::sqrt(mach * mach - 1);
   return g * std::atan(m / g) - std::atan(m);
 }
@@ -126,7 +120,7 @@ double prandtl_meyer_rad(double mach, double gamma) {
 double prandtl_meyer_mach(double nu_rad, double gamma) {
   const double nu_max = 0.5 * kPi * (std::sqrt((gamma + 1) / (gamma - 1)) - 1);
   if (!(nu_rad >= 0 && nu_rad < nu_max))
-    throw InputError("Prandtl-Meyer: turn " + num(nu_rad / kDeg) + " deg outside [0, " + num(nu_max / kDeg) + ") deg");
+    throw InputError("Prandtl-Meyer: turn " + rounded_text(nu_rad / kDeg) + " deg outside [0, " + rounded_text(nu_max / kDeg) + ") deg");
   // Bisection on log M: nu is monotone in M.
   double lo = 1.0, hi = 2.0;
   while (prandtl_meyer_rad(hi, gamma) < nu_rad) hi *= 2;
@@ -141,13 +135,13 @@ double prandtl_meyer_mach(double nu_rad, double gamma) {
 
 void ReattachmentParams::validate() const {
   if (turn_rad && !(std::isfinite(*turn_rad) && *turn_rad > 0 && *turn_rad < kPi))
-    throw InputError("afterbody", "reattachment turn_deg must lie in (0, 180), got " + num(*turn_rad / kDeg));
+    throw InputError("afterbody", "reattachment turn_deg must lie in (0, 180), got " + rounded_text(*turn_rad / kDeg));
   if (q_ratio && !(std::isfinite(*q_ratio) && *q_ratio >= 0 && *q_ratio <= 10))
-    throw InputError("afterbody", "reattachment q_ratio must lie in [0, 10], got " + num(*q_ratio));
+    throw InputError("afterbody", "reattachment q_ratio must lie in [0, 10], got " + rounded_text(*q_ratio));
   if (!(std::isfinite(edge_mach) && edge_mach >= 1.0 && edge_mach < 50))
-    throw InputError("afterbody", "reattachment edge_mach must lie in [1, 50), got " + num(edge_mach));
+    throw InputError("afterbody", "reattachment edge_mach must lie in [1, 50), got " + rounded_text(edge_mach));
   if (!(std::isfinite(base_cp) && base_cp > -10 && base_cp < 2))
-    throw InputError("afterbody", "reattachment base_cp must lie in (-10, 2), got " + num(base_cp));
+    throw InputError("afterbody", "reattachment base_cp must lie in (-10, 2), got " + rounded_text(base_cp));
 }
 
 ShearLayer shear_layer(const ReattachmentParams& p, const FlowCondition& flow) {
@@ -168,7 +162,7 @@ ShearLayer shear_layer(const ReattachmentParams& p, const FlowCondition& flow) {
   const double p02 = 1.0 + 0.5 * g * M * M * rayleigh_pitot_cp_max(M, g);
   const double pb = 1.0 + 0.5 * g * M * M * p.base_cp;
   if (!(pb > 0 && pb < p02))
-    throw InputError("afterbody", "base_cp " + num(p.base_cp) + " gives no expansion at M " + num(M));
+    throw InputError("afterbody", "base_cp " + rounded_text(p.base_cp) + " gives no expansion at M " + rounded_text(M));
   // Isentropic expansion from p02 to p_b: (1 + (g-1)/2 M_b^2)^(g/(g-1)) = p02 / p_b.
   const double Mb = std::sqrt((std::pow(p02 / pb, (g - 1) / g) - 1) * 2 / (g - 1));
   s.base_mach = Mb;
@@ -320,10 +314,10 @@ std::string to_string(const AfterbodyModel& m) {
       std::string s = "reattachment";
       std::string sep = ":";
       const auto& r = m.reattachment;
-      if (r.turn_rad) s += sep + "turn_deg=" + num(*r.turn_rad / kDeg), sep = ",";
-      if (r.q_ratio) s += sep + "q_ratio=" + num(*r.q_ratio), sep = ",";
-      if (r.edge_mach != 1.0) s += sep + "edge_mach=" + num(r.edge_mach), sep = ",";
-      if (r.base_cp != 0.0) s += sep + "base_cp=" + num(r.base_cp);
+      if (r.turn_rad) s += sep + "turn_deg=" + rounded_text(*r.turn_rad / kDeg), sep = ",";
+      if (r.q_ratio) s += sep + "q_ratio=" + rounded_text(*r.q_ratio), sep = ",";
+      if (r.edge_mach != 1.0) s += sep + "edge_mach=" + rounded_text(r.edge_mach), sep = ",";
+      if (r.base_cp != 0.0) s += sep + "base_cp=" + rounded_text(r.base_cp);
       return s;
     }
   }
@@ -743,7 +737,7 @@ std::ostream& operator<<(std::ostream& os, const SplitPartial& p) {
 SplitDerivatives split_derivatives(const SplitBody& body, double a0, const FlowCondition& flow, const AfterbodyModel& model,
                                    const Reference& ref, double h) {
   if (!(std::isfinite(h) && h >= kMinSplitStepRad * (1 - 1e-12) && h <= 5 * kDeg))
-    throw InputError("step_deg", "the split-model step must lie in [0.01, 5] deg, got " + num(h / kDeg));
+    throw InputError("step_deg", "the split-model step must lie in [0.01, 5] deg, got " + rounded_text(h / kDeg));
   if (!std::isfinite(a0)) throw InputError("alpha0_deg", "not a finite angle");
   SplitDerivatives d;
   d.alpha0_rad = a0;

@@ -10,6 +10,7 @@
 // "--alpha-range-deg" (underscores to dashes, see field_as_flag), a TOML reader to
 // "[section] key". Errors about a file name the file instead and carry no field.
 #include <charconv>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -51,6 +52,14 @@ inline std::string number_text(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
+}
+
+/// A number to six significant digits ("%.6g": "123.457", "1e-06"), for values computed on the
+/// way (an altitude reached, a sample count) and for the texts that carry a model's parameters.
+inline std::string rounded_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
 }
 
 /// The command-line spelling of a field: "--" and the field with '_' as '-'
