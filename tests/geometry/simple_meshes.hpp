@@ -1,5 +1,7 @@
 #pragma once
 // Small hand-built closed meshes for tests, with exact properties known by inspection.
+#include <cstdint>
+
 #include "capsule/geometry/mesh.hpp"
 
 namespace capsule::test {
@@ -27,6 +29,31 @@ inline geometry::Mesh tetrahedron() {
   m.vertices_B = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   m.parts.assign(4, geometry::Part::other);
+  return m;
+}
+
+/// A block with a notch: the U-shaped polygon (0,0) (3,0) (3,2) (2,2) (2,1) (1,1) (1,2) (0,2)
+/// in (a, b), extruded 1.5 m along c and turned so that the notch opens toward +x_B (the flow
+/// at alpha = 0): (a, b, c) -> (b, -a, c). Closed, outward, 28 triangles; the notch's floor
+/// and walls are concave regions.
+inline geometry::Mesh box_with_recess() {
+  const double poly[8][2] = {{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  constexpr double kDepth = 1.5;
+  geometry::Mesh m;
+  for (double c : {0.0, kDepth})
+    for (const auto& p : poly) m.vertices_B.emplace_back(p[1], -p[0], c);
+  // Cap triangulation of the U (counter-clockwise in (a, b), seen from +c).
+  const std::uint32_t cap[6][3] = {{0, 1, 4}, {1, 2, 3}, {1, 3, 4}, {0, 4, 5}, {0, 5, 6}, {0, 6, 7}};
+  for (const auto& t : cap) {
+    m.triangles.push_back({t[0] + 8, t[1] + 8, t[2] + 8});  // top (c = depth), normal +c
+    m.triangles.push_back({t[0], t[2], t[1]});              // bottom, normal -c
+  }
+  for (std::uint32_t i = 0; i < 8; ++i) {
+    const std::uint32_t j = (i + 1) % 8;
+    m.triangles.push_back({i, j, j + 8});
+    m.triangles.push_back({i, j + 8, i + 8});
+  }
+  m.parts.assign(m.triangles.size(), geometry::Part::other);
   return m;
 }
 

@@ -299,24 +299,7 @@ TEST_CASE("hull precision: the caps hold whatever the coordinates look like", "[
   // 2.5e-6 of the diagonal, tilt moving a panel's corners by as much) still see a recess.
   // box_with_recess: the notch's floor and inner walls (side quads 3, 4, 5: triangles
   // 18..23, by inspection) have body in front of them, every other panel supports it.
-  const Mesh recess = [] {
-    const double poly[8][2] = {{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
-    Mesh m;
-    for (double c : {0.0, 1.5})
-      for (const auto& p : poly) m.vertices_B.emplace_back(p[1], -p[0], c);
-    const std::uint32_t cap[6][3] = {{0, 1, 4}, {1, 2, 3}, {1, 3, 4}, {0, 4, 5}, {0, 5, 6}, {0, 6, 7}};
-    for (const auto& t : cap) {
-      m.triangles.push_back({t[0] + 8, t[1] + 8, t[2] + 8});
-      m.triangles.push_back({t[0], t[2], t[1]});
-    }
-    for (std::uint32_t i = 0; i < 8; ++i) {
-      const std::uint32_t j = (i + 1) % 8;
-      m.triangles.push_back({i, j, j + 8});
-      m.triangles.push_back({i, j + 8, i + 8});
-    }
-    m.parts.assign(m.triangles.size(), Part::other);
-    return m;
-  }();
+  const Mesh recess = capsule::test::box_with_recess();
   const ConvexHull hull(recess);
   CHECK(hull.precision().kind == Kind::decimal);
   CHECK(hull.precision().digits == 2);

@@ -182,30 +182,6 @@ Mesh submesh(const Mesh& m, Keep keep) {
   return out;
 }
 
-/// A block with a notch: the U-shaped polygon (0,0) (3,0) (3,2) (2,2) (2,1) (1,1) (1,2) (0,2)
-/// in (a, b), extruded 1.5 m along c and turned so that the notch opens toward +x_B (the flow
-/// at alpha = 0): (a, b, c) -> (b, -a, c). Closed, outward, 28 triangles; the notch's floor
-/// and walls are concave regions.
-Mesh box_with_recess() {
-  const double poly[8][2] = {{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
-  constexpr double kDepth = 1.5;
-  Mesh m;
-  for (double c : {0.0, kDepth})
-    for (const auto& p : poly) m.vertices_B.emplace_back(p[1], -p[0], c);
-  // Cap triangulation of the U (counter-clockwise in (a, b), seen from +c).
-  const std::uint32_t cap[6][3] = {{0, 1, 4}, {1, 2, 3}, {1, 3, 4}, {0, 4, 5}, {0, 5, 6}, {0, 6, 7}};
-  for (const auto& t : cap) {
-    m.triangles.push_back({t[0] + 8, t[1] + 8, t[2] + 8});  // top (c = depth), normal +c
-    m.triangles.push_back({t[0], t[2], t[1]});              // bottom, normal -c
-  }
-  for (std::uint32_t i = 0; i < 8; ++i) {
-    const std::uint32_t j = (i + 1) % 8;
-    m.triangles.push_back({i, j, j + 8});
-    m.triangles.push_back({i, j + 8, i + 8});
-  }
-  m.parts.assign(m.triangles.size(), Part::other);
-  return m;
-}
 
 /// A thin plate facing +x_B (x in [0, 0.1], |y|, |z| <= 2) and a small box behind it
 /// (x in [-1, -0.5], |y|, |z| <= 0.5). The plate's triangles come first (0..11).
@@ -230,7 +206,7 @@ struct NamedMesh {
 std::vector<NamedMesh> small_meshes() {
   return {{"sphere", generate_shape("sphere", {}, Resolution{24, 0.0})},
           {"gemini-stepped", generate_shape("gemini-stepped", {}, Resolution{24, 0.0})},
-          {"box-with-recess", box_with_recess()},
+          {"box-with-recess", capsule::test::box_with_recess()},
           {"box-behind-plate", box_behind_plate()}};
 }
 
@@ -521,7 +497,7 @@ TEST_CASE("convex_hull: support function equals the brute-force maximum", "[conv
       {"sphere", generate_shape("sphere", {}, Resolution{48, 0.0}), false},
       {"gemini", generate_shape("gemini", {}, Resolution{48, 0.0}), false},
       {"gemini-stepped", generate_shape("gemini-stepped", {}, Resolution{48, 0.0}), false},
-      {"box-with-recess", box_with_recess(), false},
+      {"box-with-recess", capsule::test::box_with_recess(), false},
       {"flat plate", plate, true},
       {"collinear", collinear, true},
       {"point", point, true},
@@ -573,7 +549,7 @@ TEST_CASE("convex_hull: supporting triangles of convex and degenerate bodies", "
   const auto z = ConvexHull(collinear).supporting_triangles(collinear);
   CHECK(z == std::vector<std::uint8_t>{0, 0});
   // The recess: its floor and inner walls have body in front of them.
-  const Mesh recess = box_with_recess();
+  const Mesh recess = capsule::test::box_with_recess();
   const auto r = ConvexHull(recess).supporting_triangles(recess);
   const auto supported = std::count(r.begin(), r.end(), std::uint8_t{1});
   CHECK(supported > 0);
@@ -598,7 +574,7 @@ TEST_CASE("convex_hull: culled panels are never shadowed (against casting every 
       {"sphere-cone", generate_shape("sphere-cone", {}, res), true},  // its flat base is a hull facet
       {"apollo", generate_shape("apollo", {}, res), true},  // cap, torus, cone, tangent rear cap: convex
       {"gemini-stepped", generate_shape("gemini-stepped", {}, res), false},
-      {"box-with-recess", box_with_recess(), false},
+      {"box-with-recess", capsule::test::box_with_recess(), false},
   };
   for (const auto& [name, mesh, convex] : cases) {
     CAPTURE(name);
