@@ -191,11 +191,18 @@ void lock_folder(const fs::path& dir) {
 }
 
 constexpr std::string_view kNoDamping = "# no damping: ";
+constexpr const char* kStagingFolder = ".finalize";
 
 nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   const auto [grid, present] = grid_from_json(m.spec.at("grid"));
   const fs::path chunks = dir / "chunks";
-  clear_outputs(dir);
+  // Every output is written into a staging folder first; the earlier run's outputs are replaced
+  // only when all the new ones are complete (a failed finalize leaves them as they were).
+  const fs::path stage = dir / kStagingFolder;
+  std::error_code ec;
+  fs::remove_all(stage, ec);
+  fs::create_directories(stage, ec);
+  if (ec) throw InputError("output", fmt::format("cannot create '{}' ({})", stage.string(), ec.message()));
   std::string rows;
   std::vector<std::pair<std::string, std::string>> parts;
   for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
@@ -206,7 +213,7 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   const nlohmann::json& out = m.outputs;
   std::vector<std::string> files;
   auto put = [&](const std::string& name, const std::string& bytes) {
-    capsule::write_file_atomically(dir / name, bytes);
+    capsule::write_file_atomically(stage / name, bytes);
     files.push_back(name);
   };
   const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
@@ -248,10 +255,10 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
     }
     const std::string cgname = fmt::format("cg{}", i);
     if (out.at("tables")) {
-      tables[i].write(dir / ("aero_table_" + cgname + ".csv"));
+      tables[i].write(stage / ("aero_table_" + cgname + ".csv"));
       files.push_back("aero_table_" + cgname + ".csv");
       if (damping[i]) {
-        damping[i]->write(dir / ("damping_table_" + cgname + ".csv"));
+        damping[i]->write(stage / ("damping_table_" + cgname + ".csv"));
         files.push_back("damping_table_" + cgname + ".csv");
       }
     }
@@ -268,12 +275,12 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
       o.check_points_mach_alpha_rad_beta_rad = {{M.front(), A.front(), B.front()},
                                                 {M.back(), A.back(), B.back()},
                                                 {0.5 * (M.front() + M.back()), 0.5 * (A.front() + A.back()), 0.5 * (B.front() + B.back())}};
-      aero::write_daveml(tables[i], dir / ("database_" + cgname + ".dml"), o);
+      aero::write_daveml(tables[i], stage / ("database_" + cgname + ".dml"), o);
       files.push_back("database_" + cgname + ".dml");
     }
     if (out.at("jsbsim")) {
       aero::JSBSimOptions o;
-      aero::write_jsbsim_aerodynamics(tables[i], dir / ("jsbsim_aerodynamics_" + cgname + ".xml"), o);
+      aero::write_jsbsim_aerodynamics(tables[i], stage / ("jsbsim_aerodynamics_" + cgname + ".xml"), o);
       files.push_back("jsbsim_aerodynamics_" + cgname + ".xml");
     }
   }
@@ -293,6 +300,14 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   side["created"] = m.created;
   side["outputs"] = m.outputs;
   side["damping_missing"] = missing;
+  // All complete: the earlier outputs go (database.json, the marker of a finished database,
+  // first), the new ones move in, and the new database.json comes last.
+  clear_outputs(dir);
+  for (const std::string& name : files) {
+    fs::rename(stage / name, dir / name, ec);
+    if (ec) throw InputError("output", fmt::format("cannot move '{}' into '{}' ({})", name, dir.string(), ec.message()));
+  }
+  fs::remove_all(stage, ec);
   files.push_back("database.json");
   side["files"] = files;
   capsule::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
@@ -312,6 +327,7 @@ void prepare_folder(const fs::path& dir) {
   std::ofstream(probe) << "x";
   if (!fs::exists(probe, ec)) throw InputError("output", fmt::format("the folder '{}' is not writable", dir.string()));
   fs::remove(probe, ec);
+  fs::remove_all(dir / kStagingFolder, ec);  // a finalize that was killed
   for (const fs::path& d : {dir / "chunks", dir})
     for (const auto& e : fs::directory_iterator(d, ec)) {
       const std::string n = e.path().filename().string();
@@ -336,6 +352,35 @@ nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, cons
           {"source_identity", source_identity()}};
 }
 
+
+/// Every value the case gives is checked before the folder is touched: coefficients at the grid's
+/// corner attitudes, at its lowest and highest Mach, for every CG, must be finite (a CG 1e308 m away,
+/// cp_max = 1e308 or Mach 1e308 pass each value's own check and make infinite moments). Cheap: four
+/// attitudes' shadows, reused over the Mach numbers and CGs.
+void check_finite_coefficients(const std::string& file, const Case& c, const aero::DatabaseGrid& grid,
+                               const aero::NewtonianSolver& solver) {
+  std::vector<aero::AttitudeGeometry> corners;
+  for (double alpha : {grid.alpha_rad.front(), grid.alpha_rad.back()})
+    for (double beta : {grid.beta_rad.front(), grid.beta_rad.back()}) corners.push_back(solver.geometry(aero::Attitude{alpha, beta}));
+  for (double mach : {grid.mach.front(), grid.mach.back()}) {
+    aero::FlowCondition flow = grid.flow;
+    flow.mach = mach;
+    for (std::size_t i = 0; i < grid.refs.size(); ++i) {
+      bool finite = true;
+      for (const aero::AttitudeGeometry& g : corners) {
+        const aero::Coefficients k = aero::evaluate(g, flow, grid.model, grid.refs[i]).total;
+        finite = finite && k.CF_B.allFinite() && k.CM_B.allFinite();
+      }
+      if (finite) continue;
+      const Eigen::Vector3d& cg = grid.refs[i].point_B;
+      throw InputError(fmt::format(
+          "{}: the coefficients at M {}, CG {} ({} {} {} m) are not finite: a value of the case is out of range "
+          "(reference.cg_m, reference.area_m2 and length_m, flow.mach, flow.cp_max{}); nothing was written",
+          file, rounded_text(mach), i, rounded_text(cg.x()), rounded_text(cg.y()), rounded_text(cg.z()),
+          c.cp_max_text ? " = " + *c.cp_max_text : std::string()));
+    }
+  }
+}
 
 }  // namespace
 
@@ -367,6 +412,7 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   const aero::NewtonianSolver& solver = *solver_;
   const auto present = aero::parts_present(solver);
   const bool damping = c.damping.value_or(true);
+  check_finite_coefficients(a.case_file, c, grid, solver);
 
   Manifest m;
   m.attitude_chunks = grid.chunk_count();
@@ -409,8 +455,8 @@ DatabaseRun run_database(const DatabaseRequest& a) {
                        "version or source differ)");
     m.created = old.created;
   } else {
-    // A fresh start: no chunk and no output of an earlier run survives.
-    clear_outputs(dir);
+    // A fresh start: no chunk of an earlier run survives. Its outputs stay until finalize
+    // replaces them with complete new ones (a failed run never destroys earlier results).
     fs::remove_all(dir / "chunks", ec);
     fs::create_directories(dir / "chunks", ec);
   }

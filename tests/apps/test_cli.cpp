@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <set>
@@ -1219,4 +1220,42 @@ TEST_CASE("cli: bad database cases exit 3 naming the file, key and line", "[cli]
   const auto side = nlohmann::json::parse(slurp(scratch_dir() / "db_axis" / "database.json"));
   CHECK(side["damping_missing"].size() == 1);
   CHECK(fs::exists(scratch_dir() / "db_axis" / "damping_table_cg0.csv"));
+}
+
+TEST_CASE("cli: a database run that fails leaves the folder's earlier database as it was", "[cli][database]") {
+  // Issue 16, item 9: values that pass each key's own check but make infinite coefficients
+  // (cp_max = 1e308; before, also a CG or Mach of 1e308) exited 3 blaming the DAVE-ML file after
+  // the earlier database.json, per_mach.csv, .dml and .xml had been deleted. Now they are refused
+  // before the folder is touched, and a finalize writes every output aside before it replaces any.
+  const fs::path dir = scratch_dir() / "db_keep";
+  const Run first = run("database " + database_case("db_keep.toml").string() + " -o " + dir.string());
+  REQUIRE(first.code == 0);
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) before[e.path().filename().string()] = slurp(e.path());
+  REQUIRE(before.count("database.json") == 1);
+  REQUIRE(before.count("database_cg1.dml") == 1);
+  const fs::path huge = write_file("db_huge.toml", slurp(database_case("db_huge.toml")).replace(
+      slurp(database_case("db_huge.toml")).find("mach = [5, 20]"), 14, "mach = [5, 20]\ncp_max = 1e308"));
+  const Run r = run("database " + huge.string() + " -o " + dir.string());
+  CAPTURE(r.err);
+  CHECK(r.code == 3);
+  CHECK(count_lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("db_huge.toml") && Contains("not finite") && Contains("nothing was written"));
+  std::map<std::string, std::string> after;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) after[e.path().filename().string()] = slurp(e.path());
+  CHECK(after == before);
+
+  // A good run with one CG fewer replaces the whole earlier database: no cg1 file survives it.
+  const std::string two_cgs = "[[-1.145, 0.0, 0.038], [-1.145, 0.0, 0.028]]";
+  const fs::path one = write_file("db_one.toml", slurp(database_case("db_one.toml")).replace(
+      slurp(database_case("db_one.toml")).find(two_cgs), two_cgs.size(), "[-1.145, 0.0, 0.038]"));
+  const Run again = run("database " + one.string() + " -o " + dir.string());
+  CAPTURE(again.err);
+  REQUIRE(again.code == 0);
+  CHECK_FALSE(fs::exists(dir / "database_cg1.dml"));
+  CHECK_FALSE(fs::exists(dir / ".finalize"));
+  CHECK(fs::exists(dir / "database_cg0.dml"));
+  CHECK(nlohmann::json::parse(slurp(dir / "database.json"))["reference"]["cgs_m"].size() == 1);
 }

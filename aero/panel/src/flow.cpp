@@ -10,14 +10,20 @@
 namespace capsule::aero {
 
 double rayleigh_pitot_cp_max(double mach, double gamma) {
-  if (!(gamma > 1.0) || !std::isfinite(gamma)) throw InputError("gamma must be finite and > 1");
+  if (!(gamma > 1.0) || !std::isfinite(gamma)) throw InputError("gamma", "must be finite and > 1");
   if (!(mach > 1.0))
-    throw InputError("modified Newtonian Cp_max needs M > 1 (Rayleigh pitot formula), got M = " + std::to_string(mach));
+    throw InputError("mach", "modified Newtonian Cp_max needs M > 1 (Rayleigh pitot formula), got M = " + number_text(mach));
   if (std::isinf(mach)) {
     // M -> infinity: Cp_max -> (2/gamma) [ (gamma+1)^2 / (4 gamma) ]^(gamma/(gamma-1)) * 2 gamma/(gamma+1) / 1
     // i.e. the limit of the bracket divided by M^2.
     const double g = gamma;
     return (2.0 / g) * std::pow((g + 1) * (g + 1) / (4 * g), g / (g - 1)) * (2 * g / (g + 1));
+  }
+  if (mach > 1e4) {
+    // The same formula in x = 1/M^2, which does not overflow (M^2 does above 1e154):
+    // Cp_max = (2/g) ( [ (g+1)^2 / (4 g - 2(g-1) x) ]^(g/(g-1)) (2 g + (1 - g) x)/(g+1) - x ).
+    const double g = gamma, x = 1.0 / (mach * mach);
+    return (2.0 / g) * (std::pow((g + 1) * (g + 1) / (4 * g - 2 * (g - 1) * x), g / (g - 1)) * (2 * g + (1 - g) * x) / (g + 1) - x);
   }
   const double g = gamma, M2 = mach * mach;
   // Rayleigh pitot: Cp_max = 2/(g M^2) ( [ (g+1)^2 M^2 / (4 g M^2 - 2(g-1)) ]^(g/(g-1))
