@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/geometry/mesh_check.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/studies/case.hpp"
 #include "capsule/studies/json.hpp"
@@ -90,14 +92,24 @@ int active_threads() {
   return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 }
 
+namespace {
+std::vector<std::string>& warnings() {
+  static std::vector<std::string> w;
+  return w;
+}
+}  // namespace
+
+void warn(const std::string& message) {
+  if (std::find(warnings().begin(), warnings().end(), message) != warnings().end()) return;
+  warnings().push_back(message);
+  std::cerr << "warning: " << message << "\n";
+}
+
 void print_json(const nlohmann::json& j) {
-  if (parallel_command() && j.is_object() && !j.contains("threads")) {
-    nlohmann::json k = j;
-    k["threads"] = active_threads();
-    std::cout << k.dump(2) << std::endl;
-    return;
-  }
-  std::cout << j.dump(2) << std::endl;
+  nlohmann::json k = j;
+  if (parallel_command() && k.is_object() && !k.contains("threads")) k["threads"] = active_threads();
+  if (!warnings().empty() && k.is_object() && !k.contains("warnings")) k["warnings"] = warnings();
+  std::cout << k.dump(2) << std::endl;
 }
 
 }  // namespace capsule::cli
@@ -126,15 +138,26 @@ void AeroOptions::add_to(CLI::App& cmd) {
 
 geometry::Mesh AeroOptions::mesh() const {
   if (mesh_file.empty() == shape.empty()) throw UsageError("give either a mesh file or --shape SHAPE (exactly one)");
+  geometry::Mesh m;
   if (!shape.empty()) {
-    return geometry::generate_shape(shape, shape_options.overrides_for(shape), shape_options.resolution());
+    m = geometry::generate_shape(shape, shape_options.overrides_for(shape), shape_options.resolution());
+  } else {
+    for (const auto& [name, value] : shape_options.values)
+      if (value) throw UsageError("--" + name + " only applies with --shape");
+    if (shape_options.segments || shape_options.max_edge_m) throw UsageError("--segments/--max-edge only apply with --shape");
+    geometry::ReadOptions ro;
+    ro.units = capsule::parse_length_unit(units);
+    m = geometry::read_mesh(mesh_file, ro);
   }
-  for (const auto& [name, value] : shape_options.values)
-    if (value) throw UsageError("--" + name + " only applies with --shape");
-  if (shape_options.segments || shape_options.max_edge_m) throw UsageError("--segments/--max-edge only apply with --shape");
-  geometry::ReadOptions ro;
-  ro.units = capsule::parse_length_unit(units);
-  return geometry::read_mesh(mesh_file, ro);
+  for (const std::string& w : geometry::surface_warnings(m)) warn(body_name() + ": " + w);
+  bounds_ = geometry::bounds(m);
+  warn_if_reference_outside();
+  return m;
+}
+
+void AeroOptions::warn_if_reference_outside() const {
+  if (!bounds_ || !reference_point_) return;
+  if (const auto w = geometry::outside_body_warning(*bounds_, *reference_point_, "moment reference (--cg)")) warn(*w);
 }
 
 std::string AeroOptions::body_name() const { return shape.empty() ? mesh_file : shape; }
@@ -156,6 +179,10 @@ aero::AeroCase AeroOptions::aero_case() const {
     throw UsageError("--ref-area and --ref-length are required (or a --case): reference quantities are never guessed");
   if (reference_required) c.ref.validate();
   c.model = aero::PressureModel::uniform(aero::parse_leeward_law(leeward));
+  if (!moments_about_nose()) {
+    reference_point_ = c.ref.point_B;
+    warn_if_reference_outside();
+  }
   return c;
 }
 

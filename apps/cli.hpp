@@ -75,6 +75,13 @@ struct AeroOptions {
   aero::ShadowOptions shadow_options() const;
   /// True if neither --cg nor a --case gave a moment reference: moments about the nose.
   bool moments_about_nose() const;
+
+ private:
+  // Once both the mesh and the moment reference are known (in either order): a warning when
+  // the reference lies outside the body.
+  void warn_if_reference_outside() const;
+  mutable std::optional<geometry::Bounds> bounds_;
+  mutable std::optional<Eigen::Vector3d> reference_point_;
 };
 
 /// The D of NASA's rate convention (rates q D/(2V), moments with S D) and where it came from:
@@ -103,9 +110,12 @@ nlohmann::json parts_json(const geometry::Mesh& mesh);
 nlohmann::json vector_json(const Eigen::Vector3d& v);
 nlohmann::json matrix_json(const Eigen::Matrix3d& m);
 
-/// Prints exactly one JSON object on stdout.
+/// A warning: "warning: MESSAGE" on stderr (once per message), and recorded for print_json.
+void warn(const std::string& message);
+
 /// Prints one JSON object on stdout; a command that registered --threads also records the number
-/// of threads its parallel loops ran on ("threads").
+/// of threads its parallel loops ran on ("threads"), and the warnings given ("warnings", an array
+/// of the messages) when there were any.
 void print_json(const nlohmann::json& j);
 
 /// `--threads N` on a command that runs parallel loops (TBB): at most N worker threads (N >= 1,

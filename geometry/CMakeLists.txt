@@ -20,6 +20,7 @@ add_library(capsule_geometry
   src/mass_properties.cpp
   src/mesh_io.cpp
   src/ray_scene.cpp
+  src/surface_checks.cpp
   $<TARGET_OBJECTS:capsule_geometry_cgal>
 )
 add_library(capsule::geometry ALIAS capsule_geometry)
@@ -28,6 +29,6 @@ target_include_directories(capsule_geometry PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(capsule_geometry
   PUBLIC capsule::common Eigen3::Eigen
-  PRIVATE capsule_warnings assimp::assimp embree nlohmann_json::nlohmann_json
+  PRIVATE capsule_warnings assimp::assimp embree nlohmann_json::nlohmann_json fmt::fmt
   # What the CGAL objects need at link time (GMP, MPFR, TBB), without its compile flags.
   $<LINK_ONLY:CGAL::CGAL> $<LINK_ONLY:CGAL::TBB_support>)

@@ -1259,3 +1259,67 @@ TEST_CASE("cli: a database run that fails leaves the folder's earlier database a
   CHECK(fs::exists(dir / "database_cg0.dml"));
   CHECK(nlohmann::json::parse(slurp(dir / "database.json"))["reference"]["cgs_m"].size() == 1);
 }
+
+TEST_CASE("cli: an open or inside-out or zero-area surface and a CG outside the body are said and not passed over", "[cli][aero]") {
+  // Issue 16, item 10: these printed coefficients (NaN L/D for a degenerate mesh) with exit 0 and
+  // no word. The references: a sphere's surface with one triangle removed has a hole, so its area
+  // vectors no longer sum to zero; with every triangle's winding reversed it encloses -V.
+  const fs::path obj = scratch_dir() / "ball.obj";
+  REQUIRE(run("mesh generate sphere --segments 24 -o " + obj.string()).code == 0);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(slurp(obj));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  std::string open_text, inverted_text;
+  bool dropped = false;
+  for (const std::string& l : lines) {
+    if (l.rfind("f ", 0) == 0) {
+      std::istringstream f(l.substr(2));
+      std::string a, b, c;
+      f >> a >> b >> c;
+      inverted_text += "f " + a + " " + c + " " + b + "\n";
+      if (!dropped) {
+        dropped = true;
+        continue;
+      }
+    } else {
+      inverted_text += l + "\n";
+    }
+    open_text += l + "\n";
+  }
+  const std::string flow = " --mach 10 --ref-area 1 --ref-length 1 --alpha-deg 0 --json";
+  const fs::path open = write_file("open.obj", open_text);
+  const Run ro = run("aero " + open.string() + flow);
+  REQUIRE(ro.code == 0);
+  CHECK_THAT(ro.err, Contains("warning: ") && Contains("open.obj: the surface is not closed"));
+  const auto jo = nlohmann::json::parse(ro.out);
+  REQUIRE(jo["warnings"].size() == 1);
+  CHECK_THAT(jo["warnings"][0].get<std::string>(), Contains("not closed"));
+
+  const fs::path inverted = write_file("inverted.obj", inverted_text);
+  const Run ri = run("aero " + inverted.string() + flow);
+  REQUIRE(ri.code == 0);
+  CHECK_THAT(ri.err, Contains("inside out"));
+
+  // The closed, outward sphere: no warning, no "warnings" key.
+  const Run rc = run("aero " + obj.string() + flow);
+  REQUIRE(rc.code == 0);
+  CHECK(rc.err.empty());
+  CHECK_FALSE(nlohmann::json::parse(rc.out).contains("warnings"));
+
+  // One degenerate triangle: nothing to integrate, exit 3 (it printed NaN L/D before).
+  const fs::path flat = write_file("flat.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                               "vertex 2 0 0\nendloop\nendfacet\nendsolid x\n");
+  const Run rf = run("aero " + flat.string() + flow);
+  CHECK(rf.code == 3);
+  CHECK_THAT(rf.err, Contains("zero area") && Contains("nothing to integrate"));
+
+  // A CG far outside the Gemini (the issue's (100, 50, -30) m).
+  const Run rg = run("aero --shape gemini --case gemini --cg 100,50,-30 --alpha-deg 0 --json");
+  REQUIRE(rg.code == 0);
+  CHECK_THAT(rg.err, Contains("moment reference") && Contains("outside the body"));
+  CHECK(nlohmann::json::parse(rg.out)["warnings"].size() == 1);
+  // The report's CG is inside: no warning.
+  CHECK(run("trim --shape gemini --case gemini").err.empty());
+}

@@ -65,6 +65,9 @@ Panels make_panels(const geometry::Mesh& mesh) {
     p.total_area_moment_B[k] += p.area_m2[i] * rxn;
     p.total_area_m2 += p.area_m2[i];
   }
+  if (!(p.total_area_m2 > 0.0))
+    throw InputError("the mesh's " + std::to_string(n) + " triangles all have zero area (coincident or collinear corners): "
+                     "nothing to integrate");
   p.triangle = std::move(order);
   return p;
 }

@@ -8,8 +8,10 @@
 // take no part in the edge and vertex counts. Vertices are compared by index, never by
 // position: two coincident vertices with different indices are not welded.
 #include <cstddef>
+#include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "capsule/geometry/mesh.hpp"
@@ -106,5 +108,18 @@ std::ostream& operator<<(std::ostream& os, const RepairReport& report);
 /// named in the report's notes (from check_mesh of the result).
 /// Throws capsule::InputError when validate_arrays(mesh) fails.
 Mesh repair_mesh(const Mesh& mesh, RepairReport* report = nullptr);
+
+/// What an aerodynamic command should say about a surface before it integrates pressures on
+/// it, found in one pass without CGAL (check_mesh is the full check): one sentence each, empty
+/// for a closed, outward surface. A surface is taken as open when its triangles' area vectors
+/// do not sum to zero (the sum is zero for any closed surface, whatever its vertices' positions,
+/// so only rounding, about 1e-16 of the area per triangle, separates it from zero; the bound is
+/// 1e-9 of the area); as inside out when it encloses a negative signed volume; and zero-area
+/// triangles are counted.
+std::vector<std::string> surface_warnings(const Mesh& mesh);
+
+/// A sentence when `point_B` lies outside the body's bounding box `body` (a CG that cannot be
+/// the body's own; `what` names the point); nullopt otherwise.
+std::optional<std::string> outside_body_warning(const Bounds& body, const Eigen::Vector3d& point_B, std::string_view what);
 
 }  // namespace capsule::geometry
