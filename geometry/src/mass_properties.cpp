@@ -66,40 +66,49 @@ struct Moments {
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
 };
 
+/// The elements of the two integrals: the tetrahedron (o, a, b, c) and the triangle (a, b, c),
+/// their measure and the divisors of their moments (Moments).
+struct Tetrahedra {
+  static constexpr double k1 = 4.0, k2 = 20.0;
+  static double measure(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    return a.dot(b.cross(c)) / 6.0;
+  }
+};
+struct Triangles {
+  static constexpr double k1 = 3.0, k2 = 12.0;
+  static double measure(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    return 0.5 * (b - a).cross(c - a).norm();
+  }
+};
+
 /// The moments about the origin of B, summed about the bounding-box centre o (for accuracy).
-template <class Measure>
-Moments element_moments(const Mesh& mesh, Measure measure_of, double k1, double k2) {
+/// The element is a type, so that its measure inlines and its divisors are constants.
+template <class Element>
+Moments element_moments(const Mesh& mesh) {
   const Eigen::Vector3d o = bbox_centre(mesh);
   Moments m;
   for (std::size_t f = 0; f < mesh.num_triangles(); ++f) {
     const Eigen::Vector3d a = mesh.corner(f, 0) - o, b = mesh.corner(f, 1) - o, c = mesh.corner(f, 2) - o;
-    const double w = measure_of(a, b, c);
+    const double w = Element::measure(a, b, c);
     const Eigen::Vector3d sum = a + b + c;
     m.measure += w;
-    m.first += w * sum / k1;
-    m.second += w / k2 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+    m.first += w * sum / Element::k1;
+    m.second += w / Element::k2 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
   }
   m.second = shift_second_moment(m.second, m.first, m.measure, o);
   m.first += m.measure * o;
   return m;
 }
 
-double tetrahedron_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  return a.dot(b.cross(c)) / 6.0;  // the tetrahedron (o, a, b, c)
-}
-double triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 }  // namespace
 
 VolumeIntegrals volume_integrals(const Mesh& mesh) {
-  const Moments m = element_moments(mesh, tetrahedron_volume, 4.0, 20.0);
+  const Moments m = element_moments<Tetrahedra>(mesh);
   return {m.measure, m.first, m.second};
 }
 
 SurfaceIntegrals surface_integrals(const Mesh& mesh) {
-  const Moments m = element_moments(mesh, triangle_area, 3.0, 12.0);
+  const Moments m = element_moments<Triangles>(mesh);
   return {m.measure, m.first, m.second};
 }
 
