@@ -10,6 +10,7 @@
 
 #include <fmt/core.h>
 
+#include "capsule/common/budget.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/units.hpp"
 #include "capsule/aero/afterbody.hpp"
@@ -149,6 +150,9 @@ void write_table(const AeroArgs& a, const aero::NewtonianSolver& solver, const a
     return v;
   };
   machs = ascending(machs, "--table-mach");
+  check_budget(BudgetKind::rows, static_cast<double>(machs.size()) * static_cast<double>(alphas.size()) *
+                                     static_cast<double>(betas.size()),
+               "table_mach", "--table-mach x --alpha-deg x --beta-deg");
   const aero::AeroTable t = aero::build_table(solver, machs, ascending(std::move(alphas), "--alpha-deg"),
                                               ascending(std::move(betas), "--beta-deg"), c);
   t.write(a.table);
@@ -158,6 +162,9 @@ void run_aero(const AeroArgs& a) {
   const aero::AeroCase c = a.in.aero_case();
   const auto alphas = parse_angle_list_deg(a.alpha_deg, "--alpha-deg");
   const auto betas = parse_angle_list_deg(a.beta_deg, "--beta-deg", 90.0);
+  const double attitudes = static_cast<double>(alphas.size()) * static_cast<double>(betas.size());
+  check_budget(BudgetKind::rows, attitudes, "alpha_deg", "--alpha-deg x --beta-deg attitudes");
+  if (!a.vtk_dir.empty()) check_budget(BudgetKind::files, attitudes, "vtk", "one surface file per attitude");
   const std::optional<aero::AfterbodyModel> model = separated_flow_model(a.afterbody);
   if (model) {
     for (double b : betas)

@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "capsule/common/angles.hpp"
+#include "capsule/common/budget.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/geometry/mesh_check.hpp"
 #include "capsule/geometry/mesh_io.hpp"
@@ -98,6 +99,21 @@ std::vector<std::string>& warnings() {
   return w;
 }
 }  // namespace
+
+void add_budget_options(CLI::App& app) {
+  for (BudgetKind kind : {BudgetKind::rows, BudgetKind::files, BudgetKind::samples, BudgetKind::points}) {
+    const std::string name(to_string(kind));
+    app.add_option_function<double>(
+           "--max-" + name,
+           [kind, name](double v) {
+             if (!(std::isfinite(v) && v > 0)) throw InputError("max_" + name, "must be a positive number, got " + number_text(v));
+             run_budget()[kind] = v;
+           },
+           fmt::format("raise (or lower) the run's limit on {} (default {:g}; README, Limits)", name, RunBudget{}[kind]))
+        ->type_name("N")
+        ->group("Run budget");
+  }
+}
 
 void warn(const std::string& message) {
   if (std::find(warnings().begin(), warnings().end(), message) != warnings().end()) return;

@@ -118,6 +118,10 @@ void warn(const std::string& message);
 /// of the messages) when there were any.
 void print_json(const nlohmann::json& j);
 
+/// The run budget's flags on the program: --max-rows, --max-files, --max-samples, --max-points
+/// (capsule/common/budget.hpp), each a positive number that replaces its limit.
+void add_budget_options(CLI::App& app);
+
 /// `--threads N` on a command that runs parallel loops (TBB): at most N worker threads (N >= 1,
 /// else InputError naming the flag), by default all cores. The limit holds from the parse to the
 /// program's exit.

@@ -100,7 +100,10 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{"capsule: hypersonic aerodynamics and flight dynamics of blunt re-entry capsules"};
   app.require_subcommand(1);
+  // The program's own flags (--config, the run budget) may also follow the subcommand.
+  app.fallthrough();
   add_config_option(app);
+  add_budget_options(app);
   add_mesh_commands(app);
   add_render_command(app);
   add_aero_commands(app);

@@ -5,6 +5,7 @@ add_library(capsule_common
   src/atomic_file.cpp
   src/csv.cpp
   src/input_file.cpp
+  src/budget.cpp
 )
 add_library(capsule::common ALIAS capsule_common)
 target_include_directories(capsule_common PUBLIC

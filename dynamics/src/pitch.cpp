@@ -13,6 +13,7 @@
 
 #include "capsule/aero/trim.hpp"
 #include "capsule/dynamics/orbit.hpp"
+#include "capsule/common/budget.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/common/interpolation.hpp"
 
@@ -311,6 +312,8 @@ void validate(const PitchOptions& o) {
   if (!(std::isfinite(o.output_interval_s) && o.output_interval_s > 0 && o.output_interval_s <= 10))
     throw InputError("output_interval_s", fmt::format("must lie in (0, 10] s, got {}", o.output_interval_s));
   require_positive(o.max_time_s, "max_time_s", "the duration limit");
+  check_budget(BudgetKind::samples, o.max_time_s / o.output_interval_s, "output_interval_s",
+               "the duration limit over the sampling interval");
 }
 
 // System: rhs(x, dx, t, torque) (the last two components, impulse and on-time, are the

@@ -15,6 +15,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "capsule/dynamics/heating.hpp"
+#include "capsule/common/budget.hpp"
 #include "capsule/common/error.hpp"
 
 namespace capsule::dynamics {
@@ -460,8 +461,9 @@ void validate(const PlanarState& s, const EntryOptions& o) {
   require_finite(o.output_interval_s, "output_interval_s");
   if (o.output_interval_s < 0.0)
     throw InputError("simulate_entry: output_interval_s must be >= 0 (0 = no sampling), got " + num(o.output_interval_s));
-  if (o.output_interval_s > 0.0 && o.max_time_s / o.output_interval_s > 1e8)
-    throw InputError("simulate_entry: output_interval_s " + num(o.output_interval_s) + " s would keep more than 1e8 samples");
+  if (o.output_interval_s > 0.0)
+    check_budget(BudgetKind::samples, o.max_time_s / o.output_interval_s, "output_interval_s",
+                 "the duration limit over the sampling interval");
   for (double level : o.altitude_events_m) require_finite(level, "an altitude event");
   require_finite(o.nose_radius_m, "the nose radius");
   if (!(o.nose_radius_m > 0.0)) throw InputError("simulate_entry: the nose radius must be > 0 m, got " + num(o.nose_radius_m));

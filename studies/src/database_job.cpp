@@ -18,6 +18,7 @@
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/database.hpp"
 #include "capsule/aero/daveml.hpp"
+#include "capsule/common/budget.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
@@ -390,6 +391,14 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   (void)aero::shard_chunks(0, shard_i, shard_n);  // the shard's own check
   const Case c = read_case(a.case_file, fs::path(a.case_file).parent_path(), CaseJob::database);
   const aero::DatabaseGrid grid = database_grid(c);
+  try {
+    const double cgs = static_cast<double>(grid.refs.size());
+    check_budget(BudgetKind::rows, static_cast<double>(grid.attitude_count()) * static_cast<double>(grid.mach.size()) * cgs,
+                 "alpha_deg", "flow.mach x flow.alpha_deg x flow.beta_deg x reference.cg_m");
+    check_budget(BudgetKind::files, 4 * cgs + 3, "cg_m", "four tables per CG and three more");
+  } catch (const InputError& e) {
+    throw InputError(a.case_file + ": " + case_key(e.field()) + ": " + e.message());
+  }
   fs::path dir(a.out_dir);
   if (a.out_dir.empty()) {
     dir = a.case_file;

@@ -1,4 +1,5 @@
 // What-if studies (issue 8): shape and CG sweeps, and the deorbit's dV and phi.
+#include "capsule/common/budget.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/studies/whatif.hpp"
 
@@ -91,6 +92,9 @@ std::size_t WhatIfCase::num_points() const {
 }
 
 void WhatIfCase::validate() const {
+  double points = 1;
+  for (const SweepAxis& a : sweep) points *= static_cast<double>(a.values.size());
+  check_budget(BudgetKind::points, points, "sweep", "the product of the swept values");
   if (body.shape.empty() == body.mesh_file.empty())
     throw InputError("body", "give either shape = \"PRESET\" or mesh = \"FILE\" (exactly one)");
   const geometry::ShapePreset* preset = nullptr;

@@ -1323,3 +1323,48 @@ TEST_CASE("cli: an open or inside-out or zero-area surface and a CG outside the 
   // The report's CG is inside: no warning.
   CHECK(run("trim --shape gemini --case gemini").err.empty());
 }
+
+TEST_CASE("cli: work beyond the run budget is refused up front naming the flag and the limit", "[cli][budget]") {
+  // Issue 16, item 5: each list was capped, their product not (3.9 GB from two lists), a
+  // database of 2.5e9 rows was accepted, `pitch --output-interval-s 1e-6` wrote 3 GB. The limits
+  // are exact: the reference is the count the flags ask for (5 x 5 = 25 attitudes).
+  const std::string sphere = "aero --shape sphere --segments 24 --mach 10 --ref-area 1 --ref-length 1 ";
+  const std::string grid = "--alpha-deg 0:40:10 --beta-deg 0:8:2";  // 5 x 5
+  CHECK(run(sphere + grid + " --max-rows 25").code == 0);
+  const Run over = run(sphere + grid + " --max-rows 24");
+  CHECK(over.code == 3);
+  CHECK(count_lines(over.err) == 1);
+  CHECK_THAT(over.err, Contains("--alpha-deg: 25 rows") && Contains("budget of 24 rows") && Contains("--max-rows"));
+  // The program's flags may come before the subcommand too.
+  CHECK(run("--max-rows 24 " + sphere + grid).code == 3);
+  const fs::path vtk = scratch_dir() / "budget_vtk";
+  fs::create_directories(vtk);
+  const Run files = run(sphere + grid + " --vtk " + vtk.string() + " --max-files 24");
+  CHECK(files.code == 3);
+  CHECK_THAT(files.err, Contains("--vtk: 25 files") && Contains("--max-files"));
+  CHECK(fs::is_empty(vtk));
+
+  expect_invalid_input({
+      {sphere + "--alpha-deg 0:1:1e-5 --beta-deg 0:1:1e-5", "--max-rows"},
+      {"pitch --output-interval-s 1e-6", "--output-interval-s"},
+      {"pitch --output-interval-s 1e-6", "--max-samples"},
+      {"--max-rows 0 version", "--max-rows"},
+      {"--max-rows nan version", "--max-rows"},
+  });
+  // A database of 1e4 x 1e4 rows: refused before its folder exists.
+  const fs::path big = write_file("db_big.toml", "name = \"x\"\ncase = \"gemini\"\n[body]\nshape = \"gemini\"\n[flow]\n"
+                                                 "mach = {start = 2, stop = 30, count = 10000}\n"
+                                                 "alpha_deg = {start = 0, stop = 180, count = 10000}\n");
+  const fs::path out = scratch_dir() / "db_big";
+  const Run db = run("database " + big.string() + " -o " + out.string());
+  CHECK(db.code == 3);
+  CHECK_THAT(db.err, Contains("db_big.toml: flow.alpha_deg: 1e+08 rows") && Contains("--max-rows"));
+  CHECK_FALSE(fs::exists(out));
+  // A what-if of 1000 x 1000 points.
+  const fs::path w = write_file("w_big.toml", "title = \"t\"\ncase = \"gemini\"\n[body]\nshape = \"gemini\"\n[sweep]\n"
+                                              "cg_x_m = {start = -1.3, stop = -1.0, count = 1000}\n"
+                                              "cg_z_m = {start = 0.0, stop = 0.05, count = 1000}\n[entry]\nenabled = false\n");
+  const Run wr = run("whatif " + w.string() + " -o " + (scratch_dir() / "w_big").string());
+  CHECK(wr.code == 3);
+  CHECK_THAT(wr.err, Contains("[sweep]: 1e+06 points") && Contains("--max-points"));
+}
