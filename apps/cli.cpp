@@ -52,6 +52,9 @@ geometry::ShapeValues ShapeOptions::overrides_for(const std::string& preset) con
 geometry::Resolution ShapeOptions::resolution() const {
   geometry::Resolution r;
   if (segments) r.azimuthal_segments = *segments;
+  // Given, it is a length: 0 is not "the default" (Resolution's own 0 means "by segments").
+  if (max_edge_m && !(std::isfinite(*max_edge_m) && *max_edge_m > 0))
+    throw InputError("max_edge", "must be a positive length in metres (got " + number_text(*max_edge_m) + ")");
   if (max_edge_m) r.max_edge_m = *max_edge_m;
   return r;
 }
@@ -99,6 +102,22 @@ std::vector<std::string>& warnings() {
   return w;
 }
 }  // namespace
+
+void refuse_empty_and_nan_values(CLI::App& app) {
+  for (CLI::Option* o : app.get_options([](const CLI::Option* o) { return o->get_expected_min() > 0; })) {
+    const std::string name = o->get_name();
+    // An impossible value is invalid input (exit 3), as the flags' own checks report it.
+    o->check(CLI::Validator(
+        [name](std::string& text) -> std::string {
+          if (text.empty()) throw InputError(name + ": an empty value");
+          const std::optional<double> x = number_from_text(text);
+          if (x && std::isnan(*x)) throw InputError(name + ": NaN is not a value ('" + text + "')");
+          return "";
+        },
+        "", "value"));
+  }
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) refuse_empty_and_nan_values(*sub);
+}
 
 void add_budget_options(CLI::App& app) {
   for (BudgetKind kind : {BudgetKind::rows, BudgetKind::files, BudgetKind::samples, BudgetKind::points}) {
@@ -209,14 +228,9 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) 
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      const double x = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument("bad");
-      v.push_back(x);
-    } catch (const std::exception&) {
-      throw InputError(flag + ": '" + item + "' is not a finite number (expected X,Y,Z in metres)");
-    }
+    const std::optional<double> x = number_from_text(item);
+    if (!x || !std::isfinite(*x)) throw InputError(flag + ": '" + item + "' is not a finite number (expected X,Y,Z in metres)");
+    v.push_back(*x);
   }
   if (v.size() != 3)
     throw InputError(flag + " needs three numbers X,Y,Z in metres (got " + std::to_string(v.size()) + ")");
@@ -244,8 +258,8 @@ std::vector<double> parse_angle_list_deg(const std::string& text, const std::str
   std::vector<double> rad;
   for (double d : parse_number_list(text, flag, "degrees")) {
     if (std::abs(d) > limit_deg)
-      throw InputError(flag + ": " + std::to_string(d) + " deg is outside -" + std::to_string(int(limit_deg)) + ".." +
-                       std::to_string(int(limit_deg)));
+      throw InputError(flag + ": " + number_text(d) + " deg is outside -" + number_text(limit_deg) + ".." +
+                       number_text(limit_deg));
     rad.push_back(d * kDeg);
   }
   return rad;

@@ -118,6 +118,11 @@ void warn(const std::string& message);
 /// of the messages) when there were any.
 void print_json(const nlohmann::json& j);
 
+/// On every option of `app` and its commands that takes a value: an empty value ('') and NaN
+/// are refused as invalid input naming the flag (exit 3). No flag means "the default" by an
+/// empty text, and NaN is no value any flag takes (inf, where a flag takes it, is given as inf).
+void refuse_empty_and_nan_values(CLI::App& app);
+
 /// The run budget's flags on the program: --max-rows, --max-files, --max-samples, --max-points
 /// (capsule/common/budget.hpp), each a positive number that replaces its limit.
 void add_budget_options(CLI::App& app);

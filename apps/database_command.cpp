@@ -3,6 +3,9 @@
 // An aerodynamic database over Mach x alpha x beta x CG from a TOML case file (docs/database.md).
 // The job (chunks, manifest, resume, shards, merge, the outputs) is studies::run_database
 // (capsule/studies/database_job.hpp); this file reads the flags, shows the progress and prints.
+#include <charconv>
+#include <optional>
+#include <string_view>
 #include <unistd.h>
 
 #include <chrono>
@@ -79,10 +82,20 @@ class Progress {
 void run_database(const DatabaseArgs& a) {
   studies::DatabaseRequest rq;
   if (!a.shard.empty()) {
-    unsigned long long i = 0, n = 0;
-    char slash = 0;
-    std::istringstream is(a.shard);
-    if (!(is >> i >> slash >> n) || slash != '/' || !is.eof() || n == 0 || i >= n)
+    // Digits only on both sides: a sign or a space would read as a huge unsigned number.
+    auto count = [](std::string_view t) -> std::optional<unsigned long long> {
+      unsigned long long v = 0;
+      if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return std::nullopt;
+      const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
+      return v;
+    };
+    const std::string_view text(a.shard);
+    const std::size_t slash = text.find('/');
+    const auto i_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(0, slash));
+    const auto n_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(slash + 1));
+    const unsigned long long i = i_.value_or(0), n = n_.value_or(0);
+    if (!i_ || !n_ || n == 0 || i >= n)
       throw InputError("--shard: expected I/N with 0 <= I < N (e.g. 3/8, or ${SLURM_ARRAY_TASK_ID}/8), got '" + a.shard + "'");
     rq.shard_index = i;
     rq.shard_count = n;

@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
   add_whatif_command(app);
   add_report_command(app);
   add_version_command(app);
+  refuse_empty_and_nan_values(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

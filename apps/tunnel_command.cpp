@@ -45,7 +45,7 @@ struct TunnelArgs {
   std::string afterbody = "newtonian";
   double vbar_ratio = 1.0;
   double flight_q_Pa = 20000.0, flight_V_mps = 3300.0, flight_Iy = 2845.0;
-  int check_tables = 0;
+  std::optional<int> check_tables;
   std::string csv, plot;
   bool json = false;
 };
@@ -105,11 +105,16 @@ void run_tunnel(const TunnelArgs& a) {
   campaign.seed = a.seed;
   campaign.run.noise_rad = a.noise_deg * kDeg;
   campaign.run.cycles = a.cycles;
+  if (a.sample_rate_hz && !(std::isfinite(*a.sample_rate_hz) && *a.sample_rate_hz > 0))
+    throw InputError("sample_rate_hz", "must be a positive rate in Hz (leave it out for 100 samples per period), got " +
+                                           number_text(*a.sample_rate_hz));
   if (a.sample_rate_hz) campaign.run.sample_rate_hz = *a.sample_rate_hz;
   if (a.frequency_hz) campaign.run.forcing_omega_rad_s = 2 * kPi * *a.frequency_hz;
   campaign.scale = a.scale;
   campaign.vbar_ratio = a.vbar_ratio;
-  campaign.check_points = a.check_tables;
+  if (a.check_tables && *a.check_tables < 1)
+    throw InputError("check_tables", "must be at least 1 point (leave it out for no check), got " + std::to_string(*a.check_tables));
+  campaign.check_points = a.check_tables.value_or(0);
   const wt::CampaignResult cr = wt::run_campaign(body, c, model, s, ms, mount, campaign);
   const double theta_s = cr.theta_static_rad;
   const auto& first_free = cr.first_free;
@@ -232,7 +237,7 @@ void run_tunnel(const TunnelArgs& a) {
   if (j.contains("table_check"))
     fmt::print("  tables against the panel model at {} points: front C_m within {:.2e} (range {:.3g}), afterbody C_m within "
                "{:.2e} (range {:.3g})\n",
-               a.check_tables, j["table_check"]["max_front_Cm_error"].get<double>(),
+               a.check_tables.value_or(0), j["table_check"]["max_front_Cm_error"].get<double>(),
                j["table_check"]["front_Cm_range"].get<double>(), j["table_check"]["max_afterbody_Cm_error"].get<double>(),
                j["table_check"]["afterbody_Cm_range"].get<double>());
   fmt::print("  similarity: k tunnel {:.4g}, k flight {:.4g} (q {} Pa, V {} m/s, I {} kg m^2)\n", j["k"].get<double>(),

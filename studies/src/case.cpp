@@ -60,16 +60,10 @@ std::string whatif_message(const InputError& e) {
 std::vector<double> parse_number_list(std::string_view text_view, std::string_view field, const std::string& unit) {
   const std::string text(text_view);
   auto number = [&](const std::string& s) {
-    double x = 0.0;
-    try {
-      std::size_t used = 0;
-      x = std::stod(s, &used);
-      if (used != s.size()) throw std::invalid_argument("bad");
-    } catch (const std::exception&) {
-      throw InputError(field, "'" + s + "' is not a number (expected a,b,c or start:stop:step in " + unit + ")");
-    }
-    if (!std::isfinite(x)) throw InputError(field, "'" + s + "' is not a finite number");
-    return x;
+    const std::optional<double> x = number_from_text(s);
+    if (!x) throw InputError(field, "'" + s + "' is not a number (expected a,b,c or start:stop:step in " + unit + ")");
+    if (!std::isfinite(*x)) throw InputError(field, "'" + s + "' is not a finite number");
+    return *x;
   };
   std::vector<double> values;
   if (!text.empty() && (text.back() == ',' || text.front() == ',')) throw InputError(field, "empty item in '" + text + "'");

@@ -1368,3 +1368,45 @@ TEST_CASE("cli: work beyond the run budget is refused up front naming the flag a
   CHECK(wr.code == 3);
   CHECK_THAT(wr.err, Contains("[sweep]: 1e+06 points") && Contains("--max-points"));
 }
+
+TEST_CASE("cli: messages name the real problem and values that slipped through are refused", "[cli]") {
+  // Issue 16, item 11: each of these misled or was accepted before.
+  const std::string sphere = "aero --shape sphere --segments 16 --ref-area 1 --ref-length 1 ";
+  // Numbers are echoed as their shortest text: not 309 digits, not "0.000000".
+  const Run huge = run(sphere + "--mach 10 --alpha-deg 1e308");
+  CHECK(huge.code == 3);
+  CHECK_THAT(huge.err, Contains("--alpha-deg: 1e+308 deg is outside -180..180"));
+  CHECK(huge.err.size() < 120);
+  const Run tiny = run(sphere + "--mach 4.9e-324");
+  CHECK(tiny.code == 3);
+  CHECK_THAT(tiny.err, Contains("--mach") && Contains("got 5e-324"));
+  // A subnormal number is a number (it was "'1e-308' is not a number").
+  CHECK(run(sphere + "--mach 10 --alpha-deg 1e-308").code == 0);
+  const fs::path scan = write_file("scan.toml", "title = \"t\"\ncase = \"gemini\"\n[body]\nshape = \"gemini\"\nsegments = 24\n"
+                                                "[trim]\nscan_step_deg = 1e-12\n[entry]\nenabled = false\n");
+  const fs::path esc_case = write_file("esc.toml", "name = \"G\\u001bemini\"\ncase = \"gemini\"\n[body]\nshape = \"gemini\"\n"
+                                                   "segments = 24\n[flow]\nmach = [10]\nalpha_deg = [0, 10]\n");
+  expect_invalid_input({
+      {"database " + database_case("db_shard.toml").string() + " --shard 0/-1", "--shard"},
+      {"database " + database_case("db_shard.toml").string() + " --shard ' 1/2'", "--shard"},
+      {"database " + database_case("db_shard.toml").string() + " --shard ''", "--shard: an empty value"},
+      {"database /dev/zero", "/dev/zero: is not a regular file"},
+      {"mesh generate gemini --max-edge 0 -o " + (scratch_dir() / "e.stl").string(), "--max-edge"},
+      {sphere + "--mach 10 --gamma ''", "--gamma: an empty value"},
+      {"deorbit --altitude-km 300 --dv-mps 100 --inclination-deg nan", "--inclination-deg: NaN"},
+      {"tunnel free --shape gemini --segments 24 --case gemini --mach 6 --q-Pa 20000 --spring 112 --damping 0.005 --sample-rate-hz 0",
+       "--sample-rate-hz"},
+      {"tunnel free --shape gemini --segments 24 --case gemini --mach 6 --q-Pa 20000 --spring 112 --damping 0.005 --check-tables -1",
+       "--check-tables"},
+      {"tunnel free --shape gemini --segments 24 --case gemini --mach 6 --q-Pa 20000 --spring 112 --damping 0.005 --check-tables 0",
+       "--check-tables"},
+      {"whatif " + scan.string() + " -o " + (scratch_dir() / "scan").string(), "scan_step_deg"},
+  });
+  // An ESC in a case's name: the DAVE-ML file stays well-formed XML.
+  const fs::path out = scratch_dir() / "esc";
+  const Run r = run("database " + esc_case.string() + " -o " + out.string());
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  pugi::xml_document doc;
+  CHECK(doc.load_file((out / "database_cg0.dml").c_str()));
+}

@@ -128,7 +128,11 @@ void TrimOptions::validate() const {
   if (!std::isfinite(alpha_min_rad) || !std::isfinite(alpha_max_rad) || !(alpha_max_rad > alpha_min_rad))
     throw InputError("alpha_range_deg", "must be A:B with finite A < B");
   if (alpha_min_rad < -3.15 || alpha_max_rad > 3.15) throw InputError("alpha_range_deg", "must lie within -180:180");
-  if (!(scan_step_rad > 0.0)) throw InputError("trim scan step must be positive");
+  if (!(std::isfinite(scan_step_rad) && scan_step_rad > 0.0)) throw InputError("scan_step_deg", "must be positive");
+  // Each scan step is an attitude solved: a step that makes more than a million is a slip.
+  if ((alpha_max_rad - alpha_min_rad) / scan_step_rad > 1e6)
+    throw InputError("scan_step_deg", "makes more than a million scan steps over the range (" +
+                                          number_text(scan_step_rad / kDeg) + " deg)");
 }
 
 TrimAnalysis find_trims(const NewtonianSolver& solver, double beta, const AeroCase& c, const TrimOptions& o) {

@@ -122,17 +122,24 @@ void check_writable(const AeroTable& t, const std::string& where) {
 
 // Small builders over pugixml (which escapes text and attributes).
 pugi::xml_node add(pugi::xml_node parent, const char* name) { return parent.append_child(name); }
+/// Text XML 1.0 can hold: the C0 control characters other than tab, newline and carriage
+/// return are not allowed even as references, so they become '?' (a case name with an ESC).
+std::string xml_safe(std::string t) {
+  for (char& c : t)
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') c = '?';
+  return t;
+}
 pugi::xml_node add(pugi::xml_node parent, const char* name, const std::string& text) {
   pugi::xml_node n = parent.append_child(name);
-  n.text().set(text.c_str());
+  n.text().set(xml_safe(text).c_str());
   return n;
 }
 void attr(pugi::xml_node n, const char* name, const std::string& value) {
-  n.append_attribute(name).set_value(value.c_str());
+  n.append_attribute(name).set_value(xml_safe(value).c_str());
 }
 void comment(pugi::xml_node parent, const std::string& text) {
   // "--" may not appear inside an XML comment.
-  std::string t = text;
+  std::string t = xml_safe(text);
   for (std::size_t p; (p = t.find("--")) != std::string::npos;) t.replace(p, 2, "- -");
   parent.append_child(pugi::node_comment).set_value(t.c_str());
 }

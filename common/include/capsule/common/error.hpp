@@ -9,8 +9,11 @@
 // "cg_m"). The programs map the field to their own vocabulary: the command line to
 // "--alpha-range-deg" (underscores to dashes, see field_as_flag), a TOML reader to
 // "[section] key". Errors about a file name the file instead and carry no field.
+#include <cctype>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -60,6 +63,18 @@ inline std::string rounded_text(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g", v);
   return buffer;
+}
+
+/// The number a text spells (the whole text; C's strtod syntax, "inf" and "nan" included), or
+/// nullopt. A value too small for a double reads as the nearest one (1e-308 is 1e-308, 1e-400
+/// is 0), one too large as +-inf: the callers' own checks (finite, positive) then name it.
+inline std::optional<double> number_from_text(std::string_view text) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
+  const std::string s(text);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return std::nullopt;
+  return v;  // ERANGE only says it under- or overflowed: v is then the nearest double or +-inf
 }
 
 /// The command-line spelling of a field: "--" and the field with '_' as '-'
