@@ -1,7 +1,8 @@
 // libFuzzer target: one of capsule's file readers on arbitrary bytes. The reader is chosen at
 // build time (CAPSULE_FUZZ_READER, see CMakeLists.txt): a mesh format (the file's extension
 // picks the reader, as for a user's file), the aerodynamic table (CSV), DAVE-ML, the damping
-// table or the afterbody table. A capsule::InputError is a correct refusal; anything else is a
+// table, the afterbody table, the case layer's TOML readers (a database case, a what-if case, a
+// command's --config file) or the list parser of flags and case strings ("0:180:1,13"). A capsule::InputError is a correct refusal; anything else is a
 // finding: a crash, a sanitizer report, another exception, a run past libFuzzer's -timeout or
 // memory past its -rss_limit_mb.
 #include <unistd.h>
@@ -18,7 +19,9 @@
 #include "capsule/aero/daveml.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/input_file.hpp"
 #include "capsule/geometry/mesh_io.hpp"
+#include "capsule/studies/case.hpp"
 
 namespace fs = std::filesystem;
 
@@ -45,6 +48,12 @@ void read(const fs::path& file) {
   else if (reader == "daveml") (void)capsule::aero::DaveMLModel::read(file);
   else if (reader == "damping_table") (void)capsule::aero::DampingTable::read(file);
   else if (reader == "afterbody_table") (void)capsule::aero::AfterbodyTable::read(file);
+  else if (reader == "case_database") (void)capsule::studies::read_case(file, scratch(), capsule::studies::CaseJob::database);
+  else if (reader == "case_whatif") (void)capsule::studies::read_case(file, scratch(), capsule::studies::CaseJob::whatif);
+  else if (reader == "config")
+    (void)capsule::studies::read_command_config(file, {{"aero"}, {"trim"}, {"mesh"}, {"mesh", "check"}, {"mesh", "generate"}});
+  else if (reader == "number_list")
+    (void)capsule::studies::parse_number_list(capsule::read_input_file(file, "list", 1 << 20), "list", "deg");
   else (void)capsule::geometry::read_mesh(file);
 }
 
