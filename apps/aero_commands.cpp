@@ -23,6 +23,7 @@
 #include "capsule/aero/vtk.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -30,29 +31,7 @@ namespace capsule::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-nlohmann::json coefficients_json(const aero::Coefficients& c) {
-  return {{"CA", c.CA}, {"CY", c.CY}, {"CN", c.CN}, {"Cl", c.Cl}, {"Cm", c.Cm}, {"Cn", c.Cn},
-          {"CL", c.CL}, {"CD", c.CD}, {"CC", c.CC}, {"L_over_D", number_or_null(c.L_over_D)},
-          {"x_cp_m", number_or_null(c.x_cp_m)}, {"delta_cp_deg", c.delta_cp_rad / kDeg}};
-}
-
-nlohmann::json result_json(const aero::AeroResult& r) {
-  nlohmann::json j = coefficients_json(r.total);
-  j["mach"] = number_or_null(r.mach);  // null with mach_infinite for M -> infinity
-  j["mach_infinite"] = std::isinf(r.mach);
-  j["alpha_deg"] = capsule::degrees_as_given(r.attitude.alpha_rad);  // as the user wrote it
-  j["beta_deg"] = capsule::degrees_as_given(r.attitude.beta_rad);
-  j["cp_max"] = r.cp_max;
-  j["wetted_fraction"] = r.wetted_fraction;
-  nlohmann::json parts = nlohmann::json::object();
-  for (std::size_t k = 0; k < aero::kNumParts; ++k)
-    if (r.parts[k]) parts[std::string(geometry::to_string(geometry::kAllParts[k]))] = coefficients_json(*r.parts[k]);
-  j["parts"] = parts;
-  return j;
-}
+using studies::number_or_null;
 
 nlohmann::json case_json(const AeroOptions& o, const aero::AeroCase& c) {
   return {{"body", o.body_name()},
@@ -66,7 +45,6 @@ nlohmann::json case_json(const AeroOptions& o, const aero::AeroCase& c) {
           {"leeward", o.leeward}};
 }
 
-std::string fmt_mach(double m) { return std::isinf(m) ? "inf" : fmt::format("{:g}", m); }
 
 // ---- aero -------------------------------------------------------------------------------
 
@@ -88,48 +66,6 @@ std::optional<aero::AfterbodyModel> separated_flow_model(const std::string& text
   aero::AfterbodyModel m = aero::parse_afterbody_model(text);
   if (m.kind == aero::AfterbodyModel::Kind::newtonian) return std::nullopt;
   return m;
-}
-
-// One ParaView surface file per case: DIR/case_M<mach>_a<alpha>_b<beta>.vtp.
-void write_vtk_cases(const fs::path& dir, const geometry::Mesh& mesh, const aero::NewtonianSolver& solver,
-                     const aero::AeroCase& c, const std::vector<aero::Attitude>& atts) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError("--vtk " + dir.string() + ": cannot create that folder");
-  for (const auto& att : atts) {
-    const aero::ShadowMask mask = solver.shadow(att);
-    const std::vector<double> cp = aero::panel_cp(solver.panels(), mask, c.flow, c.model);
-    const std::vector<float> w = mask.wetted_fraction(solver.panels());
-    const std::string name = fmt::format("case_M{}_a{:g}_b{:g}.vtp", fmt_mach(c.flow.mach), att.alpha_rad / kDeg,
-                                         att.beta_rad / kDeg);
-    aero::VtkCaseInfo info;
-    info.title = fmt::format("capsule aero: M {} alpha {:g} deg beta {:g} deg Cp_max {}", fmt_mach(c.flow.mach),
-                             att.alpha_rad / kDeg, att.beta_rad / kDeg, aero::cp_max(c.flow));
-    info.values = {{"alpha_deg", capsule::degrees_as_given(att.alpha_rad)},
-                   {"beta_deg", capsule::degrees_as_given(att.beta_rad)},
-                   {"cp_max", aero::cp_max(c.flow)}};
-    aero::write_surface_vtk(dir / name, mesh, solver.panels(), cp, w, info);
-  }
-}
-
-void write_csv_atomically(const fs::path& path, const std::vector<aero::AeroResult>& results) {
-  {
-    std::ostringstream out;
-    out.precision(10);
-    out << "mach,alpha_deg,beta_deg,part,CA,CY,CN,Cl,Cm,Cn,CL,CD,CC,L_over_D,x_cp_m,wetted_fraction\n";
-    auto row = [&](const aero::AeroResult& r, const std::string& part, const aero::Coefficients& c) {
-      out << fmt_mach(r.mach) << "," << capsule::degrees_as_given(r.attitude.alpha_rad) << ","
-          << capsule::degrees_as_given(r.attitude.beta_rad) << "," << part
-          << "," << c.CA << "," << c.CY << "," << c.CN << "," << c.Cl << "," << c.Cm << "," << c.Cn << "," << c.CL << ","
-          << c.CD << "," << c.CC << "," << c.L_over_D << "," << c.x_cp_m << "," << r.wetted_fraction << "\n";
-    };
-    for (const auto& r : results) {
-      row(r, "total", r.total);
-      for (std::size_t k = 0; k < aero::kNumParts; ++k)
-        if (r.parts[k]) row(r, std::string(geometry::to_string(geometry::kAllParts[k])), *r.parts[k]);
-    }
-    capsule::write_file_atomically(path, out.str());
-  }
 }
 
 // The aerodynamic table (docs/aero.md) over --table-mach x --alpha-deg x --beta-deg: the
@@ -195,14 +131,14 @@ void run_aero(const AeroArgs& a) {
     if (a.derivatives)
       for (const auto& att : atts) derivs.push_back(aero::static_derivatives(*solver, att, c));
   }
-  if (!a.csv.empty()) write_csv_atomically(a.csv, results);
-  if (!a.vtk_dir.empty()) write_vtk_cases(a.vtk_dir, mesh, *solver, c, atts);
+  if (!a.csv.empty()) capsule::write_file_atomically(a.csv, studies::aero_results_csv(results));
+  if (!a.vtk_dir.empty()) aero::write_vtk_cases(a.vtk_dir, mesh, *solver, c, atts);
   if (!a.table.empty()) write_table(a, *solver, c, alphas, betas);
 
   if (a.json) {
     nlohmann::json cases = nlohmann::json::array();
     for (std::size_t i = 0; i < results.size(); ++i) {
-      nlohmann::json j = result_json(results[i]);
+      nlohmann::json j = studies::result_json(results[i]);
       if (a.derivatives) {
         j["Cm_alpha_per_rad"] = derivs[i].Cm_alpha;
         j["CL_alpha_per_rad"] = derivs[i].CL_alpha;
@@ -219,7 +155,7 @@ void run_aero(const AeroArgs& a) {
     return;
   }
   fmt::print("{}: {} panels, M {}, Cp_max {:.5f} ({}), S {:g} m^2, c {:g} m, afterbody {}\n", a.in.body_name(),
-             mesh.num_triangles(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
+             mesh.num_triangles(), aero::mach_text(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
              c.ref.area_m2, c.ref.length_m, model ? aero::to_string(*model) : "newtonian");
   if (a.in.moments_about_nose())
     fmt::print("moments about the nose (no --cg given)\n");
@@ -288,7 +224,7 @@ void run_trim(const TrimArgs& a) {
   if (a.json) {
     nlohmann::json trims = nlohmann::json::array();
     for (const auto& p : t.trims) {
-      nlohmann::json j = result_json(p.result);
+      nlohmann::json j = studies::result_json(p.result);
       j["stable"] = p.stable;
       j["Cm_alpha_per_rad"] = p.derivatives.Cm_alpha;
       j["CL_alpha_per_rad"] = p.derivatives.CL_alpha;
@@ -310,7 +246,7 @@ void run_trim(const TrimArgs& a) {
     return;
   }
   fmt::print("{}: M {}, Cp_max {:.5f} ({}), beta {:g} deg, CG ({:g}, {:g}, {:g}) m, S {:g} m^2, c {:g} m\n",
-             a.in.body_name(), fmt_mach(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
+             a.in.body_name(), aero::mach_text(c.flow.mach), aero::cp_max(c.flow), aero::to_string(c.flow.cp_max_law),
              a.beta_deg, c.ref.point_B.x(), c.ref.point_B.y(), c.ref.point_B.z(), c.ref.area_m2, c.ref.length_m);
   if (model) fmt::print("afterbody {}: the stable trim nearest alpha 0\n", aero::to_string(*model));
   if (t.trims.empty()) fmt::print("no {}trim (C_m = 0) in alpha {}\n", model ? "stable " : "", a.alpha_range_deg);

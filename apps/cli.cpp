@@ -223,20 +223,6 @@ aero::AeroCase AeroOptions::aero_case() const {
 
 aero::ShadowOptions AeroOptions::shadow_options() const { return aero::parse_shadow_options(shadow); }
 
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const std::optional<double> x = number_from_text(item);
-    if (!x || !std::isfinite(*x)) throw InputError(flag + ": '" + item + "' is not a finite number (expected X,Y,Z in metres)");
-    v.push_back(*x);
-  }
-  if (v.size() != 3)
-    throw InputError(flag + " needs three numbers X,Y,Z in metres (got " + std::to_string(v.size()) + ")");
-  return {v[0], v[1], v[2]};
-}
-
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag, const std::string& unit) {
   try {
     return studies::parse_number_list(text, "list", unit);
@@ -252,17 +238,6 @@ Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mes
     return {*given_m, "--diameter"};
   }
   return {geometry::max_diameter_normal_to_x_m(mesh), "mesh: twice the largest distance of a vertex from the x_B axis"};
-}
-
-std::vector<double> parse_angle_list_deg(const std::string& text, const std::string& flag, double limit_deg) {
-  std::vector<double> rad;
-  for (double d : parse_number_list(text, flag, "degrees")) {
-    if (std::abs(d) > limit_deg)
-      throw InputError(flag + ": " + number_text(d) + " deg is outside -" + number_text(limit_deg) + ".." +
-                       number_text(limit_deg));
-    rad.push_back(d * kDeg);
-  }
-  return rad;
 }
 
 }  // namespace capsule::cli

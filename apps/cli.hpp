@@ -14,6 +14,7 @@
 #include "capsule/aero/solver.hpp"
 #include "capsule/geometry/mesh.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "capsule/studies/case.hpp"
 
 namespace capsule::cli {
 
@@ -93,12 +94,9 @@ struct Diameter {
 };
 Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mesh& mesh);
 
-/// Parses "X,Y,Z" (three finite numbers); InputError naming `flag` otherwise.
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag);
-/// Parses an angle list in degrees: comma-separated items, each a number or a range
-/// "start:stop:step" (inclusive of stop when it falls on the grid), returned in radians; InputError naming `flag` for NaN, an empty
-/// list, a zero or wrong-signed step, or |angle| > `limit_deg`.
-std::vector<double> parse_angle_list_deg(const std::string& text, const std::string& flag, double limit_deg = 180.0);
+/// "X,Y,Z" and angle lists in degrees: the case layer's parsers (studies/case.hpp).
+using studies::parse_angle_list_deg;
+using studies::parse_vector3;
 
 /// Parses a list of numbers: comma-separated items, each a number or a range "start:stop:step"
 /// (inclusive of stop when it falls on the grid); InputError naming `flag` (and `unit` in the

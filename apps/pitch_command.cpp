@@ -14,6 +14,7 @@
 #include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "pitch_plot.hpp"
@@ -24,7 +25,7 @@ namespace {
 using namespace capsule::dynamics;
 constexpr double km = 1e3;
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using studies::number_or_null;
 
 struct PitchArgs {
   std::string scenario = "gemini-xii";

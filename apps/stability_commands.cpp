@@ -16,6 +16,7 @@
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -23,7 +24,7 @@ namespace capsule::cli {
 namespace {
 
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using studies::number_or_null;
 
 struct DerivsArgs {
   AeroOptions in;

@@ -91,6 +91,40 @@ std::vector<double> parse_number_list(std::string_view text_view, std::string_vi
   return values;
 }
 
+Eigen::Vector3d parse_vector3(std::string_view text_sv, std::string_view flag_sv) {
+  const std::string text(text_sv);
+  const std::string flag(flag_sv);
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const std::optional<double> x = number_from_text(item);
+    if (!x || !std::isfinite(*x)) throw InputError(flag + ": '" + item + "' is not a finite number (expected X,Y,Z in metres)");
+    v.push_back(*x);
+  }
+  if (v.size() != 3)
+    throw InputError(flag + " needs three numbers X,Y,Z in metres (got " + std::to_string(v.size()) + ")");
+  return {v[0], v[1], v[2]};
+}
+
+std::vector<double> parse_angle_list_deg(std::string_view text, std::string_view flag_sv, double limit_deg) {
+  const std::string flag(flag_sv);
+  std::vector<double> rad;
+  std::vector<double> deg;
+  try {
+    deg = parse_number_list(text, "list", "degrees");
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.message());
+  }
+  for (double d : deg) {
+    if (std::abs(d) > limit_deg)
+      throw InputError(flag + ": " + number_text(d) + " deg is outside -" + number_text(limit_deg) + ".." +
+                       number_text(limit_deg));
+    rad.push_back(d * kDeg);
+  }
+  return rad;
+}
+
 namespace {
 
 constexpr double km = 1e3;

@@ -37,7 +37,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double km = 1e3;
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // ---- the effective case as JSON --------------------------------------------------------------
 

@@ -7,7 +7,7 @@ set(capsule_fuzz_readers
   "mesh_stl|stl|.stl" "mesh_obj|obj|.obj" "mesh_ply|ply|.ply" "mesh_off|off|.off" "mesh_glb|glb|.glb"
   "mesh_gltf|gltf|.gltf" "aero_table|aero_table|.csv" "daveml|daveml|.dml" "damping_table|damping_table|.csv"
   "afterbody_table|afterbody_table|.csv" "case_database|case_database|.toml" "case_whatif|case_whatif|.toml"
-  "config|config|.toml" "number_list|number_list|.txt")
+  "config|config|.toml" "number_list|number_list|.txt" "vector3|vector3|.txt")
 add_custom_target(fuzz_targets)
 foreach(entry IN LISTS capsule_fuzz_readers)
   string(REPLACE "|" ";" parts "${entry}")

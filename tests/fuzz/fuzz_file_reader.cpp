@@ -2,7 +2,8 @@
 // build time (CAPSULE_FUZZ_READER, see CMakeLists.txt): a mesh format (the file's extension
 // picks the reader, as for a user's file), the aerodynamic table (CSV), DAVE-ML, the damping
 // table, the afterbody table, the case layer's TOML readers (a database case, a what-if case, a
-// command's --config file) or the list parser of flags and case strings ("0:180:1,13"). A capsule::InputError is a correct refusal; anything else is a
+// command's --config file), the list parser of flags and case strings ("0:180:1,13") or the
+// vector parser ("X,Y,Z"). A capsule::InputError is a correct refusal; anything else is a
 // finding: a crash, a sanitizer report, another exception, a run past libFuzzer's -timeout or
 // memory past its -rss_limit_mb.
 #include <unistd.h>
@@ -54,6 +55,7 @@ void read(const fs::path& file) {
     (void)capsule::studies::read_command_config(file, {{"aero"}, {"trim"}, {"mesh"}, {"mesh", "check"}, {"mesh", "generate"}});
   else if (reader == "number_list")
     (void)capsule::studies::parse_number_list(capsule::read_input_file(file, "list", 1 << 20), "list", "deg");
+  else if (reader == "vector3") (void)capsule::studies::parse_vector3(capsule::read_input_file(file, "vector", 1 << 20), "--cg");
   else (void)capsule::geometry::read_mesh(file);
 }
 

@@ -74,6 +74,8 @@ FlowCondition with_cp_max_law(FlowCondition flow, std::string_view text) {
   return flow;
 }
 
+std::string mach_text(double mach) { return std::isinf(mach) ? "inf" : rounded_text(mach); }
+
 std::string to_string(CpMaxLaw law) {
   switch (law) {
     case CpMaxLaw::newtonian: return "newtonian";

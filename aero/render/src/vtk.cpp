@@ -9,6 +9,10 @@
 #include <string_view>
 
 #include "capsule/aero/solver.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/units.hpp"
+
+#include <fmt/core.h>
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 
@@ -219,6 +223,27 @@ void write_surface_vtk(const std::filesystem::path& path, const geometry::Mesh& 
     throw InputError(path.string() + ": unsupported surface format '" + e + "' (use .vtp or .vtk)");
   const CellArrays c = by_triangle(mesh, panels, cp, wetted_fraction, path);
   capsule::write_file_atomically(path, e == ".vtp" ? xml_text(mesh, c, info) : legacy_text(mesh, c, info));
+}
+
+void write_vtk_cases(const std::filesystem::path& dir, const geometry::Mesh& mesh, const NewtonianSolver& solver,
+                     const AeroCase& c, const std::vector<Attitude>& atts) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw InputError("vtk", dir.string() + ": cannot create that folder");
+  for (const auto& att : atts) {
+    const ShadowMask mask = solver.shadow(att);
+    const std::vector<double> cp = panel_cp(solver.panels(), mask, c.flow, c.model);
+    const std::vector<float> w = mask.wetted_fraction(solver.panels());
+    const std::string name = fmt::format("case_M{}_a{:g}_b{:g}.vtp", mach_text(c.flow.mach), att.alpha_rad / kDeg,
+                                         att.beta_rad / kDeg);
+    VtkCaseInfo info;
+    info.title = fmt::format("capsule aero: M {} alpha {:g} deg beta {:g} deg Cp_max {}", mach_text(c.flow.mach),
+                             att.alpha_rad / kDeg, att.beta_rad / kDeg, cp_max(c.flow));
+    info.values = {{"alpha_deg", degrees_as_given(att.alpha_rad)},
+                   {"beta_deg", degrees_as_given(att.beta_rad)},
+                   {"cp_max", cp_max(c.flow)}};
+    write_surface_vtk(dir / name, mesh, solver.panels(), cp, w, info);
+  }
 }
 
 }  // namespace capsule::aero

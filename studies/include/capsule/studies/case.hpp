@@ -134,6 +134,13 @@ std::string whatif_key(std::string_view field);
 /// error, what() otherwise.
 std::string whatif_message(const InputError& e);
 
+/// Parses "X,Y,Z" (three finite numbers); InputError whose message begins with `what` (a flag
+/// or key) otherwise.
+Eigen::Vector3d parse_vector3(std::string_view text, std::string_view what);
+/// Parses an angle list in degrees (parse_number_list), returned in radians; InputError whose
+/// message begins with `what` for a bad list or |angle| > `limit_deg`.
+std::vector<double> parse_angle_list_deg(std::string_view text, std::string_view what, double limit_deg = 180.0);
+
 /// Parses a list of numbers: comma-separated items, each a number or a range "start:stop:step"
 /// (inclusive of stop when it falls on the grid). InputError about `field` (its message with
 /// `unit` in the hint) for NaN, an empty list or item, a zero or wrong-signed step, or more than

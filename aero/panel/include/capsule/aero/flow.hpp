@@ -43,6 +43,8 @@ double cp_max(const FlowCondition& flow);
 /// Parses "newtonian", "modified" or a positive number (a given Cp_max).
 FlowCondition with_cp_max_law(FlowCondition flow, std::string_view text);
 std::string to_string(CpMaxLaw law);
+/// A Mach number as file names and summaries show it: "inf", or six significant digits ("20").
+std::string mach_text(double mach);
 
 std::ostream& operator<<(std::ostream& os, const FlowCondition& flow);
 std::ostream& operator<<(std::ostream& os, const Attitude& att);

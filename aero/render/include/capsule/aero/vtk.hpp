@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "capsule/aero/panels.hpp"
+#include "capsule/aero/solver.hpp"
+#include "capsule/aero/trim.hpp"
 #include "capsule/geometry/mesh.hpp"
 
 namespace capsule::aero {
@@ -37,6 +39,12 @@ struct VtkCaseInfo {
 void write_surface_vtk(const std::filesystem::path& path, const geometry::Mesh& mesh, const Panels& panels,
                        std::span<const double> cp, std::span<const float> wetted_fraction,
                        const VtkCaseInfo& info = {});
+
+/// One ParaView surface per attitude into `dir` (created if missing): case_M<mach>_a<alpha>_b<beta>.vtp,
+/// Cp and the wetted fraction under c's flow and pressure model. InputError of field "vtk" when
+/// the folder cannot be made.
+void write_vtk_cases(const std::filesystem::path& dir, const geometry::Mesh& mesh, const NewtonianSolver& solver,
+                     const AeroCase& c, const std::vector<Attitude>& attitudes);
 
 /// True for .vtp and .vtk (case-insensitive).
 bool is_vtk_extension(const std::filesystem::path& path);
