@@ -11,7 +11,6 @@ add_executable(capsule
   stability_commands.cpp
   tunnel_command.cpp
   pitch_command.cpp
-  pitch_plot.cpp
   database_command.cpp
   whatif_command.cpp
   report_command.cpp

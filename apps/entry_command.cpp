@@ -20,6 +20,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "orbit_args.hpp"
+#include "capsule/studies/flight_outputs.hpp"
 #include "plot.hpp"
 
 namespace capsule::cli {
@@ -48,55 +49,6 @@ struct EntryArgs {
   std::string csv, plot;
   bool json = false;
 };
-
-// One row of the time history, in the units of the CSV header.
-struct HistoryRow {
-  double t_s, H_m, V_m_s, gamma_rad, q_Pa, decel_m_s2, Re_per_m, qs_W_m2, Tws_K, range_m, Q_J_m2;
-};
-
-constexpr const char* kHistoryHeader =
-    "t_s,H_km,V_mps,gamma_deg,q_Pa,decel_g,Re_per_m,q_s_kcal_m2s,T_ws_K,range_km,Q_over_k2S_kcal_m2\n";
-
-void write_history_csv(const std::string& path, const std::vector<HistoryRow>& rows) {
-  std::ostringstream out;
-  out.precision(9);
-  out << kHistoryHeader;
-  for (const HistoryRow& r : rows)
-    out << r.t_s << ',' << r.H_m / km << ',' << r.V_m_s << ',' << r.gamma_rad / kDeg << ',' << r.q_Pa << ','
-        << r.decel_m_s2 / kStandardGravity_m_s2 << ',' << r.Re_per_m << ',' << r.qs_W_m2 / kJoulePerKcal << ','
-        << r.Tws_K << ',' << r.range_m / km << ',' << r.Q_J_m2 / kJoulePerKcal << '\n';
-  capsule::write_file_atomically(path, out.str());
-}
-
-void plot_history(const std::string& path, const std::vector<HistoryRow>& rows, const std::string& title) {
-  PlotData d{"h", {}};
-  for (const HistoryRow& r : rows)
-    d.rows.push_back({r.t_s, r.H_m / km, r.V_m_s / km, r.q_Pa / 1e3, r.qs_W_m2 / 1e6, r.Tws_K});
-  std::string t = title;
-  for (char& c : t)
-    if (c == '\'' || c == '"') c = ' ';
-  const std::string script = fmt::format(R"(set multiplot layout 2,2 title '{}'
-set grid
-unset key
-set xlabel 'V (km/s)'
-set ylabel 'altitude (km)'
-plot $h using 3:2 with lines lw 2
-set xlabel 't (s)'
-set ylabel 'altitude (km)'
-plot $h using 1:2 with lines lw 2
-set xlabel 't (s)'
-set ylabel 'dynamic pressure (kPa)'
-plot $h using 1:4 with lines lw 2
-set xlabel 't (s)'
-set ylabel 'stagnation heat flux (MW/m^2)'
-set y2label 'T_{{ws}} (K)'
-set y2tics
-set key top right
-plot $h using 1:5 with lines lw 2 title 'q_s', $h using 1:6 axes x1y2 with lines lw 2 dt 2 title 'T_{{ws}}'
-unset multiplot)",
-                                         t);
-  render_gnuplot_png(path, {d}, script, 1200, 900);
-}
 
 void run_entry(const EntryArgs& a) {
   const ReferenceOrbit o = a.orbit.orbit();
@@ -152,7 +104,7 @@ void run_entry(const EntryArgs& a) {
   j["gamma_i_deg"] = g_i / kDeg;
   j["nose_radius_m"] = a.nose_radius_m;
   j["emissivity"] = a.emissivity;
-  std::vector<HistoryRow> rows;
+  std::vector<studies::EntryHistoryRow> rows;
 
   if (!point_mass) {
     ChapmanInput in;
@@ -275,8 +227,8 @@ void run_entry(const EntryArgs& a) {
       throw InputError("--csv: the folder of '" + a.csv + "' does not exist");
   }
   if (!a.plot.empty())
-    plot_history(a.plot, rows, fmt::format("{} entry, L/D {:g}, B {:g} m2/kg", a.model, a.ld, a.ballistic_coefficient));
-  if (!a.csv.empty()) write_history_csv(a.csv, rows);
+    studies::draw_entry_figure(a.plot, rows, fmt::format("{} entry, L/D {:g}, B {:g} m2/kg", a.model, a.ld, a.ballistic_coefficient));
+  if (!a.csv.empty()) capsule::write_file_atomically(a.csv, studies::entry_history_csv(rows));
   if (a.json) {
     print_json(j);
     return;

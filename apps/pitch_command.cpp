@@ -17,7 +17,7 @@
 #include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "pitch_plot.hpp"
+#include "capsule/studies/flight_outputs.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -315,7 +315,7 @@ void run_pitch(const PitchArgs& a) {
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
                                         need_tables ? "tabulated" : "report", to_string(control));
-  if (!a.plot.empty()) plot_pitch_run(a.plot, run, an.envelope, an.slowly_varying, title);
+  if (!a.plot.empty()) studies::draw_pitch_figure(a.plot, run, an.envelope, an.slowly_varying, title);
   if (!a.csv.empty()) capsule::write_file_atomically(a.csv, pitch_history_csv(run));
   if (a.json) {
     print_json(j);

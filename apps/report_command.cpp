@@ -29,36 +29,6 @@ struct ReportArgs {
   bool json = false;
 };
 
-// A Mach label from a CSV cell, safe inside a gnuplot single-quoted string.
-std::string plot_label(const std::string& mach) {
-  std::string s;
-  for (char c : mach)
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+') s += c;
-  return "M " + (s.empty() ? std::string("?") : s);
-}
-
-// C_L, C_D, C_m and L/D over alpha, one line per Mach number, 2 x 2 panels.
-void draw_coefficients(const st::CoefficientCurves& curves, const fs::path& png) {
-  std::vector<PlotData> data;
-  std::string plots[4];
-  const char* const ylabels[4] = {"C_L", "C_D", "C_m", "L/D"};
-  for (std::size_t k = 0; k < curves.series.size(); ++k) {
-    const st::CoefficientSeries& s = curves.series[k];
-    PlotData d{fmt::format("m{}", k), {}};
-    for (std::size_t i = 0; i < s.alpha_deg.size(); ++i)
-      d.rows.push_back({s.alpha_deg[i], s.CL[i], s.CD[i], s.Cm[i], s.L_over_D[i]});
-    data.push_back(std::move(d));
-    for (int p = 0; p < 4; ++p)
-      plots[p] += fmt::format("{}$m{} using 1:{} with linespoints lw 2 pt 7 ps 0.6 title '{}'", k ? ", " : "", k, p + 2,
-                              plot_label(s.mach));
-  }
-  std::string script = "set multiplot layout 2,2 title 'aero.csv: the whole body at beta = 0'\nset grid\n"
-                       "set key left top\nset xlabel 'alpha (deg)'\n";
-  for (int p = 0; p < 4; ++p) script += fmt::format("set ylabel '{}'\nplot {}\n", ylabels[p], plots[p]);
-  script += "unset multiplot";
-  render_gnuplot_png(png, data, script, 1200, 900, "report");
-}
-
 void run_report(const ReportArgs& a) {
   const fs::path dir = a.dir;
   const fs::path index = a.output.empty() ? dir / "index.html" : fs::path(a.output);
@@ -72,7 +42,7 @@ void run_report(const ReportArgs& a) {
   if (const auto curves = st::read_coefficient_curves(folder)) {
     const fs::path png = (index.has_parent_path() ? index.parent_path() : fs::path(".")) / st::kCoefficientFigure;
     try {
-      draw_coefficients(*curves, png);
+      st::draw_coefficient_curves(*curves, png, "output");
       o.coefficient_figure = png;
     } catch (const InputError& e) {
       // No plotter: the page still has the table; it says why the figure is missing.

@@ -6,6 +6,7 @@ capsule_library(capsule_studies ALIAS studies INCLUDE ${CMAKE_CURRENT_SOURCE_DIR
   src/database_job.cpp
   src/json.cpp
   src/plot.cpp
+  src/flight_outputs.cpp
   src/whatif.cpp
   src/whatif_job.cpp
   src/report.cpp

@@ -1,6 +1,8 @@
 // The results report: one self-contained HTML page over a results folder (report.hpp).
 #include "capsule/studies/report.hpp"
 
+#include "capsule/studies/plot.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -1361,6 +1363,40 @@ ReportSummary write_report(const ResultsFolder& folder, const ReportOptions& opt
   const std::string html = report_html(folder, options, &summary);
   capsule::write_file_atomically(summary.index, html);
   return summary;
+}
+
+namespace {
+
+// A Mach label from a CSV cell, safe inside a gnuplot single-quoted string.
+std::string mach_label(const std::string& mach) {
+  std::string s;
+  for (char c : mach)
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+') s += c;
+  return "M " + (s.empty() ? std::string("?") : s);
+}
+
+}  // namespace
+
+// C_L, C_D, C_m and L/D over alpha, one line per Mach number, 2 x 2 panels.
+void draw_coefficient_curves(const CoefficientCurves& curves, const std::filesystem::path& png, std::string_view field) {
+  std::vector<PlotData> data;
+  std::string plots[4];
+  const char* const ylabels[4] = {"C_L", "C_D", "C_m", "L/D"};
+  for (std::size_t k = 0; k < curves.series.size(); ++k) {
+    const CoefficientSeries& s = curves.series[k];
+    PlotData d{fmt::format("m{}", k), {}};
+    for (std::size_t i = 0; i < s.alpha_deg.size(); ++i)
+      d.rows.push_back({s.alpha_deg[i], s.CL[i], s.CD[i], s.Cm[i], s.L_over_D[i]});
+    data.push_back(std::move(d));
+    for (int p = 0; p < 4; ++p)
+      plots[p] += fmt::format("{}$m{} using 1:{} with linespoints lw 2 pt 7 ps 0.6 title '{}'", k ? ", " : "", k, p + 2,
+                              mach_label(s.mach));
+  }
+  std::string script = "set multiplot layout 2,2 title 'aero.csv: the whole body at beta = 0'\nset grid\n"
+                       "set key left top\nset xlabel 'alpha (deg)'\n";
+  for (int p = 0; p < 4; ++p) script += fmt::format("set ylabel '{}'\nplot {}\n", ylabels[p], plots[p]);
+  script += "unset multiplot";
+  draw_gnuplot_png(png, data, script, 1200, 900, field);
 }
 
 }  // namespace capsule::studies

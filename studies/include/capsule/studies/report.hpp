@@ -105,6 +105,9 @@ void check_writable_folder(const std::filesystem::path& dir, const std::string& 
 /// other parts than "total" and of beta != 0 are skipped. InputError naming the file and
 /// line for a cell that is not a number.
 std::optional<CoefficientCurves> read_coefficient_curves(const ResultsFolder& folder);
+/// C_L, C_D, C_m and L/D over alpha, one line per Mach number, 2 x 2 panels (gnuplot, PNG).
+/// InputError about `field` when it cannot be drawn or written.
+void draw_coefficient_curves(const CoefficientCurves& curves, const std::filesystem::path& png, std::string_view field);
 
 struct ReportOptions {
   std::filesystem::path index;                       ///< the page; empty: DIR/index.html
