@@ -21,7 +21,6 @@
 #include "commands.hpp"
 #include "orbit_args.hpp"
 #include "capsule/studies/flight_outputs.hpp"
-#include "plot.hpp"
 
 namespace capsule::cli {
 namespace {

@@ -19,7 +19,6 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "orbit_args.hpp"
-#include "plot.hpp"
 
 namespace capsule::cli {
 namespace {

@@ -14,7 +14,6 @@
 #include "capsule/studies/report.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "plot.hpp"
 
 namespace capsule::cli {
 namespace {
