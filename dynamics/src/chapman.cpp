@@ -250,7 +250,9 @@ ChapmanResult solve_chapman(const ChapmanInput& in) {
       throw InputError("Chapman: no end altitude after 2e6 steps (the solution stalls; check --u-bar and --gamma-deg)");
     w.before = w.now;
     w.has_before = steps > 0;
-    const auto [u_old, u_new] = w.now.do_step(sys);
+    // Plain names, not a structured binding: the lambdas below capture them (clang 14 cannot).
+    const std::pair<double, double> step = w.now.do_step(sys);
+    const double u_old = step.first, u_new = step.second;
     State x_new;
     w.now.calc_state(u_new, x_new);
     if (!(u_new > 0) || !std::isfinite(x_new[0]) || x_new[0] <= 0)
