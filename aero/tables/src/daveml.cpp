@@ -66,13 +66,6 @@ constexpr std::array<const char*, kNumCoefs> kCoefMeanings = {
     "Crosswind-force coefficient C_C = F.y_W/(q S), wind axis y_W = (-cos a sin b, cos b, -sin a sin b) in body "
     "axes."};
 
-// The shortest text that reads back as v exactly (0.3, not 0.29999999999999999).
-std::string num(double v) {
-  char buf[48];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string part_name(int slot) { return std::string(geometry::to_string(geometry::kAllParts[slot - 1])); }
 std::string output_id(int slot, std::size_t coef) {
   return slot == 0 ? std::string(kCoefNames[coef]) : std::string(kCoefNames[coef]) + "_" + part_name(slot);
@@ -114,9 +107,9 @@ void check_writable(const AeroTable& t, const std::string& where) {
           if (slot > 0 && !t.parts_present()[slot - 1]) continue;
           for (std::size_t j = 0; j < kNumCoefs; ++j)
             if (!std::isfinite(t.at(im, ia, ib, slot, static_cast<Coef>(j))))
-              throw InputError(where + ": non-finite " + output_id(slot, j) + " at M " + num(t.mach()[im]) +
-                               ", alpha " + num(t.alpha_rad()[ia] / kDeg) + " deg, beta " +
-                               num(t.beta_rad()[ib] / kDeg) + " deg");
+              throw InputError(where + ": non-finite " + output_id(slot, j) + " at M " + number_text(t.mach()[im]) +
+                               ", alpha " + number_text(t.alpha_rad()[ia] / kDeg) + " deg, beta " +
+                               number_text(t.beta_rad()[ib] / kDeg) + " deg");
         }
 }
 
@@ -159,7 +152,7 @@ std::string number_block(const std::vector<double>& v, std::size_t per_line, con
   std::string s = "\n";
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (i % per_line == 0) s += indent;
-    s += num(v[i]);
+    s += number_text(v[i]);
     if (i + 1 < v.size()) s += (i + 1) % per_line == 0 ? ",\n" : ", ";
   }
   s += "\n" + indent.substr(0, indent.size() >= 2 ? indent.size() - 2 : 0);
@@ -325,7 +318,7 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
     attr(v, "name", c.name);
     attr(v, "varID", c.id);
     attr(v, "units", c.units);
-    attr(v, "initialValue", num(c.value));
+    attr(v, "initialValue", number_text(c.value));
     add(v, "description", c.text);
   }
 
@@ -414,15 +407,15 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
     const auto& [m, a, b] = checks[s];
     const TableSample sample = t.lookup(m, a, b);
     pugi::xml_node shot = add(check, "staticShot");
-    attr(shot, "name", "check " + std::to_string(s + 1) + ": M " + num(m) + ", alpha " + num(a / kDeg) + " deg, beta " +
-                           num(b / kDeg) + " deg" + (sample.clamped ? " (outside the table: clamped)" : ""));
+    attr(shot, "name", "check " + std::to_string(s + 1) + ": M " + number_text(m) + ", alpha " + number_text(a / kDeg) + " deg, beta " +
+                           number_text(b / kDeg) + " deg" + (sample.clamped ? " (outside the table: clamped)" : ""));
     pugi::xml_node in = add(shot, "checkInputs");
     const std::array<double, 3> values = {m, capsule::degrees_as_given(a), capsule::degrees_as_given(b)};
     for (int k = 0; k < 3; ++k) {
       pugi::xml_node sig = add(in, "signal");
       add(sig, "signalName", kInputNames[k]);
       add(sig, "signalUnits", kInputUnits[k]);
-      add(sig, "signalValue", num(values[k]));
+      add(sig, "signalValue", number_text(values[k]));
     }
     pugi::xml_node out = add(shot, "checkOutputs");
     for (const auto& [slot, j] : outputs) {
@@ -430,8 +423,8 @@ void write_daveml(const AeroTable& t, const fs::path& path, const DaveMLOptions&
       add(sig, "signalName",
           slot == 0 ? std::string(kCoefLongNames[j]) : std::string(kCoefLongNames[j]) + "_" + part_name(slot));
       add(sig, "signalUnits", "nd");
-      add(sig, "signalValue", num(sample.values[slot][j]));
-      add(sig, "tol", num(o.check_tolerance));
+      add(sig, "signalValue", number_text(sample.values[slot][j]));
+      add(sig, "tol", number_text(o.check_tolerance));
     }
   }
 
@@ -759,8 +752,8 @@ double DaveMLModel::eval(const Function& f, const std::array<double, 3>& x) {
 double DaveMLModel::evaluate(const std::string& varID, double mach, double alpha_deg, double beta_deg) const {
   const std::string file = "DAVE-ML file '" + path_.string() + "'";
   if (!std::isfinite(mach) || !std::isfinite(alpha_deg) || !std::isfinite(beta_deg))
-    throw InputError(file + ": '" + varID + "' evaluated at a non-finite point (M " + num(mach) + ", alpha " +
-                     num(alpha_deg) + " deg, beta " + num(beta_deg) + " deg)");
+    throw InputError(file + ": '" + varID + "' evaluated at a non-finite point (M " + number_text(mach) + ", alpha " +
+                     number_text(alpha_deg) + " deg, beta " + number_text(beta_deg) + " deg)");
   if (const Function* f = find(varID)) return eval(*f, {mach, alpha_deg * kDeg, beta_deg * kDeg});
   if (const auto it = constants_.find(varID); it != constants_.end()) return it->second;
   std::string list;
@@ -947,7 +940,7 @@ void write_jsbsim_aerodynamics(const AeroTable& t, const fs::path& path, const J
     add(prod, "property", "metrics/Sw-sqft");
     if (d.length) add(prod, "property", d.length);
     if (varying.empty()) {
-      add(prod, "value", num(value_at({0, 0, 0}, d.coef)));
+      add(prod, "value", number_text(value_at({0, 0, 0}, d.coef)));
       continue;
     }
     pugi::xml_node table = add(prod, "table");
@@ -964,19 +957,19 @@ void write_jsbsim_aerodynamics(const AeroTable& t, const fs::path& path, const J
       if (varying.size() >= 2) {
         const int c = varying[1];
         s += ind + "    ";
-        for (double x : axis[c]) s += "  " + num(x);
+        for (double x : axis[c]) s += "  " + number_text(x);
         for (std::size_t i = 0; i < axis[r].size(); ++i) {
           idx[r] = i;
-          s += ind + num(axis[r][i]);
+          s += ind + number_text(axis[r][i]);
           for (std::size_t jc = 0; jc < axis[c].size(); ++jc) {
             idx[c] = jc;
-            s += "  " + num(value_at(idx, d.coef));
+            s += "  " + number_text(value_at(idx, d.coef));
           }
         }
       } else {
         for (std::size_t i = 0; i < axis[r].size(); ++i) {
           idx[r] = i;
-          s += ind + num(axis[r][i]) + "  " + num(value_at(idx, d.coef));
+          s += ind + number_text(axis[r][i]) + "  " + number_text(value_at(idx, d.coef));
         }
       }
       return s + "\n          ";
@@ -989,7 +982,7 @@ void write_jsbsim_aerodynamics(const AeroTable& t, const fs::path& path, const J
         std::array<std::size_t, 3> idx{0, 0, 0};
         idx[tb] = k;
         pugi::xml_node data = add(table, "tableData", block(idx));
-        attr(data, "breakPoint", num(axis[tb][k]));
+        attr(data, "breakPoint", number_text(axis[tb][k]));
       }
     }
   }
