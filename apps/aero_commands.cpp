@@ -224,15 +224,7 @@ void run_trim(const TrimArgs& a) {
   if (a.json) {
     nlohmann::json trims = nlohmann::json::array();
     for (const auto& p : t.trims) {
-      nlohmann::json j = studies::result_json(p.result);
-      j["stable"] = p.stable;
-      j["Cm_alpha_per_rad"] = p.derivatives.Cm_alpha;
-      j["CL_alpha_per_rad"] = p.derivatives.CL_alpha;
-      j["CN_alpha_per_rad"] = p.derivatives.CN_alpha;
-      j["CA_alpha_per_rad"] = p.derivatives.CA_alpha;
-      j["Cm_alpha_error_per_rad"] = p.derivatives.Cm_alpha_error;
-      j["derivative_step_deg"] = p.derivatives.step_rad / kDeg;
-      j["x_cp_minus_cg_m"] = number_or_null(p.x_cp_minus_ref_m);
+      nlohmann::json j = studies::trim_json(p);
       trims.push_back(j);
     }
     nlohmann::json j = case_json(a.in, c);

@@ -12,6 +12,7 @@
 #include "capsule/geometry/mesh_check.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -84,24 +85,6 @@ struct CheckArgs {
   bool json = false;
 };
 
-nlohmann::json check_json(const geometry::MeshCheck& c) {
-  return {{"triangles", c.triangles},
-          {"vertices", c.vertices},
-          {"closed", c.closed()},
-          {"manifold", c.manifold()},
-          {"consistently_oriented", c.consistently_oriented()},
-          {"outward_oriented", c.outward_oriented()},
-          {"self_intersections", c.self_intersections},
-          {"degenerate_faces", c.degenerate_faces},
-          {"duplicate_faces", c.duplicate_faces},
-          {"boundary_edges", c.boundary_edges},
-          {"non_manifold_edges", c.non_manifold_edges},
-          {"non_manifold_vertices", c.non_manifold_vertices},
-          {"inconsistent_edges", c.inconsistent_edges},
-          {"connected_components", c.connected_components},
-          {"valid_solid", c.valid_solid()}};
-}
-
 void run_check(const CheckArgs& a) {
   if (a.repair && a.output.empty()) throw UsageError("--repair needs -o OUT for the repaired mesh");
   if (!a.repair && !a.output.empty()) throw UsageError("-o is only used with --repair");
@@ -137,7 +120,7 @@ void run_check(const CheckArgs& a) {
                                                         : Eigen::Vector3d::Zero();
 
   if (a.json) {
-    nlohmann::json j = check_json(check);
+    nlohmann::json j = studies::mesh_check_json(check);
     j["file"] = a.input.string();
     j["units"] = a.units;
     j["parts_from_file"] = rr.parts_from_file;
@@ -161,7 +144,7 @@ void run_check(const CheckArgs& a) {
                      {"reoriented_faces", repair->reoriented_faces},
                      {"orientation_fixed_outward", repair->orientation_fixed_outward},
                      {"notes", repair->notes},
-                     {"after", check_json(after)}};
+                     {"after", studies::mesh_check_json(after)}};
     }
     print_json(j);
     return;

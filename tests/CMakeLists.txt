@@ -72,3 +72,22 @@ add_dependencies(test_examples minimal)
 # scripts/compare-outputs (the proof that behaviour is unchanged) on folders with known changes.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME compare_outputs_selftest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_compare_outputs.py)
+
+# The Python module's tests (tests/python, pytest; issue 17), one CTest test per file, against the
+# module in <build>/python and the built program (CAPSULE_EXE) they compare with. Under the
+# sanitizers the extension would need the ASan runtime preloaded into the interpreter: there each
+# file is reported as skipped, saying so (SKIP_RETURN_CODE).
+file(GLOB capsule_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(t ${capsule_python_tests})
+  get_filename_component(n ${t} NAME_WE)
+  if(CAPSULE_SANITIZE)
+    add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -c
+             "print('skipped: the Python tests run in the release suite; under ASan the interpreter would need the sanitizer runtime preloaded'); raise SystemExit(77)")
+    set_tests_properties(python.${n} PROPERTIES SKIP_RETURN_CODE 77)
+  else()
+    add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${n} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CAPSULE_EXE=$<TARGET_FILE:capsule>;CAPSULE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endif()
+endforeach()

@@ -154,9 +154,13 @@ class Reader {
 
   /// The TOML document of `path` (a regular file of at most kMaxCaseFileBytes, `what` it is).
   toml::table parse(const fs::path& path, std::string_view what) const {
-    const std::string text = read_input_file(path, what, kMaxCaseFileBytes);
+    return parse_text(read_input_file(path, what, kMaxCaseFileBytes), path.string());
+  }
+  /// The TOML document of `text`, its positions reported as in the file `source`.
+  toml::table parse_text(std::string_view text, const std::string& source) const {
+    if (text.size() > kMaxCaseFileBytes) fail(fmt::format("the case text is larger than {} bytes", kMaxCaseFileBytes));
     try {
-      return toml::parse(text, path.string());
+      return toml::parse(text, source);
     } catch (const toml::parse_error& e) {
       fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
     }
@@ -703,16 +707,17 @@ void finish_whatif(const Reader& R, const toml::table& root, Case& cs) {
 
 }  // namespace
 
-Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
-  const Reader R(path.string());
-  const toml::table root = R.parse(path, "case file");
+namespace {
+
+/// The one reader of a case's document, from a file or a text alike.
+Case read_case_root(const Reader& R, const toml::table& root, const fs::path& folder, CaseJob job) {
   const bool db = job == CaseJob::database;
   R.check_keys(root, "the case file's top level",
                db ? std::vector<std::string>{"name", "description", "case", "body", "reference", "flow", "laws", "damping", "outputs"}
                   : std::vector<std::string>{"title", "case", "body", "reference", "flow", "laws", "trim", "damping", "curves",
                                              "entry", "sweep", "deorbit"});
   Case c;
-  c.file = path.string();
+  c.file = R.file();
   if (auto s = R.string(root, db ? "name" : "title", "")) c.name = *s;
   if (db) c.name = c.name.empty() && !root.get("name") ? "capsule database" : c.name;
   if (auto s = R.string(root, "description", "")) c.description = *s;
@@ -734,6 +739,20 @@ Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
     finish_whatif(R, root, c);
   }
   return c;
+}
+
+}  // namespace
+
+Case read_case(const fs::path& path, const fs::path& folder, CaseJob job) {
+  const Reader R(path.string());
+  const toml::table root = R.parse(path, "case file");
+  return read_case_root(R, root, folder, job);
+}
+
+Case read_case_text(std::string_view text, const std::string& name, const fs::path& folder, CaseJob job) {
+  const Reader R(name);
+  const toml::table root = R.parse_text(text, name);
+  return read_case_root(R, root, folder, job);
 }
 
 // ---- a command's --config file ------------------------------------------------------------------

@@ -40,6 +40,37 @@ nlohmann::json result_json(const aero::AeroResult& r) {
   return j;
 }
 
+nlohmann::json trim_json(const aero::TrimPoint& p) {
+  nlohmann::json j = result_json(p.result);
+  j["stable"] = p.stable;
+  j["Cm_alpha_per_rad"] = p.derivatives.Cm_alpha;
+  j["CL_alpha_per_rad"] = p.derivatives.CL_alpha;
+  j["CN_alpha_per_rad"] = p.derivatives.CN_alpha;
+  j["CA_alpha_per_rad"] = p.derivatives.CA_alpha;
+  j["Cm_alpha_error_per_rad"] = p.derivatives.Cm_alpha_error;
+  j["derivative_step_deg"] = p.derivatives.step_rad / kDeg;
+  j["x_cp_minus_cg_m"] = number_or_null(p.x_cp_minus_ref_m);
+  return j;
+}
+
+nlohmann::json mesh_check_json(const geometry::MeshCheck& c) {
+  return {{"triangles", c.triangles},
+          {"vertices", c.vertices},
+          {"closed", c.closed()},
+          {"manifold", c.manifold()},
+          {"consistently_oriented", c.consistently_oriented()},
+          {"outward_oriented", c.outward_oriented()},
+          {"self_intersections", c.self_intersections},
+          {"degenerate_faces", c.degenerate_faces},
+          {"duplicate_faces", c.duplicate_faces},
+          {"boundary_edges", c.boundary_edges},
+          {"non_manifold_edges", c.non_manifold_edges},
+          {"non_manifold_vertices", c.non_manifold_vertices},
+          {"inconsistent_edges", c.inconsistent_edges},
+          {"connected_components", c.connected_components},
+          {"valid_solid", c.valid_solid()}};
+}
+
 std::string aero_results_csv(const std::vector<aero::AeroResult>& results) {
   {
     std::ostringstream out;

@@ -94,6 +94,10 @@ struct Case {
 /// naming the file, line and key for a syntax error, an unknown key, a value of the wrong type
 /// or out of range, and the job's missing requirements.
 Case read_case(const std::filesystem::path& file, const std::filesystem::path& folder, CaseJob job);
+/// Reads a case from its TOML text, as read_case reads a file: `name` stands for the file in the
+/// messages ("NAME:LINE: key: ...") and in Case::file; a relative mesh path is taken relative to
+/// `folder`. The same reader and checks as read_case (the Python module's dicts and texts).
+Case read_case_text(std::string_view text, const std::string& name, const std::filesystem::path& folder, CaseJob job);
 
 /// One value a --config file gives (`capsule --config FILE COMMAND ...`): the case-layer field it
 /// sets, as text for the program to hand to the field's flag (field_as_flag) or positional

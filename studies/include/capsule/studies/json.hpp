@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "capsule/aero/coefficients.hpp"
+#include "capsule/aero/trim.hpp"
+#include "capsule/geometry/mesh_check.hpp"
 #include "capsule/geometry/mesh.hpp"
 
 namespace capsule::studies {
@@ -23,6 +25,11 @@ nlohmann::json coefficients_json(const aero::Coefficients& c);
 /// One attitude's result: its coefficients, mach (null for M -> infinity, with mach_infinite),
 /// alpha_deg and beta_deg as the user wrote them, cp_max, wetted_fraction and the parts'.
 nlohmann::json result_json(const aero::AeroResult& r);
+/// One trim of `capsule trim --json` (its "trims" entries): result_json and stable, the static
+/// derivatives per rad with Cm_alpha_error_per_rad and derivative_step_deg, x_cp_minus_cg_m.
+nlohmann::json trim_json(const aero::TrimPoint& p);
+/// `capsule mesh check --json`'s checks: the counts and the verdicts (closed, manifold, ...).
+nlohmann::json mesh_check_json(const geometry::MeshCheck& c);
 /// The CSV of `capsule aero --csv`: a header and, per result, the total's row and each part's.
 std::string aero_results_csv(const std::vector<aero::AeroResult>& results);
 

@@ -1,0 +1,7 @@
+"""capsule.stability: see help(capsule.stability) and docs/python.md."""
+from . import _capsule
+
+_ext = _capsule.stability
+__doc__ = _ext.__doc__
+__all__ = [n for n in dir(_ext) if not n.startswith("_")]
+globals().update({n: getattr(_ext, n) for n in __all__})

@@ -1,0 +1,1032 @@
+// capsule.flight: the atmospheres (vectorised over numpy altitudes), the deorbit and the coast
+// (TR-651 ch. 3-4), the entry by Chapman's equations (without and with the Earth's rotation) and
+// by the point mass (ch. 5), and the pitching motion along the entry, linear and nonlinear, free
+// and controlled, with its analysis (sec. 6.3). The same library calls as `capsule atmosphere`,
+// `deorbit`, `coast`, `entry` and `pitch`; the results carry the keys of their --json and the
+// histories the columns of their --csv.
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/core.h>
+#include <pybind11/stl.h>
+
+#include "aero_case.hpp"
+#include "bindings.hpp"
+#include "capsule/aero/afterbody.hpp"
+#include "capsule/aero/cases.hpp"
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/rate_derivatives.hpp"
+#include "capsule/aero/solver.hpp"
+#include "capsule/aero/table.hpp"
+#include "capsule/common/angles.hpp"
+#include "capsule/common/error.hpp"
+#include "capsule/dynamics/aero_tables.hpp"
+#include "capsule/dynamics/atmosphere.hpp"
+#include "capsule/dynamics/chapman.hpp"
+#include "capsule/dynamics/orbit.hpp"
+#include "capsule/dynamics/pitch_scenario.hpp"
+#include "capsule/dynamics/point_mass.hpp"
+#include "capsule/geometry/mesh.hpp"
+#include "capsule/geometry/shapes.hpp"
+#include "capsule/studies/flight_outputs.hpp"
+#include "capsule/studies/json.hpp"
+
+namespace capsule::python {
+namespace {
+
+using namespace capsule::dynamics;
+using json = nlohmann::json;
+using studies::number_or_null;
+constexpr double km = 1e3;
+
+py::object results_object(py::dict values, const std::string& title, const std::vector<py::ssize_t>& shape) {
+  py::tuple s(shape.size());
+  for (std::size_t i = 0; i < shape.size(); ++i) s[i] = shape[i];
+  return py::module_::import("capsule._results").attr("Results")(values, py::dict(), title, s);
+}
+
+// Columns of a history, each a vector adopted by numpy at the end.
+struct Table {
+  std::vector<std::string> keys;
+  std::vector<std::vector<double>> columns;
+  explicit Table(std::vector<std::string> k) : keys(std::move(k)), columns(keys.size()) {}
+  void add(std::initializer_list<double> row) {
+    std::size_t i = 0;
+    for (double x : row) columns[i++].push_back(x);
+  }
+  py::object results(const std::string& title) {
+    const py::ssize_t n = columns.empty() ? 0 : static_cast<py::ssize_t>(columns.front().size());
+    py::dict d;
+    for (std::size_t i = 0; i < keys.size(); ++i) d[py::str(keys[i])] = adopt(std::move(columns[i]));
+    return results_object(d, title, {n});
+  }
+};
+
+void check_finite(double x, const char* field) {
+  if (!std::isfinite(x)) throw InputError(field, "must be finite, got " + number_text(x));
+}
+
+// ---- the mission orbit and the burn (the program's OrbitArgs, keyword for flag) --------------
+
+struct OrbitKw {
+  std::optional<double> apogee_altitude_m, perigee_altitude_m, orbit_altitude_m;
+  double dv_m_s = aero::GeminiCase::deorbit_dv_m_s;
+  std::optional<double> phi_deg;
+  double inclination_deg = 30.0;
+
+  ReferenceOrbit orbit() const {
+    if (orbit_altitude_m && (apogee_altitude_m || perigee_altitude_m))
+      throw InputError("orbit_altitude_m", "give either orbit_altitude_m or apogee_altitude_m and perigee_altitude_m, "
+                                           "not both");
+    if (apogee_altitude_m.has_value() != perigee_altitude_m.has_value())
+      throw InputError("apogee_altitude_m", "apogee_altitude_m and perigee_altitude_m go together");
+    if (orbit_altitude_m) return circular_orbit(*orbit_altitude_m);
+    if (apogee_altitude_m) return orbit_from_apsides(*apogee_altitude_m, *perigee_altitude_m);
+    return orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m);
+  }
+  double inclination_rad() const {
+    if (!(std::isfinite(inclination_deg) && std::abs(inclination_deg) <= 180.0))
+      throw InputError("inclination_deg", "must lie in [-180, 180], got " + number_text(inclination_deg));
+    return inclination_deg * kDeg;
+  }
+  /// phi as given or phi*; empty when no phi* exists and none is given.
+  std::optional<RetroBurn> burn(const ReferenceOrbit& o) const {
+    RetroBurn b{dv_m_s, 0.0};
+    if (!(std::isfinite(dv_m_s) && dv_m_s > 0))
+      throw InputError("dv_m_s", "the retro increment must be a positive speed, got " + number_text(dv_m_s));
+    if (phi_deg) {
+      b.phi_rad = *phi_deg * kDeg;
+    } else {
+      const auto phi = optimal_phi_rad(o, dv_m_s);
+      if (!phi) return std::nullopt;
+      b.phi_rad = *phi;
+    }
+    validate(b);
+    return b;
+  }
+  std::string not_reaching(const ReferenceOrbit& o) const {
+    return fmt::format("does not reach the ground: dV {:.4g} m/s is below the minimum n H / 4 = {:.4g} m/s (3.11)", dv_m_s,
+                       minimum_deorbit_dv_m_s(o));
+  }
+};
+
+OrbitKw orbit_kw(std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
+                 std::optional<double> phi, double inclination) {
+  return OrbitKw{apogee, perigee, altitude, dv, phi, inclination};
+}
+
+std::vector<double> altitudes_of(py::handle obj, const char* field) {
+  std::vector<double> h = as_vector(obj, field);
+  for (double x : h) {
+    check_finite(x, field);
+    if (x < 0) throw InputError(field, "altitude " + number_text(x) + " m is below the ground");
+  }
+  return h;
+}
+
+// ---- atmosphere ------------------------------------------------------------------------------
+
+struct PyAtmosphere {
+  std::shared_ptr<const Atmosphere> atm;
+};
+
+PyAtmosphere make_py_atmosphere(const std::string& model, std::optional<double> rho0, std::optional<double> scale_height) {
+  PyAtmosphere a;
+  if (rho0 || scale_height) {
+    if (model != "exponential")
+      throw InputError("rho0_kg_m3", "rho0_kg_m3 and scale_height_m set the exponential model only, not " + model);
+    const double r = rho0.value_or(ExponentialAtmosphere::kReportRho0_kg_m3);
+    const double s = scale_height.value_or(ExponentialAtmosphere::kReportScaleHeight_m);
+    if (!(std::isfinite(r) && r > 0)) throw InputError("rho0_kg_m3", "must be a positive density, got " + number_text(r));
+    if (!(std::isfinite(s) && s > 0)) throw InputError("scale_height_m", "must be a positive length, got " + number_text(s));
+    a.atm = std::make_shared<ExponentialAtmosphere>(r, s);
+    return a;
+  }
+  a.atm = std::shared_ptr<const Atmosphere>(make_atmosphere(model, "model"));
+  return a;
+}
+
+std::vector<py::ssize_t> shape_of(const py::array& a) {
+  std::vector<py::ssize_t> s;
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s.push_back(a.shape(d));
+  return s;
+}
+
+py::array_t<double> new_array(const std::vector<py::ssize_t>& shape, const std::vector<double>& v) {
+  py::array_t<double> a{std::vector<py::ssize_t>(shape)};
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::object atmosphere_density(const PyAtmosphere& a, py::handle altitude_m) {
+  const auto h = as_doubles(altitude_m, "altitude_m");
+  std::vector<double> hv(h.data(), h.data() + h.size()), rho(hv.size());
+  for (double x : hv) check_finite(x, "altitude_m");
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < hv.size(); ++i) rho[i] = a.atm->density_kg_m3(hv[i]);
+  }
+  if (h.ndim() == 0) return py::float_(rho.front());
+  return new_array(shape_of(h), rho);
+}
+
+py::object atmosphere_state(const PyAtmosphere& a, py::handle altitude_m) {
+  const auto h = as_doubles(altitude_m, "altitude_m");
+  const std::vector<double> hv(h.data(), h.data() + h.size());
+  for (double x : hv) {
+    check_finite(x, "altitude_m");
+    if (x > a.atm->ceiling_m())
+      throw InputError("altitude_m", fmt::format("{:g} km is above the {} model's ceiling of {:g} km", x / km,
+                                                 a.atm->name(), a.atm->ceiling_m() / km));
+  }
+  std::vector<double> T(hv.size()), p(hv.size()), rho(hv.size()), c(hv.size()), mu(hv.size());
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < hv.size(); ++i) {
+      const AtmosphereState s = a.atm->state(hv[i]);
+      T[i] = s.temperature_K;
+      p[i] = s.pressure_Pa;
+      rho[i] = s.density_kg_m3;
+      c[i] = s.speed_of_sound_m_s;
+      mu[i] = s.dynamic_viscosity_Pa_s;
+    }
+  }
+  const auto shape = shape_of(h);
+  py::dict d;
+  d["altitude_m"] = new_array(shape, hv);
+  d["T_K"] = new_array(shape, T);
+  d["p_Pa"] = new_array(shape, p);
+  d["rho_kg_m3"] = new_array(shape, rho);
+  d["a_mps"] = new_array(shape, c);
+  d["mu_Pa_s"] = new_array(shape, mu);
+  return results_object(d, a.atm->name() + " atmosphere", shape);
+}
+
+// ---- deorbit and coast -------------------------------------------------------------------------
+
+py::object deorbit(const OrbitKw& a, py::handle altitudes_m) {
+  const ReferenceOrbit o = a.orbit();
+  const auto phi_opt = optimal_phi_rad(o, a.dv_m_s);
+  const auto phi_lim = phi_limit_rad(o, a.dv_m_s);
+  const auto burn = a.burn(o);
+  const auto alts = altitudes_of(altitudes_m, "altitudes_m");
+  EulerHillArrival eh;
+  if (burn) eh = euler_hill_arrival(o, *burn);
+
+  json j;
+  j["orbit"] = {{"a_km", o.semi_major_axis_m / km}, {"e", o.eccentricity}, {"n_rad_s", o.mean_motion_rad_s},
+                {"H_km", o.height_m / km}, {"Vc_kmps", o.circular_speed_m_s / km}};
+  j["dv_mps"] = a.dv_m_s;
+  j["k_nH_over_dV"] = euler_hill_k(o, a.dv_m_s);
+  j["dv_min_mps"] = minimum_deorbit_dv_m_s(o);
+  j["phi_opt_deg"] = phi_opt ? json(*phi_opt / kDeg) : json(nullptr);
+  j["phi_limit_deg"] = phi_lim ? json(*phi_lim / kDeg) : json(nullptr);
+  j["phi_deg"] = burn ? json(burn->phi_rad / kDeg) : json(nullptr);
+  j["reaches_ground"] = eh.reaches_ground;
+  auto if_reached = [&](double v) { return eh.reaches_ground ? number_or_null(v) : json(nullptr); };
+  j["nT_rad"] = if_reached(eh.nT_rad);
+  j["T_min"] = if_reached(eh.T_s / 60);
+  j["yT_km"] = if_reached(eh.y_T_m / km);
+  j["range_km"] = if_reached(eh.range_m / km);
+  j["dT_dV_eps_rad"] = if_reached(eh.dnT_d_eps_rad);
+  j["dT_dV_eps_min"] = if_reached(eh.dT_d_eps_s / 60);
+  j["dRange_dV_eps_km"] = if_reached(eh.dRange_d_eps_m / km);
+  json kep = nullptr;
+  if (burn) {
+    const KeplerArc arc = kepler_after_burn(o, *burn);
+    const auto ground = arc.at_altitude(0.0);
+    kep = {{"e", arc.eccentricity()},
+           {"apogee_radius_km", arc.apogee_radius_m() / km},
+           {"perigee_radius_km", arc.perigee_radius_m() / km},
+           {"reaches_ground", ground.has_value()},
+           {"T_min", ground ? json(ground->time_s / 60) : json(nullptr)},
+           {"range_km", ground ? json(ground->range_m / km) : json(nullptr)}};
+    json t = json::object();
+    for (double h : alts) {
+      const auto p = arc.at_altitude(h);
+      t[fmt::format("{:g}", h / km)] = p ? json(p->time_s / 60) : json(nullptr);
+    }
+    kep["t_to_altitude_min"] = t;
+  }
+  j["kepler"] = kep;
+  return from_json(j);
+}
+
+py::object coast(const OrbitKw& a, py::handle altitudes_m) {
+  const ReferenceOrbit o = a.orbit();
+  const auto burn = a.burn(o);
+  if (!burn) throw InputError("dv_m_s", a.not_reaching(o));
+  const KeplerArc arc = kepler_after_burn(o, *burn);
+  const double inc = a.inclination_rad();
+  std::vector<double> alts;
+  if (altitudes_m.is_none()) {
+    // The program's default list: the burn height (to 6 digits, as it prints it), 120 ... 80, 0 km.
+    alts = {std::stod(fmt::format("{:.6g}", o.height_m / km)) * km, 120e3, 110e3, 100e3, 90e3, 80e3, 0.0};
+  } else {
+    alts = altitudes_of(altitudes_m, "altitudes_m");
+  }
+  Table rows({"H_km", "V_kmps", "Vc_kmps", "w_kmps", "V_over_Vc", "Vrel_kmps", "Vrel_over_Vc", "gamma_deg",
+              "gamma_rel_deg", "Hdot_mps", "t_min", "range_km"});
+  for (double h : alts) {
+    const auto p = arc.at_altitude(h);
+    if (!p)
+      throw InputError("altitudes_m", fmt::format("the coast does not pass {:g} km (it descends from the burn at "
+                                                  "{:.2f} km; perigee height {:.1f} km)",
+                                                  h / km, arc.start().radius_m / km - kReportEarth.radius_m / km,
+                                                  (arc.perigee_radius_m() - kReportEarth.radius_m) / km));
+    const double r = kReportEarth.radius_m + h;
+    const double vc = std::sqrt(kReportEarth.mu_m3_s2 / r);
+    const RelativeVelocity rel = relative_velocity(r, p->speed_m_s, p->flight_path_rad, inc);
+    rows.add({h / km, p->speed_m_s / km, vc / km, rel.air_speed_m_s / km, p->speed_m_s / vc, rel.speed_m_s / km,
+              rel.speed_m_s / vc, p->flight_path_rad / kDeg, rel.flight_path_rad / kDeg,
+              p->speed_m_s * std::sin(p->flight_path_rad), p->time_s / 60, p->range_m / km});
+  }
+  const auto j2 = j2_corrected_initial_state(arc, inc);
+  py::dict d;
+  d["phi_deg"] = burn->phi_rad / kDeg;
+  d["e"] = arc.eccentricity();
+  d["rows"] = rows.results("Kepler coast");
+  py::dict corr;
+  corr["x_km"] = j2.correction.x_m / km;
+  corr["vy_mps"] = j2.correction.vy_m_s;
+  d["j2_correction"] = corr;
+  return d;
+}
+
+py::object two_burn_of(const OrbitKw& a, double impulse_Ns, double mass_kg, double propellant_kg) {
+  TwoBurnInput in;
+  if (a.apogee_altitude_m || a.perigee_altitude_m)
+    throw InputError("apogee_altitude_m", "the two burns start from a circular orbit: give orbit_altitude_m");
+  in.height_m = a.orbit_altitude_m.value_or(273.91 * km);
+  check_finite(impulse_Ns, "impulse_Ns");
+  check_finite(mass_kg, "mass_kg");
+  check_finite(propellant_kg, "propellant_kg");
+  in.total_impulse_Ns = impulse_Ns;
+  in.capsule_mass_kg = mass_kg;
+  in.propellant_kg = propellant_kg;
+  in.single_burn_dv_m_s = a.dv_m_s;
+  const ReferenceOrbit o = circular_orbit(in.height_m);
+  const auto burn = a.burn(o);
+  if (!burn) throw InputError("dv_m_s", a.not_reaching(o) + "; the single-burn arc does not exist");
+  in.single_burn_phi_rad = burn->phi_rad;
+  const TwoBurnResult r = two_burn(in);
+  return from_json({{"retro_pack_mass_kg", r.retro_pack_mass_kg},
+                    {"dv1_mps", r.dv1_m_s},
+                    {"dv2_mps", r.dv2_m_s},
+                    {"perigee_km", r.perigee_height_m / km},
+                    {"perigee_speed_kmps", r.perigee_speed_m_s / km},
+                    {"e", r.eccentricity},
+                    {"dv2a_mps", r.dv2a_m_s},
+                    {"dv2_left_mps", r.dv2_left_m_s},
+                    {"dv_min_mps", r.dv_min_m_s},
+                    {"dv2b_mps", number_or_null(r.dv2b_m_s)},
+                    {"phi2_deg", number_or_null(r.phi2_rad / kDeg)},
+                    {"reaches_ground", r.reaches_ground}});
+}
+
+// ---- entry -------------------------------------------------------------------------------------
+
+struct EntryKw {
+  OrbitKw orbit;
+  std::string model = "chapman";
+  double ld = 0.19;
+  double ballistic_coefficient = 1.46045e-3;
+  double entry_altitude_m = 90e3, end_altitude_m = 15e3;
+  std::optional<double> u_bar, gamma_deg;
+  std::string junction = "u-offset";
+  std::string atmosphere = "exponential";
+  std::string heating = "chapman";
+  double nose_radius_m = 3.658, emissivity = 0.8, bank_deg = 0.0;
+  const aero::AeroTable* table = nullptr;
+  std::optional<std::string> table_file;
+  double mass_kg = aero::GeminiCase::mass_kg;
+};
+
+std::string path_text(py::handle obj) { return py::str(py::module_::import("os").attr("fspath")(obj)); }
+
+py::object history_results(std::vector<studies::EntryHistoryRow> rows) {
+  // The columns of `capsule entry --csv`, in its units (studies::entry_history_csv).
+  Table t({"t_s", "H_km", "V_mps", "gamma_deg", "q_Pa", "decel_g", "Re_per_m", "q_s_kcal_m2s", "T_ws_K", "range_km",
+           "Q_over_k2S_kcal_m2"});
+  for (const auto& r : rows)
+    t.add({r.t_s, r.H_m / km, r.V_m_s, r.gamma_rad / kDeg, r.q_Pa, r.decel_m_s2 / kStandardGravity_m_s2, r.Re_per_m,
+           r.qs_W_m2 / kJoulePerKcal, r.Tws_K, r.range_m / km, r.Q_J_m2 / kJoulePerKcal});
+  return t.results("entry history");
+}
+
+py::object entry(const EntryKw& a) {
+  const ReferenceOrbit o = a.orbit.orbit();
+  const double inc = a.orbit.inclination_rad();
+  const double H_i = a.entry_altitude_m, H_end = a.end_altitude_m;
+  if (!(std::isfinite(H_i) && H_i > 0 && H_i <= 200e3))
+    throw InputError("entry_altitude_m", "must lie in (0, 200e3] m, got " + number_text(H_i));
+  if (!(std::isfinite(H_end) && H_end >= 0 && H_end < H_i))
+    throw InputError("end_altitude_m", "must lie in [0, entry_altitude_m), got " + number_text(H_end));
+  if (a.u_bar.has_value() != a.gamma_deg.has_value()) throw InputError("u_bar", "u_bar and gamma_deg go together");
+  if (a.junction != "u-offset" && a.junction != "r-tilde")
+    throw InputError("junction", "expected r-tilde or u-offset, got '" + a.junction + "'");
+  if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 2.0))
+    throw InputError("ld", "L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5), got " + number_text(a.ld));
+  if (!(std::isfinite(a.ballistic_coefficient) && a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0))
+    throw InputError("ballistic_coefficient_m2_kg", "B = C_D S/(2m) must lie in (1e-5, 1) m^2/kg (Gemini: 1.46e-3), got " +
+                                                        number_text(a.ballistic_coefficient));
+  const bool point_mass = a.model == "point-mass";
+  const ChapmanForm form = a.model == "chapman-rotating" ? ChapmanForm::rotating : ChapmanForm::original;
+  if (!point_mass && a.model != "chapman" && a.model != "chapman-rotating")
+    throw InputError("model", "expected chapman, chapman-rotating or point-mass, got '" + a.model + "'");
+  if (!point_mass && a.table) throw InputError("aero_table", "the aerodynamic table is for model='point-mass'");
+
+  double u_i = 0, g_i = 0;
+  if (a.u_bar) {
+    u_i = *a.u_bar;
+    g_i = *a.gamma_deg * kDeg;
+    if (!(std::isfinite(u_i) && u_i > 0.1 && u_i < 1.5)) throw InputError("u_bar", "must lie in (0.1, 1.5), got " + number_text(u_i));
+    if (!(std::isfinite(g_i) && g_i < 0 && g_i > -30 * kDeg))
+      throw InputError("gamma_deg", "must lie in (-30, 0), got " + number_text(*a.gamma_deg));
+  } else {
+    const auto burn = a.orbit.burn(o);
+    if (!burn) throw InputError("dv_m_s", a.orbit.not_reaching(o));
+    const KeplerArc coast_arc = kepler_after_burn(o, *burn);
+    const auto iv = chapman_initial_values(coast_arc, H_i, point_mass ? ChapmanForm::original : form, inc);
+    u_i = iv.u_bar;
+    g_i = iv.gamma_rad;
+  }
+  const KeplerArc upper = arc_through_entry_point(H_i, u_i, g_i, point_mass ? ChapmanForm::original : form, inc);
+
+  json j;
+  j["model"] = a.model;
+  j["entry_altitude_km"] = H_i / km;
+  j["end_altitude_km"] = H_end / km;
+  j["ld"] = a.ld;
+  j["ballistic_coefficient_m2_kg"] = a.ballistic_coefficient;
+  j["aero_source"] = a.table ? "table" : "constant";
+  j["u_bar_i"] = u_i;
+  j["gamma_i_deg"] = g_i / kDeg;
+  j["nose_radius_m"] = a.nose_radius_m;
+  j["emissivity"] = a.emissivity;
+  std::vector<studies::EntryHistoryRow> rows;
+
+  if (!point_mass) {
+    ChapmanInput in;
+    in.lift_to_drag = a.ld;
+    in.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+    in.entry_altitude_m = H_i;
+    in.end_altitude_m = H_end;
+    in.u_bar_i = u_i;
+    in.gamma_i_rad = g_i;
+    in.form = form;
+    in.inclination_rad = inc;
+    in.junction = a.junction == "r-tilde" ? JunctionRule::r_tilde : JunctionRule::u_offset;
+    in.nose_radius_m = a.nose_radius_m;
+    in.emissivity = a.emissivity;
+    in.upper_arc = upper;
+    if (a.atmosphere != "exponential")
+      throw InputError("atmosphere", "Chapman's equations assume the exponential atmosphere; use model='point-mass' for " +
+                                         a.atmosphere);
+    ChapmanResult c;
+    {
+      py::gil_scoped_release release;
+      c = solve_chapman(in);
+    }
+    j["atmosphere"] = "exponential";
+    j["range_frame"] = form == ChapmanForm::original ? "inertial" : "rotating-earth";
+    j["t_90_15_min"] = c.time_s / 60;
+    j["range_90_15_km"] = c.range_report_m() / km;
+    j["range_90_15_inertial_km"] = c.range_inertial_m / km;
+    j["range_90_15_earth_km"] = c.range_earth_m / km;
+    j["h_max_q_km"] = c.max_q.altitude_m / km;
+    j["max_q_Pa"] = c.max_q.dynamic_pressure_Pa;
+    j["t_max_q_s"] = c.max_q.time_s;
+    j["h_junction_km"] = c.junction.altitude_m / km;
+    j["u_bar_junction"] = c.junction.u_bar;
+    j["r_tilde_junction"] = c.r_tilde_at_junction;
+    j["junction"] = a.junction;
+    j["z_i"] = c.z_i;
+    j["w_bar"] = c.w_bar;
+    j["max_decel_g"] = c.max_deceleration.deceleration_m_s2 / kStandardGravity_m_s2;
+    j["h_max_decel_km"] = c.max_deceleration.altitude_m / km;
+    j["max_heat_flux_kcal_m2s"] = c.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
+    j["max_heat_flux_W_m2"] = c.max_heat_flux.heat_flux_W_m2;
+    j["h_max_heat_flux_km"] = c.max_heat_flux.altitude_m / km;
+    j["total_heat_over_k2S_kcal"] = c.heat_load_J_m2 / kJoulePerKcal;
+    j["heat_load_J_m2"] = c.heat_load_J_m2;
+    j["max_wall_temperature_K"] = c.max_heat_flux.wall_temperature_K;
+    for (const ChapmanSample& s : c.history)
+      rows.push_back({s.time_s, s.altitude_m, s.speed_m_s, s.gamma_rad, s.dynamic_pressure_Pa, s.deceleration_m_s2,
+                      s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
+                      form == ChapmanForm::original ? s.range_inertial_m : s.range_earth_m, s.heat_load_J_m2});
+  } else {
+    const auto atm = make_atmosphere(a.atmosphere, "atmosphere");
+    std::unique_ptr<EntryAerodynamics> aerodynamics;
+    if (!a.table) {
+      aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
+    } else {
+      const auto trims = trimmed_rows(*a.table, a.mass_kg);
+      json t = json::array();
+      for (const TrimmedRow& r : trims)
+        t.push_back({{"mach", r.mach}, {"alpha_trim_deg", r.alpha_trim_rad / kDeg}, {"CD", r.CD}, {"CL", r.CL},
+                     {"ld", r.lift_to_drag}, {"ballistic_coefficient_m2_kg", r.ballistic_coefficient_m2_kg}});
+      j["aero_table"] = {{"file", a.table_file ? json(*a.table_file) : json(nullptr)}, {"mass_kg", a.mass_kg}, {"trim", t}};
+      j["ld"] = trims.back().lift_to_drag;
+      j["ballistic_coefficient_m2_kg"] = trims.back().ballistic_coefficient_m2_kg;
+      aerodynamics = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trims));
+    }
+    EntryOptions opt;
+    opt.atmosphere = atm.get();
+    opt.inclination_rad = inc;
+    opt.end_altitude_m = H_end;
+    opt.nose_radius_m = a.nose_radius_m;
+    opt.emissivity = a.emissivity;
+    if (a.heating == "sutton-graves") opt.heating = HeatingLaw::sutton_graves;
+    else if (a.heating != "chapman") throw InputError("heating", "expected chapman or sutton-graves, got '" + a.heating + "'");
+    if (!(std::isfinite(a.bank_deg) && std::abs(a.bank_deg) <= 180))
+      throw InputError("bank_deg", "must lie in [-180, 180], got " + number_text(a.bank_deg));
+    if (a.bank_deg != 0.0) {
+      const double bank = a.bank_deg * kDeg;
+      opt.bank_angle_rad = [bank](double, const PlanarState&) { return bank; };
+    }
+    const double H90 = std::min(90.0 * km, H_i);
+    if (H90 < H_i) opt.altitude_events_m = {H90};
+    const PlanarState s0 = planar_state_from(H_i, upper.start().speed_m_s, upper.start().flight_path_rad);
+    EntryResult r;
+    {
+      py::gil_scoped_release release;
+      r = simulate_entry(s0, *aerodynamics, opt);
+    }
+    if (!r.reached_end_altitude)
+      throw InputError("ld", fmt::format("the capsule does not come down to {:g} km within {:g} s (it skips out or stays "
+                                         "in orbit)",
+                                         H_end / km, opt.max_time_s));
+    const ReportSegment seg = report_segment(r, H90);
+    j["atmosphere"] = a.atmosphere;
+    j["heating"] = a.heating;
+    j["range_frame"] = "rotating-earth";
+    j["t_90_15_min"] = seg.time_s / 60;
+    j["range_90_15_km"] = seg.range_earth_m / km;
+    j["range_90_15_inertial_km"] = seg.range_inertial_m / km;
+    j["range_90_15_earth_km"] = j["range_90_15_km"];
+    j["h_max_q_km"] = r.max_q.altitude_m / km;
+    j["max_q_Pa"] = r.max_q.dynamic_pressure_Pa;
+    j["t_max_q_s"] = r.max_q.time_s;
+    j["h_junction_km"] = nullptr;
+    j["max_decel_g"] = r.max_deceleration.drag_deceleration_m_s2 / kStandardGravity_m_s2;
+    j["h_max_decel_km"] = r.max_deceleration.altitude_m / km;
+    j["max_load_factor_g"] = r.max_deceleration.load_factor_g;
+    j["max_heat_flux_kcal_m2s"] = r.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
+    j["max_heat_flux_W_m2"] = r.max_heat_flux.heat_flux_W_m2;
+    j["h_max_heat_flux_km"] = r.max_heat_flux.altitude_m / km;
+    j["total_heat_over_k2S_kcal"] = seg.heat_load_J_m2 / kJoulePerKcal;
+    j["heat_load_J_m2"] = seg.heat_load_J_m2;
+    j["max_wall_temperature_K"] = r.max_heat_flux.wall_temperature_K;
+    j["steps"] = r.steps;
+    for (const EntrySample& s : r.history)
+      rows.push_back({s.time_s, s.altitude_m, s.relative_speed_m_s, s.relative_flight_path_rad, s.dynamic_pressure_Pa,
+                      s.drag_deceleration_m_s2, s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
+                      s.range_earth_m, s.heat_load_J_m2});
+  }
+  py::dict d = from_json(j);
+  d["history"] = history_results(std::move(rows));
+  return d;
+}
+
+// ---- pitch -------------------------------------------------------------------------------------
+
+struct PitchKw {
+  std::string scenario = "gemini-xii";
+  std::string model = "linear";
+  std::string derivatives = "report";
+  std::optional<double> damping_bracket, cm_alpha, cl_alpha, cmq_sum, cmq_sum_2VD, alpha_trim_deg, diameter_m;
+  std::string control = "none";
+  double control_period_s = 0.01, moment_arm_m = 0.0, isp_s = 0.0, amplitude0_deg = 10.0;
+  std::optional<std::string> tables;
+  std::string afterbody = "newtonian";
+  double ld = 0.19, roll_start_s = 170.0, roll_rate_deg_s = 15.0, ballistic_coefficient = 1.46045e-3;
+  double mass_kg = aero::GeminiCase::mass_kg;
+  std::optional<double> Iy;
+  double entry_altitude_m = 90e3, end_altitude_m = 15e3, inclination_deg = 30.0;
+  std::string atmosphere = "us76";
+  double output_interval_s = 0.02, max_time_s = 3600.0, fit_window_s = 80.0;
+};
+
+struct Diameter {
+  double m = 0.0;
+  std::string source;
+};
+
+struct LoadedTables {
+  std::unique_ptr<PitchTables> tables;
+  aero::AeroTable statics;
+  std::string source;
+  std::optional<Diameter> diameter;
+};
+
+// The program's load_tables (apps/pitch_command.cpp): DIR/aero_table.csv and DIR/damping_table.csv,
+// or built in process from the gemini preset.
+LoadedTables load_tables(const PitchKw& a) {
+  LoadedTables t;
+  if (a.tables) {
+    const std::filesystem::path dir(*a.tables);
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw InputError("tables", "'" + *a.tables + "' is not a folder");
+    const auto st = dir / "aero_table.csv", dm = dir / "damping_table.csv";
+    if (!std::filesystem::exists(st, ec))
+      throw InputError("tables", "no " + st.string() + " (write it with `capsule aero ... --table`)");
+    if (!std::filesystem::exists(dm, ec))
+      throw InputError("tables", "no " + dm.string() + " (write it with `capsule derivs ... --damping-table`)");
+    t.statics = aero::AeroTable::read(st);
+    const aero::DampingTable damping = aero::DampingTable::read(dm);
+    if (damping.diameter_m) t.diameter = Diameter{*damping.diameter_m, "damping table: " + damping.diameter_source};
+    t.tables = std::make_unique<PitchTables>(t.statics, damping);
+    t.source = *a.tables;
+    return t;
+  }
+  CaseArgs ca;
+  ca.case_name = "gemini";
+  ca.mach = 20.0;
+  const aero::AeroCase c = make_aero_case(ca, true);
+  const geometry::Mesh mesh = geometry::generate_shape("gemini");
+  t.diameter = Diameter{geometry::max_diameter_normal_to_x_m(mesh),
+                        "mesh: twice the largest distance of a vertex from the x_B axis"};
+  const aero::ShadowOptions shadow = aero::parse_shadow_options("centroid");
+  const aero::NewtonianSolver solver(mesh, shadow);
+  std::vector<double> alpha;
+  for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
+  const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
+  const aero::SplitBody body(mesh, shadow);
+  BuiltPitchTables built = build_pitch_tables(solver, body, c, model, {1.5, 2, 3, 5, 10, 20, 30}, alpha);
+  t.statics = std::move(built.statics);
+  t.tables = std::move(built.tables);
+  t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
+  return t;
+}
+
+void check_range(double x, bool ok, const char* field, const std::string& what) {
+  if (!(std::isfinite(x) && ok)) throw InputError(field, what + ", got " + number_text(x));
+}
+
+py::object pitch(const PitchKw& a) {
+  if (a.scenario != "gemini-xii") throw InputError("scenario", "unknown scenario '" + a.scenario + "' (known: gemini-xii)");
+  if (a.model != "linear" && a.model != "nonlinear")
+    throw InputError("model", "expected linear or nonlinear, got '" + a.model + "'");
+  if (a.derivatives != "report" && a.derivatives != "computed")
+    throw InputError("derivatives", "expected report or computed, got '" + a.derivatives + "'");
+  GivenDerivatives given{a.damping_bracket, a.cm_alpha, a.cl_alpha, a.cmq_sum, a.cmq_sum_2VD, std::nullopt};
+  if (a.alpha_trim_deg) given.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
+  if (given.any() && (a.model == "nonlinear" || a.derivatives == "computed"))
+    throw InputError("derivatives", "damping_bracket, cm_alpha, cl_alpha, cmq_plus_cmalphadot(_2VD) and alpha_trim_deg set "
+                                    "the linear model's given derivatives (not with model='nonlinear' or "
+                                    "derivatives='computed')");
+  check_range(a.amplitude0_deg, std::abs(a.amplitude0_deg) <= 45, "amplitude0_deg", "must lie in [-45, 45]");
+  check_range(a.ld, std::abs(a.ld) <= 1, "ld", "the lift-up phase's L/D must lie in [-1, 1]");
+  check_range(a.roll_start_s, a.roll_start_s >= 0, "roll_start_s", "must be >= 0");
+  check_range(a.roll_rate_deg_s, std::abs(a.roll_rate_deg_s) <= 360, "roll_rate_deg_s", "must lie in [-360, 360]");
+  check_range(a.entry_altitude_m, a.entry_altitude_m > 20e3 && a.entry_altitude_m <= 200e3, "entry_altitude_m",
+              "must lie in (20e3, 200e3] m");
+  check_range(a.end_altitude_m, a.end_altitude_m >= 0 && a.end_altitude_m < a.entry_altitude_m, "end_altitude_m",
+              "must lie in [0, entry_altitude_m)");
+  check_range(a.ballistic_coefficient, a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0,
+              "ballistic_coefficient_m2_kg", "must lie in (1e-5, 1) m^2/kg");
+  check_range(a.fit_window_s, a.fit_window_s > 0, "fit_window_s", "must be positive");
+  check_range(a.inclination_deg, std::abs(a.inclination_deg) <= 180, "inclination_deg", "must lie in [-180, 180]");
+  const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
+  if (!need_tables) {
+    if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket.has_value()) > 1)
+      throw InputError("damping_bracket", "give one of damping_bracket, cmq_plus_cmalphadot and cmq_plus_cmalphadot_2VD");
+    for (const auto& [x, f] : {std::pair{a.cm_alpha, "cm_alpha"}, std::pair{a.cl_alpha, "cl_alpha"},
+                               std::pair{a.cmq_sum, "cmq_plus_cmalphadot"}, std::pair{a.cmq_sum_2VD, "cmq_plus_cmalphadot_2VD"}})
+      if (x) check_finite(*x, f);
+    if (a.alpha_trim_deg) check_range(*a.alpha_trim_deg, std::abs(*a.alpha_trim_deg) < 60, "alpha_trim_deg", "must lie in (-60, 60)");
+  }
+
+  PitchVehicle vehicle;
+  vehicle.mass_kg = a.mass_kg;
+  vehicle.Iy_kg_m2 = a.Iy ? *a.Iy : a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
+  vehicle.validate();
+  ControlLaw control = parse_control(a.control);
+  control.period_s = a.control_period_s;
+  control.moment_arm_m = a.moment_arm_m;
+  control.isp_s = a.isp_s;
+  PitchOptions opt;
+  opt.output_interval_s = a.output_interval_s;
+  opt.max_time_s = a.max_time_s;
+
+  LoadedTables lt;
+  std::unique_ptr<Atmosphere> atm;
+  GeminiXiiPitchRun flown;
+  PitchAnalysis an;
+  const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
+  Diameter D{2 * vehicle.ref_length_m, "2 x ref_length_m (the report's c is the maximum radius)"};
+  GeminiXiiPitch sc;
+  {
+    py::gil_scoped_release release;
+    if (need_tables) {
+      lt = load_tables(a);
+      vehicle.ref_area_m2 = lt.tables->reference().area_m2;
+      vehicle.ref_length_m = lt.tables->reference().length_m;
+      if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
+    }
+    if (a.diameter_m) {
+      if (!(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
+        throw InputError("diameter_m", "must be a positive length in metres, got " + number_text(*a.diameter_m));
+      D = {*a.diameter_m, "diameter_m"};
+    } else if (lt.diameter) {
+      D = *lt.diameter;
+    }
+    atm = make_atmosphere(a.atmosphere, "atmosphere");
+    sc.vehicle = vehicle;
+    sc.control = control;
+    sc.options = opt;
+    sc.nonlinear = a.model == "nonlinear";
+    sc.tables = need_tables ? lt.tables.get() : nullptr;
+    sc.statics = need_tables ? &lt.statics : nullptr;
+    sc.given = given;
+    sc.diameter_m = D.m;
+    sc.atmosphere = atm.get();
+    sc.inclination_rad = a.inclination_deg * kDeg;
+    sc.entry_altitude_m = a.entry_altitude_m;
+    sc.end_altitude_m = a.end_altitude_m;
+    sc.ld = a.ld;
+    sc.roll_start_s = a.roll_start_s;
+    sc.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
+    sc.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+    sc.amplitude0_rad = a.amplitude0_deg * kDeg;
+    flown = fly_gemini_xii_pitch(sc);
+    if (sc.nonlinear && !flown.run.reached_end)
+      throw InputError("ld", fmt::format("the capsule does not come down to {:g} km within max_time_s {:g} s",
+                                         a.end_altitude_m / km, a.max_time_s));
+    an = analyse_pitch(flown.run, sc.amplitude0_rad, a.fit_window_s, fixed_times);
+  }
+  const PitchRun& run = flown.run;
+  const BankProgram& bank = flown.bank;
+  const double A0 = sc.amplitude0_rad;
+  (void)A0;
+  if (run.clamped_mach.any || run.clamped_damping_mach.any || run.clamped_alpha_rad.any) {
+    std::string w = "tables: ";
+    if (run.clamped_mach.any)
+      w += fmt::format("Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; ", run.clamped_mach.min,
+                       run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
+    if (run.clamped_damping_mach.any)
+      w += fmt::format("Mach {:.3g} to {:.3g} lies outside the damping table's {:g} to {:g}; ", run.clamped_damping_mach.min,
+                       run.clamped_damping_mach.max, lt.tables->damping().rows().front().mach,
+                       lt.tables->damping().rows().back().mach);
+    if (run.clamped_alpha_rad.any)
+      w += fmt::format("alpha {:.3g} to {:.3g} deg lies outside the table's {:g} to {:g} deg; ",
+                       run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg,
+                       lt.tables->alpha_rad().front() / kDeg, lt.tables->alpha_rad().back() / kDeg);
+    py::module_::import("warnings").attr("warn")(w + "clamped");
+  }
+
+  const PitchSample* mq = &run.history[an.max_q_index];
+  const auto& fit = an.fit;
+  json amp = json::object();
+  for (std::size_t i = 0; i < fixed_times.size(); ++i)
+    amp[fmt::format("{:g}", fixed_times[i])] =
+        an.amplitude_at_fixed_rad[i] ? json(*an.amplitude_at_fixed_rad[i] / kDeg) : json(nullptr);
+  json wkb_json = nullptr;
+  if (an.anchor) {
+    json at = json::object();
+    for (const AmplitudePoint& p : an.slowly_varying_at_fixed) at[fmt::format("{:g}", p.time_s)] = number_or_null(p.amplitude_rad / kDeg);
+    wkb_json = {{"anchor_time_s", an.anchor->time_s}, {"anchor_amplitude_deg", an.anchor->amplitude_rad / kDeg},
+                {"alpha_amplitude_deg", at}};
+  }
+  json peaks = json::array();
+  for (const Extremum& e : an.extrema)
+    if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
+
+  const PitchDerivatives dmq = flown.derivatives(mq->mach);
+  json j;
+  j["scenario"] = a.scenario;
+  j["model"] = a.model;
+  j["derivatives_source"] = need_tables ? "tables" : "report";
+  j["tables"] = need_tables ? json(lt.source) : json(nullptr);
+  j["control"] = to_string(control);
+  j["vehicle"] = {{"mass_kg", vehicle.mass_kg}, {"Iy_kg_m2", vehicle.Iy_kg_m2}, {"ref_area_m2", vehicle.ref_area_m2},
+                  {"ref_length_m", vehicle.ref_length_m}, {"D_m", D.m}, {"D_source", D.source}};
+  j["derivatives_at_max_q"] = {
+      {"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
+      {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV}, {"Cmalphadot_cV", dmq.Cmalphadot_cV},
+      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(dmq.Cmq_cV + dmq.Cmalphadot_cV, vehicle.ref_length_m, D.m)}};
+  j["frequency_constant_rad_s_per_sqrtPa"] = number_or_null(frequency_constant(vehicle, dmq));
+  j["damping_constant_per_sqrt_kg_m3"] = number_or_null(damping_constant(vehicle, dmq));
+  j["bank"] = {{"sigma0_deg", bank.sigma0_rad / kDeg}, {"roll_start_s", bank.roll_start_s},
+               {"roll_rate_deg_s", a.roll_rate_deg_s}, {"ld", a.ld}, {"ld_at_trim", flown.ld_at_trim}};
+  j["amplitude0_deg"] = a.amplitude0_deg;
+  j["max_q_Pa"] = mq->dynamic_pressure_Pa;
+  j["t_max_q_s"] = mq->time_s;
+  j["h_max_q_km"] = mq->altitude_m / km;
+  j["V_max_q_m_s"] = mq->speed_m_s;
+  j["rho_max_q_kg_m3"] = mq->density_kg_m3;
+  j["mach_max_q"] = mq->mach;
+  j["omega_n_at_max_q_rad_s"] = number_or_null(mq->omega_n_rad_s);
+  j["zeta_at_max_q"] = number_or_null(mq->zeta);
+  if (control.kind == ControlLaw::Kind::pd && std::isfinite(mq->omega_n_rad_s)) {
+    const ClosedLoop cl = closed_loop(mq->omega_n_rad_s, mq->zeta, control.K0_Nm_per_rad / vehicle.Iy_kg_m2,
+                                      control.K1_Nms_per_rad / vehicle.Iy_kg_m2);
+    j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
+  }
+  j["alpha_amplitude_deg"] = amp;
+  j["alpha_amplitude_at_max_q_deg"] = an.amplitude_at_max_q_rad / kDeg;
+  j["alpha_amplitude_at_end_deg"] = an.amplitude_at_end_rad / kDeg;
+  j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : json(nullptr);
+  if (fit)
+    j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
+                                    {"slope_rad_s2", fit->slope_rad_s2}};
+  j["slowly_varying_envelope"] = wkb_json;
+  j["peaks_after_max_q"] = peaks;
+  j["divergent"] = an.divergent;
+  j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? json(nullptr) : json(run.thruster_on_time_s);
+  j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
+  j["propellant_kg"] = run.propellant_kg ? json(*run.propellant_kg) : json(nullptr);
+  j["clamped"] = {{"mach", run.clamped_mach.any ? json({run.clamped_mach.min, run.clamped_mach.max}) : json(nullptr)},
+                  {"damping_mach", run.clamped_damping_mach.any
+                                       ? json({run.clamped_damping_mach.min, run.clamped_damping_mach.max})
+                                       : json(nullptr)},
+                  {"alpha_deg", run.clamped_alpha_rad.any
+                                    ? json({run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg})
+                                    : json(nullptr)}};
+  j["final"] = {{"t_s", run.final.time_s}, {"altitude_km", run.final.altitude_m / km},
+                {"V_m_s", run.final.speed_m_s}, {"mach", run.final.mach}};
+  j["reached_end"] = run.reached_end;
+  j["steps"] = run.steps;
+  py::dict d = from_json(j);
+
+  // The time history: the columns of `capsule pitch --csv` (dynamics::pitch_history_csv), in its units.
+  Table h({"t_s", "altitude_km", "V_m_s", "q_Pa", "rho_kg_m3", "mach", "alpha_deg", "alpha_trim_deg", "delta_alpha_deg",
+           "alpha_dot_deg_s", "pitch_rate_deg_s", "omega_n_rad_s", "zeta", "control_torque_Nm", "bank_deg"});
+  for (const PitchSample& s : run.history)
+    h.add({s.time_s, s.altitude_m / 1e3, s.speed_m_s, s.dynamic_pressure_Pa, s.density_kg_m3, s.mach, s.alpha_rad / kDeg,
+           s.alpha_trim_rad / kDeg, s.delta_alpha_rad / kDeg, s.alpha_dot_rad_s / kDeg, s.pitch_rate_rad_s / kDeg,
+           s.omega_n_rad_s, s.zeta, s.control_torque_Nm, std::remainder(s.bank_rad, 2 * kPi) / kDeg});
+  d["history"] = h.results("pitch history");
+  // The analysis behind the summary: every extremum, the envelope of half-swings, the slowly-varying envelope.
+  Table ex({"t_s", "alpha_deg", "delta_alpha_deg", "max"});
+  for (const Extremum& e : an.extrema) ex.add({e.time_s, e.alpha_rad / kDeg, e.delta_alpha_rad / kDeg, e.maximum ? 1.0 : 0.0});
+  py::object extrema_results = ex.results("pitch extrema");
+  d["extrema"] = extrema_results;
+  Table env({"t_s", "amplitude_deg"});
+  for (const AmplitudePoint& p : an.envelope) env.add({p.time_s, p.amplitude_rad / kDeg});
+  d["envelope"] = env.results("amplitude envelope");
+  Table sv({"t_s", "amplitude_deg"});
+  for (const AmplitudePoint& p : an.slowly_varying) sv.add({p.time_s, p.amplitude_rad / kDeg});
+  d["slowly_varying"] = sv.results("slowly-varying envelope");
+  return d;
+}
+
+}  // namespace
+
+void bind_flight(py::module_& m) {
+  py::module_ f = make_area(
+      m, "flight",
+      "Flight dynamics of the capsule (TR-651 ch. 3-6, docs/flight.md, docs/pitch.md): atmospheres, the deorbit and "
+      "the coast, the entry by Chapman's equations and by the point mass, and the pitching motion along the entry. "
+      "SI keywords; the results carry the keys of the program's --json and the histories its --csv columns.");
+
+  py::class_<PyAtmosphere>(f, "Atmosphere", R"doc(An atmosphere model against geometric altitude (m).
+
+Atmosphere(model="us76"): the U.S. Standard Atmosphere 1976 (0-1000 km, from -5 km), or
+"exponential", the report's rho0 exp(-h/H) (rho0 = 1.3906 kg/m^3, H = 7163 m; give
+rho0_kg_m3 and scale_height_m to change them). Every query takes a number or an array of
+altitudes and keeps its shape.)doc")
+      .def(py::init(&make_py_atmosphere), py::arg("model") = "us76", py::kw_only(), py::arg("rho0_kg_m3") = py::none(),
+           py::arg("scale_height_m") = py::none())
+      .def("density_kg_m3", &atmosphere_density, py::arg("altitude_m"),
+           "Density at each altitude, kg/m^3 (0 above the ceiling; a float for a number).")
+      .def("state", &atmosphere_state, py::arg("altitude_m"),
+           "The state at each altitude: a mapping with the keys of `capsule atmosphere --json` (altitude_m, T_K, p_Pa, "
+           "rho_kg_m3, a_mps, mu_Pa_s), arrays of the altitudes' shape. InputError above the ceiling.")
+      .def("__call__", &atmosphere_state, py::arg("altitude_m"), "The same as state(altitude_m).")
+      .def_property_readonly("name", [](const PyAtmosphere& a) { return a.atm->name(); })
+      .def_property_readonly("ceiling_m", [](const PyAtmosphere& a) { return a.atm->ceiling_m(); })
+      .def("__repr__", [](const PyAtmosphere& a) {
+        std::string s = "<capsule.flight.Atmosphere " + a.atm->name();
+        if (const auto* e = dynamic_cast<const ExponentialAtmosphere*>(a.atm.get()))
+          s += fmt::format(": rho0 {:g} kg/m^3, scale height {:g} m", e->rho0_kg_m3(), e->scale_height_m());
+        return s + fmt::format(", ceiling {:g} km>", a.atm->ceiling_m() / km);
+      });
+
+  f.def(
+      "atmosphere",
+      [](py::handle altitude_m, const std::string& model) {
+        return atmosphere_state(make_py_atmosphere(model, std::nullopt, std::nullopt), altitude_m);
+      },
+      py::arg("altitude_m"), py::arg("model") = "us76",
+      "The atmosphere's state at the altitudes (m): `capsule atmosphere --model MODEL --json`'s rows as arrays "
+      "(altitude_m, T_K, p_Pa, rho_kg_m3, a_mps, mu_Pa_s).");
+  f.def("sutherland_viscosity_Pa_s", &sutherland_viscosity_Pa_s, py::arg("temperature_K"),
+        "Sutherland's law of the standard: 1.458e-6 T^1.5 / (T + 110.4), Pa s.");
+
+  f.def(
+      "deorbit",
+      [](std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
+         std::optional<double> phi, double inclination, py::handle altitudes_m) {
+        return deorbit(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), altitudes_m);
+      },
+      py::kw_only(), py::arg("apogee_altitude_m") = py::none(), py::arg("perigee_altitude_m") = py::none(),
+      py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
+      py::arg("phi_deg") = py::none(), py::arg("inclination_deg") = 30.0,
+      py::arg("altitudes_m") = std::vector<double>{120e3, 90e3},
+      "The Euler-Hill deorbit checked against Kepler (TR-651 ch. 3): a dict with the keys of `capsule deorbit --json` "
+      "(orbit, dv_mps, k_nH_over_dV, dv_min_mps, phi_opt_deg, phi_limit_deg, phi_deg, reaches_ground, nT_rad, T_min, "
+      "yT_km, range_km, ..., kepler with t_to_altitude_min keyed by km). The mission orbit: Gemini XII unless "
+      "apogee_altitude_m and perigee_altitude_m, or orbit_altitude_m (circular), are given; phi_deg defaults to phi*.");
+  f.def(
+      "coast",
+      [](std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
+         std::optional<double> phi, double inclination, py::handle altitudes_m) {
+        return coast(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), altitudes_m);
+      },
+      py::kw_only(), py::arg("apogee_altitude_m") = py::none(), py::arg("perigee_altitude_m") = py::none(),
+      py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
+      py::arg("phi_deg") = py::none(), py::arg("inclination_deg") = 30.0, py::arg("altitudes_m") = py::none(),
+      "The Kepler coast after the burn (TR-651 sec. 4.1), as `capsule coast --json`: {'phi_deg', 'e', 'rows', "
+      "'j2_correction'}; rows maps H_km, V_kmps, Vc_kmps, w_kmps, V_over_Vc, Vrel_kmps, Vrel_over_Vc, gamma_deg, "
+      "gamma_rel_deg, Hdot_mps, t_min, range_km to arrays over altitudes_m (default: the burn, 120, 110, 100, 90, "
+      "80 and 0 km).");
+  f.def(
+      "two_burn",
+      [](std::optional<double> altitude, double dv, std::optional<double> phi, double impulse, double mass,
+         double propellant) {
+        return two_burn_of(orbit_kw(std::nullopt, std::nullopt, altitude, dv, phi, 30.0), impulse, mass, propellant);
+      },
+      py::kw_only(), py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
+      py::arg("phi_deg") = py::none(), py::arg("impulse_Ns") = 252663.0, py::arg("mass_kg") = 2177.56,
+      py::arg("propellant_kg") = 100.0,
+      "The retro impulse split in two burns (TR-651 sec. 4.1b), from a circular orbit (default 273.91 km): the keys "
+      "of `capsule coast --two-burn --json`.");
+
+  f.def(
+      "entry",
+      [](const std::string& model, std::optional<double> apogee, std::optional<double> perigee,
+         std::optional<double> altitude, double dv, std::optional<double> phi, double inclination, double ld,
+         double bc, double entry_altitude_m, double end_altitude_m, std::optional<double> u_bar,
+         std::optional<double> gamma_deg, const std::string& junction, const std::string& atmosphere,
+         const std::string& heating, double nose_radius_m, double emissivity, double bank_deg, py::object aero_table,
+         double mass_kg) {
+        EntryKw a;
+        a.orbit = orbit_kw(apogee, perigee, altitude, dv, phi, inclination);
+        a.model = model;
+        a.ld = ld;
+        a.ballistic_coefficient = bc;
+        a.entry_altitude_m = entry_altitude_m;
+        a.end_altitude_m = end_altitude_m;
+        a.u_bar = u_bar;
+        a.gamma_deg = gamma_deg;
+        a.junction = junction;
+        a.atmosphere = atmosphere;
+        a.heating = heating;
+        a.nose_radius_m = nose_radius_m;
+        a.emissivity = emissivity;
+        a.bank_deg = bank_deg;
+        a.mass_kg = mass_kg;
+        std::optional<aero::AeroTable> read;
+        if (!aero_table.is_none()) {
+          if (py::isinstance<aero::AeroTable>(aero_table)) {
+            a.table = &aero_table.cast<const aero::AeroTable&>();
+          } else {
+            a.table_file = path_text(aero_table);
+            {
+              py::gil_scoped_release release;
+              read = aero::AeroTable::read(*a.table_file);
+            }
+            a.table = &*read;
+          }
+        }
+        return entry(a);
+      },
+      py::arg("model") = "chapman", py::kw_only(), py::arg("apogee_altitude_m") = py::none(),
+      py::arg("perigee_altitude_m") = py::none(), py::arg("orbit_altitude_m") = py::none(),
+      py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s, py::arg("phi_deg") = py::none(),
+      py::arg("inclination_deg") = 30.0, py::arg("ld") = 0.19, py::arg("ballistic_coefficient_m2_kg") = 1.46045e-3,
+      py::arg("entry_altitude_m") = 90e3, py::arg("end_altitude_m") = 15e3, py::arg("u_bar") = py::none(),
+      py::arg("gamma_deg") = py::none(), py::arg("junction") = "u-offset", py::arg("atmosphere") = "exponential",
+      py::arg("heating") = "chapman", py::arg("nose_radius_m") = 3.658, py::arg("emissivity") = 0.8,
+      py::arg("bank_deg") = 0.0, py::arg("aero_table") = py::none(), py::arg("mass_kg") = aero::GeminiCase::mass_kg,
+      R"doc(The atmospheric entry (TR-651 ch. 5), as `capsule entry --json`.
+
+model: "chapman" (5.12)-(5.13), "chapman-rotating" (5.30)-(5.32, with the Earth's rotation) or
+"point-mass" (the planar point mass over the rotating Earth; atmosphere "exponential" or "us76",
+heating "chapman" or "sutton-graves", a constant bank_deg, and aero_table: an AeroTable or a
+table file whose trimmed B and L/D per Mach replace ld and ballistic_coefficient_m2_kg, with
+mass_kg). The entry point comes from the deorbit and coast of the orbit keywords unless u_bar
+and gamma_deg give it.
+
+Returns a dict with the keys of the JSON (t_90_15_min, range_90_15_km, max_q_Pa, h_max_q_km,
+max_decel_g, max_heat_flux_W_m2, heat_load_J_m2, ...) and "history": a mapping with the
+columns of `capsule entry --csv` (t_s, H_km, V_mps, gamma_deg, q_Pa, decel_g, Re_per_m,
+q_s_kcal_m2s, T_ws_K, range_km, Q_over_k2S_kcal_m2).)doc");
+
+  f.def(
+      "pitch",
+      [](const std::string& model, const std::string& scenario, const std::string& derivatives,
+         std::optional<double> damping_bracket, std::optional<double> cm_alpha, std::optional<double> cl_alpha,
+         std::optional<double> cmq_sum, std::optional<double> cmq_sum_2VD, std::optional<double> diameter_m,
+         std::optional<double> alpha_trim_deg, const std::string& control, double control_period_s, double moment_arm_m,
+         double isp_s, double amplitude0_deg, py::object tables, const std::string& afterbody, double ld,
+         double roll_start_s, double roll_rate_deg_s, double bc, double mass_kg, std::optional<double> Iy,
+         double entry_altitude_m, double end_altitude_m, double inclination_deg, const std::string& atmosphere,
+         double output_interval_s, double max_time_s, double fit_window_s) {
+        PitchKw a;
+        a.model = model;
+        a.scenario = scenario;
+        a.derivatives = derivatives;
+        a.damping_bracket = damping_bracket;
+        a.cm_alpha = cm_alpha;
+        a.cl_alpha = cl_alpha;
+        a.cmq_sum = cmq_sum;
+        a.cmq_sum_2VD = cmq_sum_2VD;
+        a.diameter_m = diameter_m;
+        a.alpha_trim_deg = alpha_trim_deg;
+        a.control = control;
+        a.control_period_s = control_period_s;
+        a.moment_arm_m = moment_arm_m;
+        a.isp_s = isp_s;
+        a.amplitude0_deg = amplitude0_deg;
+        if (!tables.is_none()) a.tables = path_text(tables);
+        a.afterbody = afterbody;
+        a.ld = ld;
+        a.roll_start_s = roll_start_s;
+        a.roll_rate_deg_s = roll_rate_deg_s;
+        a.ballistic_coefficient = bc;
+        a.mass_kg = mass_kg;
+        a.Iy = Iy;
+        a.entry_altitude_m = entry_altitude_m;
+        a.end_altitude_m = end_altitude_m;
+        a.inclination_deg = inclination_deg;
+        a.atmosphere = atmosphere;
+        a.output_interval_s = output_interval_s;
+        a.max_time_s = max_time_s;
+        a.fit_window_s = fit_window_s;
+        return pitch(a);
+      },
+      py::arg("model") = "linear", py::kw_only(), py::arg("scenario") = "gemini-xii", py::arg("derivatives") = "report",
+      py::arg("damping_bracket") = py::none(), py::arg("cm_alpha") = py::none(), py::arg("cl_alpha") = py::none(),
+      py::arg("cmq_plus_cmalphadot") = py::none(), py::arg("cmq_plus_cmalphadot_2VD") = py::none(),
+      py::arg("diameter_m") = py::none(), py::arg("alpha_trim_deg") = py::none(), py::arg("control") = "none",
+      py::arg("control_period_s") = 0.01, py::arg("moment_arm_m") = 0.0, py::arg("isp_s") = 0.0,
+      py::arg("amplitude0_deg") = 10.0, py::arg("tables") = py::none(), py::arg("afterbody") = "newtonian",
+      py::arg("ld") = 0.19, py::arg("roll_start_s") = 170.0, py::arg("roll_rate_deg_s") = 15.0,
+      py::arg("ballistic_coefficient_m2_kg") = 1.46045e-3, py::arg("mass_kg") = aero::GeminiCase::mass_kg,
+      py::arg("Iy_kg_m2") = py::none(), py::arg("entry_altitude_m") = 90e3, py::arg("end_altitude_m") = 15e3,
+      py::arg("inclination_deg") = 30.0, py::arg("atmosphere") = "us76", py::arg("output_interval_s") = 0.02,
+      py::arg("max_time_s") = 3600.0, py::arg("fit_window_s") = 80.0,
+      R"doc(The pitching motion along the Gemini XII entry (TR-651 sec. 6.3), as `capsule pitch --json`.
+
+model "linear" ((6.7)-(6.9) about trim, along the point mass's path; derivatives "report"
+(C_m_alpha -0.2, C_L_alpha -1.4, bracket -2, trim 13 deg, or the ones given) or "computed")
+or "nonlinear" ((6.3) with the point mass). control: "none", "pd:K0:K1" or
+"rate-deadband:DEG_S:TORQUE_NM". tables: a folder with aero_table.csv and damping_table.csv;
+default: built in process from the gemini preset (Newtonian statics, damping under afterbody).
+
+Returns a dict with the keys of the JSON (max_q_Pa, t_max_q_s, omega_n_at_max_q_rad_s,
+zeta_at_max_q, alpha_amplitude_deg, equivalent_zeta_after_max_q, peaks_after_max_q, divergent,
+thruster_angular_impulse_Nms, propellant_kg, final, ...), and "history" (the columns of
+`capsule pitch --csv`), "extrema" (t_s, alpha_deg, delta_alpha_deg, max: 1 for a maximum),
+"envelope" and "slowly_varying" (t_s, amplitude_deg).)doc");
+}
+
+}  // namespace capsule::python
