@@ -5,12 +5,14 @@ capsule_library(capsule_studies ALIAS studies INCLUDE ${CMAKE_CURRENT_SOURCE_DIR
   src/case.cpp
   src/database_job.cpp
   src/json.cpp
+  src/flight_json.cpp
+  src/stability_json.cpp
   src/plot.cpp
   src/flight_outputs.cpp
   src/whatif.cpp
   src/whatif_job.cpp
   src/report.cpp
   src/output_kinds.cpp
-  PUBLIC capsule::dynamics capsule::aero capsule::geometry nlohmann_json::nlohmann_json
+  PUBLIC capsule::windtunnel capsule::dynamics capsule::aero capsule::geometry nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt tomlplusplus::tomlplusplus capsule::source_identity
 )

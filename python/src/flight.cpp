@@ -703,8 +703,6 @@ py::object pitch(const PitchKw& a) {
   }
   const PitchRun& run = flown.run;
   const BankProgram& bank = flown.bank;
-  const double A0 = sc.amplitude0_rad;
-  (void)A0;
   if (run.clamped_mach.any || run.clamped_damping_mach.any || run.clamped_alpha_rad.any) {
     std::string w = "tables: ";
     if (run.clamped_mach.any)
@@ -806,8 +804,7 @@ py::object pitch(const PitchKw& a) {
   // The analysis behind the summary: every extremum, the envelope of half-swings, the slowly-varying envelope.
   Table ex({"t_s", "alpha_deg", "delta_alpha_deg", "max"});
   for (const Extremum& e : an.extrema) ex.add({e.time_s, e.alpha_rad / kDeg, e.delta_alpha_rad / kDeg, e.maximum ? 1.0 : 0.0});
-  py::object extrema_results = ex.results("pitch extrema");
-  d["extrema"] = extrema_results;
+  d["extrema"] = ex.results("pitch extrema");
   Table env({"t_s", "amplitude_deg"});
   for (const AmplitudePoint& p : an.envelope) env.add({p.time_s, p.amplitude_rad / kDeg});
   d["envelope"] = env.results("amplitude envelope");

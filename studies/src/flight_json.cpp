@@ -1,0 +1,1 @@
+#include "capsule/studies/flight_json.hpp"

@@ -1,0 +1,1 @@
+#include "capsule/studies/stability_json.hpp"
