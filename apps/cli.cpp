@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include <fmt/core.h>
 #include <tbb/global_control.h>
@@ -16,6 +17,7 @@
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/studies/case.hpp"
 #include "capsule/studies/json.hpp"
+#include "capsule/studies/stability_json.hpp"
 
 namespace capsule::cli {
 
@@ -235,9 +237,10 @@ Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mes
   if (given_m) {
     if (!(std::isfinite(*given_m) && *given_m > 0))
       throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *given_m));
-    return {*given_m, "--diameter"};
   }
-  return {geometry::max_diameter_normal_to_x_m(mesh), "mesh: twice the largest distance of a vertex from the x_B axis"};
+  // The one kernel, shared with the Python module (studies/stability_json.hpp).
+  studies::RateDiameter d = studies::rate_diameter(given_m, mesh, "--diameter");
+  return {d.m, std::move(d.source)};
 }
 
 }  // namespace capsule::cli

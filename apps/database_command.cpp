@@ -3,7 +3,6 @@
 // An aerodynamic database over Mach x alpha x beta x CG from a TOML case file (docs/database.md).
 // The job (chunks, manifest, resume, shards, merge, the outputs) is studies::run_database
 // (capsule/studies/database_job.hpp); this file reads the flags, shows the progress and prints.
-#include <charconv>
 #include <optional>
 #include <string_view>
 #include <unistd.h>
@@ -82,23 +81,15 @@ class Progress {
 void run_database(const DatabaseArgs& a) {
   studies::DatabaseRequest rq;
   if (!a.shard.empty()) {
-    // Digits only on both sides: a sign or a space would read as a huge unsigned number.
-    auto count = [](std::string_view t) -> std::optional<unsigned long long> {
-      unsigned long long v = 0;
-      if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return std::nullopt;
-      const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-      if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
-      return v;
-    };
-    const std::string_view text(a.shard);
-    const std::size_t slash = text.find('/');
-    const auto i_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(0, slash));
-    const auto n_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(slash + 1));
-    const unsigned long long i = i_.value_or(0), n = n_.value_or(0);
-    if (!i_ || !n_ || n == 0 || i >= n)
-      throw InputError("--shard: expected I/N with 0 <= I < N (e.g. 3/8, or ${SLURM_ARRAY_TASK_ID}/8), got '" + a.shard + "'");
-    rq.shard_index = i;
-    rq.shard_count = n;
+    // The message as the program has always given it: "--shard: expected ...", no field.
+    studies::Shard sh;
+    try {
+      sh = studies::parse_shard(a.shard, "--shard", "3/8, or ${SLURM_ARRAY_TASK_ID}/8");
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()));
+    }
+    rq.shard_index = sh.index;
+    rq.shard_count = sh.count;
   }
   if (a.max_chunks && *a.max_chunks < 1) throw InputError(fmt::format("--max-chunks: must be at least 1, got {}", *a.max_chunks));
   rq.case_file = a.case_file;

@@ -20,6 +20,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "orbit_args.hpp"
+#include "capsule/studies/flight_json.hpp"
 #include "capsule/studies/flight_outputs.hpp"
 
 namespace capsule::cli {
@@ -92,17 +93,9 @@ void run_entry(const EntryArgs& a) {
   const ChapmanForm start_form = point_mass ? ChapmanForm::original : form;
   const KeplerArc upper = arc_through_entry_point(H_i, u_i, g_i, start_form, inc);
 
+  const studies::EntryJsonInputs echo{a.model, a.entry_altitude_km, a.end_altitude_km, a.ld, a.ballistic_coefficient,
+                                      !a.aero_table.empty(), u_i, g_i, a.nose_radius_m, a.emissivity};
   nlohmann::json j;
-  j["model"] = a.model;
-  j["entry_altitude_km"] = a.entry_altitude_km;
-  j["end_altitude_km"] = a.end_altitude_km;
-  j["ld"] = a.ld;
-  j["ballistic_coefficient_m2_kg"] = a.ballistic_coefficient;
-  j["aero_source"] = a.aero_table.empty() ? "constant" : "table";
-  j["u_bar_i"] = u_i;
-  j["gamma_i_deg"] = g_i / kDeg;
-  j["nose_radius_m"] = a.nose_radius_m;
-  j["emissivity"] = a.emissivity;
   std::vector<studies::EntryHistoryRow> rows;
 
   if (!point_mass) {
@@ -123,49 +116,17 @@ void run_entry(const EntryArgs& a) {
       throw UsageError("--atmosphere: Chapman's equations assume the exponential atmosphere; use --model point-mass for " +
                        a.atmosphere);
     const ChapmanResult c = solve_chapman(in);
-    j["atmosphere"] = "exponential";
-    j["range_frame"] = form == ChapmanForm::original ? "inertial" : "rotating-earth";
-    j["t_90_15_min"] = c.time_s / 60;
-    j["range_90_15_km"] = c.range_report_m() / km;
-    j["range_90_15_inertial_km"] = c.range_inertial_m / km;
-    j["range_90_15_earth_km"] = c.range_earth_m / km;
-    j["h_max_q_km"] = c.max_q.altitude_m / km;
-    j["max_q_Pa"] = c.max_q.dynamic_pressure_Pa;
-    j["t_max_q_s"] = c.max_q.time_s;
-    j["h_junction_km"] = c.junction.altitude_m / km;
-    j["u_bar_junction"] = c.junction.u_bar;
-    j["r_tilde_junction"] = c.r_tilde_at_junction;
-    j["junction"] = a.junction;
-    j["z_i"] = c.z_i;
-    j["w_bar"] = c.w_bar;
-    j["max_decel_g"] = c.max_deceleration.deceleration_m_s2 / kStandardGravity_m_s2;
-    j["h_max_decel_km"] = c.max_deceleration.altitude_m / km;
-    j["max_heat_flux_kcal_m2s"] = c.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-    j["max_heat_flux_W_m2"] = c.max_heat_flux.heat_flux_W_m2;
-    j["h_max_heat_flux_km"] = c.max_heat_flux.altitude_m / km;
-    j["total_heat_over_k2S_kcal"] = c.heat_load_J_m2 / kJoulePerKcal;
-    j["heat_load_J_m2"] = c.heat_load_J_m2;
-    j["max_wall_temperature_K"] = c.max_heat_flux.wall_temperature_K;
-    for (const ChapmanSample& s : c.history)
-      rows.push_back({s.time_s, s.altitude_m, s.speed_m_s, s.gamma_rad, s.dynamic_pressure_Pa, s.deceleration_m_s2,
-                      s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
-                      form == ChapmanForm::original ? s.range_inertial_m : s.range_earth_m, s.heat_load_J_m2});
+    j = studies::entry_json(echo, c, form, a.junction);
+    rows = studies::entry_history_rows(c, form);
   } else {
     const auto atm = make_atmosphere(a.atmosphere);
     std::unique_ptr<EntryAerodynamics> aerodynamics;
+    std::vector<TrimmedRow> trims;
     if (a.aero_table.empty()) {
       aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
     } else {
       // Trimmed B and L/D per Mach from the table (B and --ld are then not used).
-      const auto trims = trimmed_rows(aero::AeroTable::read(a.aero_table), a.mass_kg);
-      nlohmann::json t = nlohmann::json::array();
-      for (const TrimmedRow& r : trims)
-        t.push_back({{"mach", r.mach}, {"alpha_trim_deg", r.alpha_trim_rad / kDeg}, {"CD", r.CD}, {"CL", r.CL},
-                     {"ld", r.lift_to_drag}, {"ballistic_coefficient_m2_kg", r.ballistic_coefficient_m2_kg}});
-      j["aero_table"] = {{"file", a.aero_table}, {"mass_kg", a.mass_kg}, {"trim", t}};
-      // The top-level L/D and B are then the table's at its highest Mach.
-      j["ld"] = trims.back().lift_to_drag;
-      j["ballistic_coefficient_m2_kg"] = trims.back().ballistic_coefficient_m2_kg;
+      trims = trimmed_rows(aero::AeroTable::read(a.aero_table), a.mass_kg);
       aerodynamics = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trims));
     }
     EntryOptions opt;
@@ -191,31 +152,9 @@ void run_entry(const EntryArgs& a) {
                                    "stays in orbit)",
                                    a.end_altitude_km, opt.max_time_s));
     const ReportSegment seg = report_segment(r, H90);
-    j["atmosphere"] = a.atmosphere;
-    j["heating"] = a.heating;
-    j["range_frame"] = "rotating-earth";
-    j["t_90_15_min"] = seg.time_s / 60;
-    j["range_90_15_km"] = seg.range_earth_m / km;
-    j["range_90_15_inertial_km"] = seg.range_inertial_m / km;
-    j["range_90_15_earth_km"] = j["range_90_15_km"];
-    j["h_max_q_km"] = r.max_q.altitude_m / km;
-    j["max_q_Pa"] = r.max_q.dynamic_pressure_Pa;
-    j["t_max_q_s"] = r.max_q.time_s;
-    j["h_junction_km"] = nullptr;
-    j["max_decel_g"] = r.max_deceleration.drag_deceleration_m_s2 / kStandardGravity_m_s2;
-    j["h_max_decel_km"] = r.max_deceleration.altitude_m / km;
-    j["max_load_factor_g"] = r.max_deceleration.load_factor_g;
-    j["max_heat_flux_kcal_m2s"] = r.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-    j["max_heat_flux_W_m2"] = r.max_heat_flux.heat_flux_W_m2;
-    j["h_max_heat_flux_km"] = r.max_heat_flux.altitude_m / km;
-    j["total_heat_over_k2S_kcal"] = seg.heat_load_J_m2 / kJoulePerKcal;
-    j["heat_load_J_m2"] = seg.heat_load_J_m2;
-    j["max_wall_temperature_K"] = r.max_heat_flux.wall_temperature_K;
-    j["steps"] = r.steps;
-    for (const EntrySample& s : r.history)
-      rows.push_back({s.time_s, s.altitude_m, s.relative_speed_m_s, s.relative_flight_path_rad, s.dynamic_pressure_Pa,
-                      s.drag_deceleration_m_s2, s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
-                      s.range_earth_m, s.heat_load_J_m2});
+    const studies::EntryTrims table{&trims, a.aero_table, a.mass_kg};
+    j = studies::entry_json(echo, r, seg, a.atmosphere, a.heating, a.aero_table.empty() ? nullptr : &table);
+    rows = studies::entry_history_rows(r);
   }
 
   // The plot first: a failing plot (no gnuplot, a bad path) then leaves no CSV behind either.

@@ -19,6 +19,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "orbit_args.hpp"
+#include "capsule/studies/flight_json.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -51,44 +52,9 @@ void run_deorbit(const DeorbitArgs& a) {
   EulerHillArrival eh;
   if (burn) eh = euler_hill_arrival(o, *burn);
 
-  nlohmann::json j;
-  j["orbit"] = {{"a_km", o.semi_major_axis_m / km}, {"e", o.eccentricity}, {"n_rad_s", o.mean_motion_rad_s},
-                {"H_km", o.height_m / km}, {"Vc_kmps", o.circular_speed_m_s / km}};
-  j["dv_mps"] = a.orbit.dv_mps;
-  j["k_nH_over_dV"] = euler_hill_k(o, a.orbit.dv_mps);
-  j["dv_min_mps"] = minimum_deorbit_dv_m_s(o);
-  j["phi_opt_deg"] = phi_opt ? nlohmann::json(*phi_opt / kDeg) : nlohmann::json(nullptr);
-  j["phi_limit_deg"] = phi_lim ? nlohmann::json(*phi_lim / kDeg) : nlohmann::json(nullptr);
-  j["phi_deg"] = burn ? nlohmann::json(burn->phi_rad / kDeg) : nlohmann::json(nullptr);
-  j["reaches_ground"] = eh.reaches_ground;
-  auto if_reached = [&](double v) { return eh.reaches_ground ? number_or_null(v) : nlohmann::json(nullptr); };
-  j["nT_rad"] = if_reached(eh.nT_rad);
-  j["T_min"] = if_reached(eh.T_s / 60);
-  j["yT_km"] = if_reached(eh.y_T_m / km);
-  j["range_km"] = if_reached(eh.range_m / km);
-  j["dT_dV_eps_rad"] = if_reached(eh.dnT_d_eps_rad);
-  j["dT_dV_eps_min"] = if_reached(eh.dT_d_eps_s / 60);
-  j["dRange_dV_eps_km"] = if_reached(eh.dRange_d_eps_m / km);
-
-  nlohmann::json kep = nullptr;
   std::optional<KeplerArc> arc;
-  if (burn) {
-    arc = kepler_after_burn(o, *burn);
-    const auto ground = arc->at_altitude(0.0);
-    kep = {{"e", arc->eccentricity()},
-           {"apogee_radius_km", arc->apogee_radius_m() / km},
-           {"perigee_radius_km", arc->perigee_radius_m() / km},
-           {"reaches_ground", ground.has_value()},
-           {"T_min", ground ? nlohmann::json(ground->time_s / 60) : nlohmann::json(nullptr)},
-           {"range_km", ground ? nlohmann::json(ground->range_m / km) : nlohmann::json(nullptr)}};
-    nlohmann::json t = nlohmann::json::object();
-    for (double h : alts) {
-      const auto p = arc->at_altitude(h);
-      t[fmt::format("{:g}", h / km)] = p ? nlohmann::json(p->time_s / 60) : nlohmann::json(nullptr);
-    }
-    kep["t_to_altitude_min"] = t;
-  }
-  j["kepler"] = kep;
+  if (burn) arc = kepler_after_burn(o, *burn);
+  const nlohmann::json j = studies::deorbit_json(o, a.orbit.dv_mps, phi_opt, phi_lim, burn, eh, arc, alts);
 
   if (a.json) {
     print_json(j);
@@ -144,18 +110,7 @@ void run_two_burn(const CoastArgs& a) {
   in.single_burn_phi_rad = burn->phi_rad;
   const TwoBurnResult r = two_burn(in);
   if (a.json) {
-    print_json({{"retro_pack_mass_kg", r.retro_pack_mass_kg},
-                {"dv1_mps", r.dv1_m_s},
-                {"dv2_mps", r.dv2_m_s},
-                {"perigee_km", r.perigee_height_m / km},
-                {"perigee_speed_kmps", r.perigee_speed_m_s / km},
-                {"e", r.eccentricity},
-                {"dv2a_mps", r.dv2a_m_s},
-                {"dv2_left_mps", r.dv2_left_m_s},
-                {"dv_min_mps", r.dv_min_m_s},
-                {"dv2b_mps", number_or_null(r.dv2b_m_s)},
-                {"phi2_deg", number_or_null(r.phi2_rad / kDeg)},
-                {"reaches_ground", r.reaches_ground}});
+    print_json(studies::two_burn_json(r));
     return;
   }
   fmt::print("two burns of {:.0f} N s each from {:.2f} km (retro pack {:.2f} kg):\n", in.total_impulse_Ns / 2,
@@ -183,34 +138,13 @@ void run_coast(const CoastArgs& a) {
   const std::string list = a.altitudes_km.empty() ? fmt::format("{:.6g},120,110,100,90,80,0", o.height_m / km) : a.altitudes_km;
   nlohmann::json rows = nlohmann::json::array();
   for (double h : altitude_list_m(list, "--altitudes-km")) {
-    const auto p = arc.at_altitude(h);
-    if (!p)
-      throw InputError(fmt::format("--altitudes-km: the coast does not pass {:g} km (it descends from the burn at "
-                                   "{:.2f} km; perigee height {:.1f} km)",
-                                   h / km, arc.start().radius_m / km - kReportEarth.radius_m / km,
-                                   (arc.perigee_radius_m() - kReportEarth.radius_m) / km));
-    const double r = kReportEarth.radius_m + h;
-    const double vc = std::sqrt(kReportEarth.mu_m3_s2 / r);
-    const RelativeVelocity rel = relative_velocity(r, p->speed_m_s, p->flight_path_rad, inc);
-    rows.push_back({{"H_km", h / km},
-                    {"V_kmps", p->speed_m_s / km},
-                    {"Vc_kmps", vc / km},
-                    {"w_kmps", rel.air_speed_m_s / km},
-                    {"V_over_Vc", p->speed_m_s / vc},
-                    {"Vrel_kmps", rel.speed_m_s / km},
-                    {"Vrel_over_Vc", rel.speed_m_s / vc},
-                    {"gamma_deg", p->flight_path_rad / kDeg},
-                    {"gamma_rel_deg", rel.flight_path_rad / kDeg},
-                    {"Hdot_mps", p->speed_m_s * std::sin(p->flight_path_rad)},
-                    {"t_min", p->time_s / 60},
-                    {"range_km", p->range_m / km}});
+    auto row = studies::coast_row_json(arc, h, inc);
+    if (!row) throw InputError("--altitudes-km: " + studies::coast_not_passing_text(arc, h));
+    rows.push_back(std::move(*row));
   }
   const auto j2 = j2_corrected_initial_state(arc, inc);
   if (a.json) {
-    print_json({{"phi_deg", burn->phi_rad / kDeg},
-                {"e", arc.eccentricity()},
-                {"rows", rows},
-                {"j2_correction", {{"x_km", j2.correction.x_m / km}, {"vy_mps", j2.correction.vy_m_s}}}});
+    print_json(studies::coast_json(*burn, arc, rows, j2));
     return;
   }
   fmt::print("Kepler coast after dV {} m/s at phi {:.4f} deg (e {:.6f}; i {} deg)\n", a.orbit.dv_mps,

@@ -17,6 +17,7 @@
 #include "capsule/studies/json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "capsule/studies/flight_json.hpp"
 #include "capsule/studies/flight_outputs.hpp"
 
 namespace capsule::cli {
@@ -216,9 +217,6 @@ void run_pitch(const PitchArgs& a) {
   sc.amplitude0_rad = a.amplitude0_deg * kDeg;
   const GeminiXiiPitchRun flown = fly_gemini_xii_pitch(sc);
   const PitchRun& run = flown.run;
-  const BankProgram& bank = flown.bank;
-  const double ld_trim = flown.ld_at_trim;
-  const auto& derivs = flown.derivatives;
   const double A0 = sc.amplitude0_rad;
   if (sc.nonlinear && !run.reached_end)
     throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
@@ -240,78 +238,18 @@ void run_pitch(const PitchArgs& a) {
   const PitchAnalysis an = analyse_pitch(run, A0, a.fit_window_s, fixed_times);
   const PitchSample* mq = &run.history[an.max_q_index];
   const auto& fit = an.fit;
-  nlohmann::json amp = nlohmann::json::object();
-  for (std::size_t i = 0; i < fixed_times.size(); ++i)
-    amp[fmt::format("{:g}", fixed_times[i])] = an.amplitude_at_fixed_rad[i] ? nlohmann::json(*an.amplitude_at_fixed_rad[i] / kDeg)
-                                                                            : nlohmann::json(nullptr);
-  nlohmann::json wkb_json = nullptr;
-  if (an.anchor) {
-    nlohmann::json at = nlohmann::json::object();
-    for (const AmplitudePoint& p : an.slowly_varying_at_fixed) at[fmt::format("{:g}", p.time_s)] = number_or_null(p.amplitude_rad / kDeg);
-    wkb_json = {{"anchor_time_s", an.anchor->time_s}, {"anchor_amplitude_deg", an.anchor->amplitude_rad / kDeg},
-                {"alpha_amplitude_deg", at}};
-  }
-  nlohmann::json peaks = nlohmann::json::array();
-  for (const Extremum& e : an.extrema)
-    if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
-
-  const PitchDerivatives dmq = derivs(mq->mach);
-  nlohmann::json j;
-  j["scenario"] = a.scenario;
-  j["model"] = a.model;
-  j["derivatives_source"] = need_tables ? "tables" : "report";
-  j["tables"] = need_tables ? nlohmann::json(lt.source) : nlohmann::json(nullptr);
-  j["control"] = to_string(control);
-  j["vehicle"] = {{"mass_kg", vehicle.mass_kg}, {"Iy_kg_m2", vehicle.Iy_kg_m2}, {"ref_area_m2", vehicle.ref_area_m2},
-                  {"ref_length_m", vehicle.ref_length_m}, {"D_m", D.m}, {"D_source", D.source}};
-  j["derivatives_at_max_q"] = {
-      {"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
-      {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV}, {"Cmalphadot_cV", dmq.Cmalphadot_cV},
-      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(dmq.Cmq_cV + dmq.Cmalphadot_cV, vehicle.ref_length_m, D.m)}};
-  j["frequency_constant_rad_s_per_sqrtPa"] = number_or_null(frequency_constant(vehicle, dmq));
-  j["damping_constant_per_sqrt_kg_m3"] = number_or_null(damping_constant(vehicle, dmq));
-  j["bank"] = {{"sigma0_deg", bank.sigma0_rad / kDeg}, {"roll_start_s", bank.roll_start_s},
-               {"roll_rate_deg_s", a.roll_rate_deg_s}, {"ld", a.ld}, {"ld_at_trim", ld_trim}};
-  j["amplitude0_deg"] = a.amplitude0_deg;
-  j["max_q_Pa"] = mq->dynamic_pressure_Pa;
-  j["t_max_q_s"] = mq->time_s;
-  j["h_max_q_km"] = mq->altitude_m / km;
-  j["V_max_q_m_s"] = mq->speed_m_s;
-  j["rho_max_q_kg_m3"] = mq->density_kg_m3;
-  j["mach_max_q"] = mq->mach;
-  j["omega_n_at_max_q_rad_s"] = number_or_null(mq->omega_n_rad_s);
-  j["zeta_at_max_q"] = number_or_null(mq->zeta);
-  if (control.kind == ControlLaw::Kind::pd && std::isfinite(mq->omega_n_rad_s)) {
-    const ClosedLoop cl = closed_loop(mq->omega_n_rad_s, mq->zeta, control.K0_Nm_per_rad / vehicle.Iy_kg_m2,
-                                      control.K1_Nms_per_rad / vehicle.Iy_kg_m2);
-    j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
-  }
-  j["alpha_amplitude_deg"] = amp;
-  j["alpha_amplitude_at_max_q_deg"] = an.amplitude_at_max_q_rad / kDeg;
-  j["alpha_amplitude_at_end_deg"] = an.amplitude_at_end_rad / kDeg;
-  j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : nlohmann::json(nullptr);
-  if (fit)
-    j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
-                                    {"slope_rad_s2", fit->slope_rad_s2}};
-  j["slowly_varying_envelope"] = wkb_json;
-  j["peaks_after_max_q"] = peaks;
-  j["divergent"] = an.divergent;
-  // On-time means pulses: for the continuous pd law it is null (the torque is never off).
-  j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? nlohmann::json(nullptr) : nlohmann::json(run.thruster_on_time_s);
-  j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
-  j["propellant_kg"] = run.propellant_kg ? nlohmann::json(*run.propellant_kg) : nlohmann::json(nullptr);
-  j["clamped"] = {{"mach", run.clamped_mach.any ? nlohmann::json({run.clamped_mach.min, run.clamped_mach.max})
-                                                : nlohmann::json(nullptr)},
-                  {"damping_mach", run.clamped_damping_mach.any
-                                       ? nlohmann::json({run.clamped_damping_mach.min, run.clamped_damping_mach.max})
-                                       : nlohmann::json(nullptr)},
-                  {"alpha_deg", run.clamped_alpha_rad.any
-                                    ? nlohmann::json({run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg})
-                                    : nlohmann::json(nullptr)}};
-  j["final"] = {{"t_s", run.final.time_s}, {"altitude_km", run.final.altitude_m / km},
-                {"V_m_s", run.final.speed_m_s}, {"mach", run.final.mach}};
-  j["reached_end"] = run.reached_end;
-  j["steps"] = run.steps;
+  const studies::PitchJsonInputs echo{a.scenario,
+                                      a.model,
+                                      need_tables ? std::optional<std::string>(lt.source) : std::nullopt,
+                                      control,
+                                      vehicle,
+                                      D.m,
+                                      D.source,
+                                      a.roll_rate_deg_s,
+                                      a.ld,
+                                      a.amplitude0_deg};
+  const nlohmann::json j = studies::pitch_summary_json(echo, flown, an, fixed_times);
+  const nlohmann::json& amp = j.at("alpha_amplitude_deg");
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
                                         need_tables ? "tabulated" : "report", to_string(control));
@@ -328,7 +266,7 @@ void run_pitch(const PitchArgs& a) {
              mq->dynamic_pressure_Pa, mq->time_s, mq->altitude_m / km, mq->mach, mq->omega_n_rad_s, mq->zeta);
   fmt::print("  amplitude (deg):");
   for (double t : fixed_times)
-    if (!amp[fmt::format("{:g}", t)].is_null()) fmt::print(" {:g} s {:.2f};", t, amp[fmt::format("{:g}", t)].get<double>());
+    if (!amp.at(fmt::format("{:g}", t)).is_null()) fmt::print(" {:g} s {:.2f};", t, amp.at(fmt::format("{:g}", t)).get<double>());
   fmt::print("\n");
   if (fit)
     fmt::print("  after max q: omega_n {:.4f} {:+.5f} t rad/s, equivalent zeta (6.24) {:.4g}; {}\n", fit->omega_rad_s,

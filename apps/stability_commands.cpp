@@ -17,6 +17,7 @@
 #include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/studies/json.hpp"
+#include "capsule/studies/stability_json.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -24,7 +25,6 @@ namespace capsule::cli {
 namespace {
 
 
-using studies::number_or_null;
 
 struct DerivsArgs {
   AeroOptions in;
@@ -78,13 +78,11 @@ void run_derivs(const DerivsArgs& a) {
   aero::SplitBody body(mesh, a.in.shadow_options());
 
   double a0 = 0.0;
-  nlohmann::json trim_json = nullptr;
+  std::optional<aero::ModelTrim> trim;
   if (a.at_trim) {
-    const auto t = aero::find_model_trim(body, c.flow, model, c.ref);
-    if (!t) throw InputError("--at-trim: no stable trim in 0..40 deg with --afterbody " + a.afterbody);
-    a0 = t->alpha_rad;
-    trim_json = {{"alpha_deg", a0 / kDeg}, {"CL", t->at_trim.CL}, {"CD", t->at_trim.CD},
-                 {"L_over_D", t->at_trim.L_over_D}, {"stable", t->stable}};
+    trim = aero::find_model_trim(body, c.flow, model, c.ref);
+    if (!trim) throw InputError("--at-trim: no stable trim in 0..40 deg with --afterbody " + a.afterbody);
+    a0 = trim->alpha_rad;
   } else {
     a0 = *a.alpha0_deg * kDeg;
     if (!(std::isfinite(a0) && std::abs(a0) < 60 * kDeg))
@@ -101,84 +99,13 @@ void run_derivs(const DerivsArgs& a) {
   const double cref = c.ref.length_m;
   const Diameter D = rate_diameter(a.diameter_m, mesh);
 
-  auto partial = [](const aero::SplitPartial& p) {
-    return nlohmann::json{{"value", p.value}, {"error", p.error}, {"forward", p.forward}, {"backward", p.backward}};
-  };
-  nlohmann::json j = {{"body", a.in.body_name()},
-                      {"afterbody", aero::to_string(model)},
-                      {"mach", number_or_null(c.flow.mach)},
-                      {"alpha0_deg", capsule::degrees_as_given(a0)},
-                      {"trim", trim_json},
-                      {"vbar_ratio", a.vbar_ratio},
-                      {"step_deg", a.step_deg},
-                      {"x_N_m", s.x_N_m},
-                      {"x_S_m", number_or_null(s.xS_m)},
-                      {"xi_N", s.xi_N},
-                      {"xi_S", number_or_null(s.xi_S)},
-                      {"CS", s.CS0},
-                      {"afterbody_CA", s.afterbody.CA},
-                      {"afterbody_Cm", s.afterbody.Cm},
-                      {"dCS_dalphaS_per_rad", s.CS_aS.value},
-                      {"dCS_dalphaN_per_rad", s.CS_aN.value},
-                      {"dCS_dalphaS_error_per_rad", s.CS_aS.error},
-                      {"dCS_dalphaN_error_per_rad", s.CS_aN.error},
-                      {"split_partials_per_rad",
-                       {{"CS_alphaS", partial(s.CS_aS)}, {"CS_alphaN", partial(s.CS_aN)},
-                        {"Cm_alphaS", partial(s.Cm_aS)}, {"Cm_alphaN", partial(s.Cm_aN)},
-                        {"CL_alphaS", partial(s.CL_aS)}, {"CL_alphaN", partial(s.CL_aN)},
-                        {"CA_alphaS", partial(s.CA_aS)}, {"CA_alphaN", partial(s.CA_aN)}}},
-                      {"CS_alpha", e.CS_alpha},
-                      {"CS_q_cV", e.CS_q_cV},
-                      {"CS_alphadot_cV", e.CS_alphadot_cV},
-                      {"lag_V_dt_over_c", e.lag_V_over_c},
-                      {"CLbar_alpha_per_rad", CLbar},
-                      {"Cmbar_alpha_per_rad", Cmbar},
-                      {"CL_alpha_per_rad", dd.CL_alpha},
-                      {"Cm_alpha_per_rad", dd.Cm_alpha},
-                      {"afterbody_Cmq_cV", dd.afterbody_Cm.q_cV},
-                      {"afterbody_Cmalphadot_cV", dd.afterbody_Cm.alphadot_cV},
-                      {"forebody_Cmq_cV", forebody_Cmq},
-                      {"Cmq_cV", Cmq},
-                      {"Cmalphadot_cV", Cmad},
-                      {"Cmq_plus_Cmalphadot_cV", Cmq + Cmad},
-                      {"Cmq_plus_Cmalphadot_error_cV", dd.Cmq_plus_Cmalphadot_error_cV},
-                      {"ericsson_6_31",
-                       {{"CL_alpha_per_rad", e.CL_alpha},
-                        {"Cm_alpha_per_rad", e.Cm_alpha},
-                        {"afterbody_Cmq_cV", e.Cmq_cV},
-                        {"Cmalphadot_cV", e.Cmalphadot_cV},
-                        {"Cmq_plus_Cmalphadot_cV", e.Cmq_cV + forebody_Cmq + e.Cmalphadot_cV}}},
-                      {"dropped_by_6_31",
-                       {{"CL_alpha_per_rad", dd.dropped.CL_alpha},
-                        {"CL_alpha_CS0_sin_alpha0", dd.dropped.CL_alpha_CS0_sin_alpha0},
-                        {"Cm_alpha_per_rad", dd.dropped.Cm_alpha},
-                        {"Cmq_cV", dd.dropped.Cmq_cV},
-                        {"Cmalphadot_cV", dd.dropped.Cmalphadot_cV},
-                        {"CL_alpha_axial_per_rad", dd.dropped.CL_alpha_axial},
-                        {"Cm_alpha_axial_per_rad", dd.dropped.Cm_alpha_axial},
-                        {"Cmq_axial_cV", dd.dropped.Cmq_axial_cV},
-                        {"Cmalphadot_axial_cV", dd.dropped.Cmalphadot_axial_cV}}},
-                      {"D_m", D.m},
-                      {"D_source", D.source},
-                      {"forebody_Cmq_2VD", aero::cmq_2VD_from_cV(forebody_Cmq, cref, D.m)},
-                      {"Cmq_2VD", aero::cmq_2VD_from_cV(Cmq, cref, D.m)},
-                      {"Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmad, cref, D.m)},
-                      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D.m)},
-                      {"conventions",
-                       {{"cV", "rates non-dimensional with c/V, moments with S c (TR-651)"},
-                        {"2VD", "rates with D/(2V), moments with S D (NASA capsule literature)"}}}};
+  nlohmann::json j = studies::derivs_json(a.in.body_name(), model, c.flow.mach, a0, trim, a.vbar_ratio, a.step_deg, dd,
+                                         cref, studies::RateDiameter{D.m, D.source});
 
   const bool flight = a.q_Pa || a.rho || a.mass || a.Iy;
   if (flight) {
     if (!(a.q_Pa && a.rho && a.mass && a.Iy)) throw UsageError("a flight condition needs all of --q-Pa, --rho, --mass, --Iy");
-    aero::FlightCondition f{*a.q_Pa, *a.rho, std::sqrt(2 * *a.q_Pa / *a.rho), *a.mass, *a.Iy};
-    const aero::StabilityPicture p = aero::stability(f, c.ref.area_m2, cref, dd.CL_alpha, dd.Cm_alpha, Cmq, Cmad);
-    j["stability"] = {{"V_mps", f.V_m_s},
-                      {"omega_n_rad_s", number_or_null(p.omega_n_rad_s)},
-                      {"zeta", number_or_null(p.zeta)},
-                      {"two_zeta_omega_n_per_s", p.two_zeta_omega_n},
-                      {"static_stable", p.static_stable},
-                      {"dynamic_stable", p.dynamic_stable}};
+    j["stability"] = studies::flight_stability_json(*a.q_Pa, *a.rho, *a.mass, *a.Iy, c.ref, dd);
   }
   if (!a.split_table.empty()) {
     const std::vector<double> rel = split_offsets(a);
@@ -253,20 +180,7 @@ void run_calibrate(const CalibrateArgs& a) {
   const auto newt = aero::find_model_trim(body, c.flow, aero::parse_afterbody_model("newtonian"), c.ref);
   const aero::Calibration cal =
       aero::calibrate_reattachment(body, c.flow, c.ref, a.target_trim_deg * kDeg, a.target_ld, a.turn_deg * kDeg);
-  auto state = [](const aero::ModelTrim& t) {
-    return nlohmann::json{{"alpha_deg", t.alpha_rad / kDeg}, {"CL", t.at_trim.CL},          {"CD", t.at_trim.CD},
-                          {"L_over_D", t.at_trim.L_over_D},  {"Cm_alpha_per_rad", t.Cm_alpha}, {"stable", t.stable}};
-  };
-  nlohmann::json j = {{"body", a.in.body_name()},
-                      {"target_trim_deg", a.target_trim_deg},
-                      {"target_ld", a.target_ld ? nlohmann::json(*a.target_ld) : nlohmann::json(nullptr)},
-                      {"turn_deg", cal.turn_rad / kDeg},
-                      {"q_ratio", cal.q_ratio},
-                      {"afterbody", aero::to_string(cal.model)},
-                      {"ld_target_met", a.target_ld ? nlohmann::json(cal.ld_target_met) : nlohmann::json(nullptr)},
-                      {"ld_range_scanned", a.target_ld ? nlohmann::json::array({cal.ld_min, cal.ld_max}) : nlohmann::json(nullptr)},
-                      {"calibrated", state(cal.trim)},
-                      {"newtonian", newt ? state(*newt) : nlohmann::json(nullptr)}};
+  const nlohmann::json j = studies::calibration_json(a.in.body_name(), a.target_trim_deg, a.target_ld, cal, newt);
   if (a.json) {
     print_json(j);
     return;

@@ -12,8 +12,7 @@
 #include "capsule/aero/calibration.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
-#include "capsule/geometry/mass_properties.hpp"
-#include "capsule/geometry/transform.hpp"
+#include "capsule/studies/stability_json.hpp"
 #include "capsule/windtunnel/campaign.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -87,10 +86,7 @@ void run_tunnel(const TunnelArgs& a) {
     mount.inertia_kg_m2 = *a.inertia;
   } else {
     // A uniform solid of the scaled mesh: mass 2178 kg F^3 unless given, about the scaled CG.
-    const geometry::Mesh scaled = geometry::scaled(mesh, a.scale);
-    const double m = a.model_mass_kg ? *a.model_mass_kg : aero::GeminiCase::mass_kg * std::pow(a.scale, 3);
-    const auto mp = geometry::solid_mass_properties(scaled, {m, 0.0});
-    mount.inertia_kg_m2 = mp.inertia_about(c.ref.point_B * a.scale)(1, 1);
+    mount.inertia_kg_m2 = studies::default_model_inertia_kg_m2(mesh, a.scale, a.model_mass_kg, c.ref.point_B);
   }
   mount.validate();
 
@@ -120,62 +116,9 @@ void run_tunnel(const TunnelArgs& a) {
   const auto& first_free = cr.first_free;
   const auto& first_forced = cr.first_forced;
 
-  nlohmann::json sweep = nlohmann::json::array();
-  for (const wt::AmplitudeResult& r : cr.sweep) {
-    nlohmann::json row = {{"amplitude_deg", capsule::degrees_as_given(r.amplitude_rad)}};
-    if (campaign.method == wt::Method::free) {
-      row["omega_on_rad_s"] = r.omega_on_rad_s;
-      row["omega_off_rad_s"] = r.omega_off_rad_s;
-      row["mu_on_1_s"] = r.mu_on_1_s;
-      row["mu_off_1_s"] = r.mu_off_1_s;
-    } else {
-      row["frequency_hz"] = r.omega_rad_s / (2 * kPi);
-      row["amplitude_ratio"] = r.amplitude_ratio;
-      row["amplitude_ratio_unit"] = "rad per N m";
-      row["phase_deg"] = r.phase_deg;
-    }
-    row["k"] = r.k;
-    row["Cm_alpha_minus_k2_Cmqdot"] = r.Cm_alpha_minus_k2_Cmqdot.mean;
-    row["Cmq_plus_Cmalphadot_cV"] = r.Cmq_plus_Cmalphadot_cV.mean;
-    if (a.runs > 1) {
-      row["Cm_alpha_minus_k2_Cmqdot_std_error"] = r.Cm_alpha_minus_k2_Cmqdot.std_error;
-      row["Cmq_plus_Cmalphadot_cV_std_error"] = r.Cmq_plus_Cmalphadot_cV.std_error;
-    }
-    sweep.push_back(row);
-  }
-
-  nlohmann::json j = sweep[0];
-  j["method"] = a.method;
-  j["runs"] = a.runs;
-  j["alpha_spring_neutral_deg"] = capsule::degrees_as_given(alpha_m);
-  j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;  // the static equilibrium on the sting
-  j["afterbody"] = aero::to_string(model);
-  j["delay_s"] = cr.delay_s;
-  j["model"] = {{"Cm_alpha", cr.Cm_alpha},
-                {"Cmq_plus_Cmalphadot_cV", cr.Cmq_plus_Cmalphadot_cV},
-                {"Cm_alpha_minus_k2_Cmqdot", cr.at_test_frequency.in_phase},
-                {"Cmq_plus_Cmalphadot_cV_at_k", cr.at_test_frequency.quadrature_cV},
-                {"k", cr.k_test},
-                {"at_alpha_deg", (alpha_m + theta_s) / kDeg}};
-  if (cr.mount_from_tare)
-    j["mount_from_tare"] = {{"spring_Nm_rad", cr.mount_from_tare->spring_Nm_rad},
-                            {"damping_Nms_rad", cr.mount_from_tare->damping_Nms_rad},
-                            {"inertia_kg_m2", cr.mount_from_tare->inertia_kg_m2}};
-  j["test_section"] = {{"mach", s.mach}, {"q_Pa", s.q_Pa}, {"p_Pa", s.p_Pa}, {"T_K", s.T_K}, {"T0_K", s.T0_K},
-                       {"V_mps", s.V_m_s}, {"rho_kg_m3", s.rho_kg_m3}, {"reynolds_per_m", s.reynolds_per_m}};
-  j["mount"] = {{"spring_Nm_rad", mount.spring_Nm_rad}, {"damping_Nms_rad", mount.damping_Nms_rad},
-                {"inertia_kg_m2", mount.inertia_kg_m2}};
-  j["scale"] = a.scale;
-  j["similarity"] = {{"k_tunnel", j["k"]},
-                     {"k_flight", wt::flight_reduced_frequency(c.ref, cr.Cm_alpha, a.flight_q_Pa, a.flight_V_mps, a.flight_Iy)},
-                     {"flight", {{"q_Pa", a.flight_q_Pa}, {"V_mps", a.flight_V_mps}, {"Iy_kg_m2", a.flight_Iy}}}};
-  if (amplitudes.size() > 1) j["sweep"] = sweep;
-  if (const auto& tc = cr.table_check)
-    j["table_check"] = {{"points", tc->samples},
-                        {"max_front_Cm_error", tc->max_front_Cm_error},
-                        {"max_afterbody_Cm_error", tc->max_afterbody_Cm_error},
-                        {"front_Cm_range", tc->front_Cm_range},
-                        {"afterbody_Cm_range", tc->afterbody_Cm_range}};
+  const nlohmann::json sweep = studies::tunnel_sweep_json(cr, campaign.method, a.runs);
+  const nlohmann::json j = studies::tunnel_json(campaign, cr, model, s, mount, c.ref,
+                                                studies::TunnelFlight{a.flight_q_Pa, a.flight_V_mps, a.flight_Iy});
 
   // The wind-on record of the first run: CSV and plot.
   const wt::Record& theta = first_free ? first_free->theta_on : first_forced->theta_on;

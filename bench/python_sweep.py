@@ -38,7 +38,7 @@ def best(n, f):
 
 def cpp_times(build, repeat):
     exe = Path(build) / "bench" / "bench_aero"
-    tail = "gemini{}/200k_triangles/alpha_0..180_step_1/threads:2$"
+    tail = "gemini{}/200k_triangles/alpha_0..180_step_1/threads:2/real_time$"
     pattern = f"^(BM_FilePath/{tail.format('_stl')}|BM_InMemoryPath/{tail.format('')})"
     out = subprocess.run([str(exe), f"--benchmark_filter={pattern}", "--benchmark_format=json",
                           f"--benchmark_repetitions={repeat}", "--benchmark_min_time=0.5"],

@@ -88,6 +88,6 @@ foreach(t ${capsule_python_tests})
     add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.${n} PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CAPSULE_EXE=$<TARGET_FILE:capsule>;CAPSULE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CAPSULE_EXE=$<TARGET_FILE:capsule>;CAPSULE_SOURCE_DIR=${CMAKE_SOURCE_DIR};CAPSULE_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
   endif()
 endforeach()

@@ -8,7 +8,7 @@ import numpy.typing as npt
 from capsule._results import Results
 from capsule.aero import AeroTable
 
-CaseLike = str | os.PathLike[str] | dict[str, Any] | Case
+_CaseLike = str | os.PathLike[str] | dict[str, Any] | Case
 
 class Case:
     """A case as the program's reader read it (capsule.studies.read_case)."""
@@ -111,15 +111,15 @@ class Database:
     @property
     def output_dir(self) -> str | None: """The folder written, or None."""
 
-def read_case(case: CaseLike, job: Literal["whatif", "database"] = "whatif", *, folder: str | None = None,
+def read_case(case: _CaseLike, job: Literal["whatif", "database"] = "whatif", *, folder: str | None = None,
               name: str | None = None) -> Case:
     """Reads a case (a path, TOML text, or a dict of the file's keys) with the program's reader."""
 
-def run_whatif(case: CaseLike, *, output: str | None = None, plots: bool = True, folder: str | None = None,
+def run_whatif(case: _CaseLike, *, output: str | None = None, plots: bool = True, folder: str | None = None,
                name: str | None = None) -> WhatIf:
     """Runs a what-if case (`capsule whatif`), in memory unless output= names a folder."""
 
-def run_database(case: CaseLike, *, output: str | None = None, resume: bool = False, shard: str | None = None,
+def run_database(case: _CaseLike, *, output: str | None = None, resume: bool = False, shard: str | None = None,
                  max_chunks: int | None = None, folder: str | None = None, name: str | None = None) -> Database:
     """Computes an aerodynamic database (`capsule database`), in memory unless output= names a folder."""
 

@@ -33,6 +33,7 @@
 #include "capsule/dynamics/point_mass.hpp"
 #include "capsule/geometry/mesh.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "capsule/studies/flight_json.hpp"
 #include "capsule/studies/flight_outputs.hpp"
 #include "capsule/studies/json.hpp"
 
@@ -59,6 +60,10 @@ struct Table {
     std::size_t i = 0;
     for (double x : row) columns[i++].push_back(x);
   }
+  /// A row given as a JSON object with (at least) the table's keys.
+  void add_row(const json& row) {
+    for (std::size_t i = 0; i < keys.size(); ++i) columns[i].push_back(row.at(keys[i]).get<double>());
+  }
   py::object results(const std::string& title) {
     const py::ssize_t n = columns.empty() ? 0 : static_cast<py::ssize_t>(columns.front().size());
     py::dict d;
@@ -80,39 +85,21 @@ struct OrbitKw {
   double inclination_deg = 30.0;
 
   ReferenceOrbit orbit() const {
-    if (orbit_altitude_m && (apogee_altitude_m || perigee_altitude_m))
-      throw InputError("orbit_altitude_m", "give either orbit_altitude_m or apogee_altitude_m and perigee_altitude_m, "
-                                           "not both");
-    if (apogee_altitude_m.has_value() != perigee_altitude_m.has_value())
-      throw InputError("apogee_altitude_m", "apogee_altitude_m and perigee_altitude_m go together");
-    if (orbit_altitude_m) return circular_orbit(*orbit_altitude_m);
-    if (apogee_altitude_m) return orbit_from_apsides(*apogee_altitude_m, *perigee_altitude_m);
-    return orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m);
+    return studies::mission_orbit(apogee_altitude_m, perigee_altitude_m, orbit_altitude_m,
+                                  {"orbit_altitude_m", "apogee_altitude_m", "perigee_altitude_m"});
   }
   double inclination_rad() const {
     if (!(std::isfinite(inclination_deg) && std::abs(inclination_deg) <= 180.0))
       throw InputError("inclination_deg", "must lie in [-180, 180], got " + number_text(inclination_deg));
     return inclination_deg * kDeg;
   }
-  /// phi as given or phi*; empty when no phi* exists and none is given.
+  /// phi as given or phi*; empty when no phi* exists and none is given (studies::retro_burn).
   std::optional<RetroBurn> burn(const ReferenceOrbit& o) const {
-    RetroBurn b{dv_m_s, 0.0};
     if (!(std::isfinite(dv_m_s) && dv_m_s > 0))
       throw InputError("dv_m_s", "the retro increment must be a positive speed, got " + number_text(dv_m_s));
-    if (phi_deg) {
-      b.phi_rad = *phi_deg * kDeg;
-    } else {
-      const auto phi = optimal_phi_rad(o, dv_m_s);
-      if (!phi) return std::nullopt;
-      b.phi_rad = *phi;
-    }
-    validate(b);
-    return b;
+    return studies::retro_burn(o, dv_m_s, phi_deg ? std::optional<double>(*phi_deg * kDeg) : std::optional<double>());
   }
-  std::string not_reaching(const ReferenceOrbit& o) const {
-    return fmt::format("does not reach the ground: dV {:.4g} m/s is below the minimum n H / 4 = {:.4g} m/s (3.11)", dv_m_s,
-                       minimum_deorbit_dv_m_s(o));
-  }
+  std::string not_reaching(const ReferenceOrbit& o) const { return studies::not_reaching_text(o, dv_m_s); }
 };
 
 OrbitKw orbit_kw(std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
@@ -218,43 +205,9 @@ py::object deorbit(const OrbitKw& a, py::handle altitudes_m) {
   EulerHillArrival eh;
   if (burn) eh = euler_hill_arrival(o, *burn);
 
-  json j;
-  j["orbit"] = {{"a_km", o.semi_major_axis_m / km}, {"e", o.eccentricity}, {"n_rad_s", o.mean_motion_rad_s},
-                {"H_km", o.height_m / km}, {"Vc_kmps", o.circular_speed_m_s / km}};
-  j["dv_mps"] = a.dv_m_s;
-  j["k_nH_over_dV"] = euler_hill_k(o, a.dv_m_s);
-  j["dv_min_mps"] = minimum_deorbit_dv_m_s(o);
-  j["phi_opt_deg"] = phi_opt ? json(*phi_opt / kDeg) : json(nullptr);
-  j["phi_limit_deg"] = phi_lim ? json(*phi_lim / kDeg) : json(nullptr);
-  j["phi_deg"] = burn ? json(burn->phi_rad / kDeg) : json(nullptr);
-  j["reaches_ground"] = eh.reaches_ground;
-  auto if_reached = [&](double v) { return eh.reaches_ground ? number_or_null(v) : json(nullptr); };
-  j["nT_rad"] = if_reached(eh.nT_rad);
-  j["T_min"] = if_reached(eh.T_s / 60);
-  j["yT_km"] = if_reached(eh.y_T_m / km);
-  j["range_km"] = if_reached(eh.range_m / km);
-  j["dT_dV_eps_rad"] = if_reached(eh.dnT_d_eps_rad);
-  j["dT_dV_eps_min"] = if_reached(eh.dT_d_eps_s / 60);
-  j["dRange_dV_eps_km"] = if_reached(eh.dRange_d_eps_m / km);
-  json kep = nullptr;
-  if (burn) {
-    const KeplerArc arc = kepler_after_burn(o, *burn);
-    const auto ground = arc.at_altitude(0.0);
-    kep = {{"e", arc.eccentricity()},
-           {"apogee_radius_km", arc.apogee_radius_m() / km},
-           {"perigee_radius_km", arc.perigee_radius_m() / km},
-           {"reaches_ground", ground.has_value()},
-           {"T_min", ground ? json(ground->time_s / 60) : json(nullptr)},
-           {"range_km", ground ? json(ground->range_m / km) : json(nullptr)}};
-    json t = json::object();
-    for (double h : alts) {
-      const auto p = arc.at_altitude(h);
-      t[fmt::format("{:g}", h / km)] = p ? json(p->time_s / 60) : json(nullptr);
-    }
-    kep["t_to_altitude_min"] = t;
-  }
-  j["kepler"] = kep;
-  return from_json(j);
+  std::optional<KeplerArc> arc;
+  if (burn) arc = kepler_after_burn(o, *burn);
+  return from_json(studies::deorbit_json(o, a.dv_m_s, phi_opt, phi_lim, burn, eh, arc, alts));
 }
 
 py::object coast(const OrbitKw& a, py::handle altitudes_m) {
@@ -270,31 +223,16 @@ py::object coast(const OrbitKw& a, py::handle altitudes_m) {
   } else {
     alts = altitudes_of(altitudes_m, "altitudes_m");
   }
-  Table rows({"H_km", "V_kmps", "Vc_kmps", "w_kmps", "V_over_Vc", "Vrel_kmps", "Vrel_over_Vc", "gamma_deg",
-              "gamma_rel_deg", "Hdot_mps", "t_min", "range_km"});
+  Table rows(studies::coast_row_keys());
   for (double h : alts) {
-    const auto p = arc.at_altitude(h);
-    if (!p)
-      throw InputError("altitudes_m", fmt::format("the coast does not pass {:g} km (it descends from the burn at "
-                                                  "{:.2f} km; perigee height {:.1f} km)",
-                                                  h / km, arc.start().radius_m / km - kReportEarth.radius_m / km,
-                                                  (arc.perigee_radius_m() - kReportEarth.radius_m) / km));
-    const double r = kReportEarth.radius_m + h;
-    const double vc = std::sqrt(kReportEarth.mu_m3_s2 / r);
-    const RelativeVelocity rel = relative_velocity(r, p->speed_m_s, p->flight_path_rad, inc);
-    rows.add({h / km, p->speed_m_s / km, vc / km, rel.air_speed_m_s / km, p->speed_m_s / vc, rel.speed_m_s / km,
-              rel.speed_m_s / vc, p->flight_path_rad / kDeg, rel.flight_path_rad / kDeg,
-              p->speed_m_s * std::sin(p->flight_path_rad), p->time_s / 60, p->range_m / km});
+    const auto row = studies::coast_row_json(arc, h, inc);
+    if (!row) throw InputError("altitudes_m", studies::coast_not_passing_text(arc, h));
+    rows.add_row(*row);
   }
   const auto j2 = j2_corrected_initial_state(arc, inc);
-  py::dict d;
-  d["phi_deg"] = burn->phi_rad / kDeg;
-  d["e"] = arc.eccentricity();
+  // The program's JSON, with the rows as columns.
+  py::dict d = from_json(studies::coast_json(*burn, arc, json::array(), j2));
   d["rows"] = rows.results("Kepler coast");
-  py::dict corr;
-  corr["x_km"] = j2.correction.x_m / km;
-  corr["vy_mps"] = j2.correction.vy_m_s;
-  d["j2_correction"] = corr;
   return d;
 }
 
@@ -315,18 +253,7 @@ py::object two_burn_of(const OrbitKw& a, double impulse_Ns, double mass_kg, doub
   if (!burn) throw InputError("dv_m_s", a.not_reaching(o) + "; the single-burn arc does not exist");
   in.single_burn_phi_rad = burn->phi_rad;
   const TwoBurnResult r = two_burn(in);
-  return from_json({{"retro_pack_mass_kg", r.retro_pack_mass_kg},
-                    {"dv1_mps", r.dv1_m_s},
-                    {"dv2_mps", r.dv2_m_s},
-                    {"perigee_km", r.perigee_height_m / km},
-                    {"perigee_speed_kmps", r.perigee_speed_m_s / km},
-                    {"e", r.eccentricity},
-                    {"dv2a_mps", r.dv2a_m_s},
-                    {"dv2_left_mps", r.dv2_left_m_s},
-                    {"dv_min_mps", r.dv_min_m_s},
-                    {"dv2b_mps", number_or_null(r.dv2b_m_s)},
-                    {"phi2_deg", number_or_null(r.phi2_rad / kDeg)},
-                    {"reaches_ground", r.reaches_ground}});
+  return from_json(studies::two_burn_json(r));
 }
 
 // ---- entry -------------------------------------------------------------------------------------
@@ -398,17 +325,9 @@ py::object entry(const EntryKw& a) {
   }
   const KeplerArc upper = arc_through_entry_point(H_i, u_i, g_i, point_mass ? ChapmanForm::original : form, inc);
 
+  const studies::EntryJsonInputs echo{a.model, H_i / km, H_end / km, a.ld, a.ballistic_coefficient,
+                                      a.table != nullptr, u_i, g_i, a.nose_radius_m, a.emissivity};
   json j;
-  j["model"] = a.model;
-  j["entry_altitude_km"] = H_i / km;
-  j["end_altitude_km"] = H_end / km;
-  j["ld"] = a.ld;
-  j["ballistic_coefficient_m2_kg"] = a.ballistic_coefficient;
-  j["aero_source"] = a.table ? "table" : "constant";
-  j["u_bar_i"] = u_i;
-  j["gamma_i_deg"] = g_i / kDeg;
-  j["nose_radius_m"] = a.nose_radius_m;
-  j["emissivity"] = a.emissivity;
   std::vector<studies::EntryHistoryRow> rows;
 
   if (!point_mass) {
@@ -433,47 +352,16 @@ py::object entry(const EntryKw& a) {
       py::gil_scoped_release release;
       c = solve_chapman(in);
     }
-    j["atmosphere"] = "exponential";
-    j["range_frame"] = form == ChapmanForm::original ? "inertial" : "rotating-earth";
-    j["t_90_15_min"] = c.time_s / 60;
-    j["range_90_15_km"] = c.range_report_m() / km;
-    j["range_90_15_inertial_km"] = c.range_inertial_m / km;
-    j["range_90_15_earth_km"] = c.range_earth_m / km;
-    j["h_max_q_km"] = c.max_q.altitude_m / km;
-    j["max_q_Pa"] = c.max_q.dynamic_pressure_Pa;
-    j["t_max_q_s"] = c.max_q.time_s;
-    j["h_junction_km"] = c.junction.altitude_m / km;
-    j["u_bar_junction"] = c.junction.u_bar;
-    j["r_tilde_junction"] = c.r_tilde_at_junction;
-    j["junction"] = a.junction;
-    j["z_i"] = c.z_i;
-    j["w_bar"] = c.w_bar;
-    j["max_decel_g"] = c.max_deceleration.deceleration_m_s2 / kStandardGravity_m_s2;
-    j["h_max_decel_km"] = c.max_deceleration.altitude_m / km;
-    j["max_heat_flux_kcal_m2s"] = c.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-    j["max_heat_flux_W_m2"] = c.max_heat_flux.heat_flux_W_m2;
-    j["h_max_heat_flux_km"] = c.max_heat_flux.altitude_m / km;
-    j["total_heat_over_k2S_kcal"] = c.heat_load_J_m2 / kJoulePerKcal;
-    j["heat_load_J_m2"] = c.heat_load_J_m2;
-    j["max_wall_temperature_K"] = c.max_heat_flux.wall_temperature_K;
-    for (const ChapmanSample& s : c.history)
-      rows.push_back({s.time_s, s.altitude_m, s.speed_m_s, s.gamma_rad, s.dynamic_pressure_Pa, s.deceleration_m_s2,
-                      s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
-                      form == ChapmanForm::original ? s.range_inertial_m : s.range_earth_m, s.heat_load_J_m2});
+    j = studies::entry_json(echo, c, form, a.junction);
+    rows = studies::entry_history_rows(c, form);
   } else {
     const auto atm = make_atmosphere(a.atmosphere, "atmosphere");
     std::unique_ptr<EntryAerodynamics> aerodynamics;
+    std::vector<TrimmedRow> trims;
     if (!a.table) {
       aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
     } else {
-      const auto trims = trimmed_rows(*a.table, a.mass_kg);
-      json t = json::array();
-      for (const TrimmedRow& r : trims)
-        t.push_back({{"mach", r.mach}, {"alpha_trim_deg", r.alpha_trim_rad / kDeg}, {"CD", r.CD}, {"CL", r.CL},
-                     {"ld", r.lift_to_drag}, {"ballistic_coefficient_m2_kg", r.ballistic_coefficient_m2_kg}});
-      j["aero_table"] = {{"file", a.table_file ? json(*a.table_file) : json(nullptr)}, {"mass_kg", a.mass_kg}, {"trim", t}};
-      j["ld"] = trims.back().lift_to_drag;
-      j["ballistic_coefficient_m2_kg"] = trims.back().ballistic_coefficient_m2_kg;
+      trims = trimmed_rows(*a.table, a.mass_kg);
       aerodynamics = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trims));
     }
     EntryOptions opt;
@@ -503,31 +391,10 @@ py::object entry(const EntryKw& a) {
                                          "in orbit)",
                                          H_end / km, opt.max_time_s));
     const ReportSegment seg = report_segment(r, H90);
-    j["atmosphere"] = a.atmosphere;
-    j["heating"] = a.heating;
-    j["range_frame"] = "rotating-earth";
-    j["t_90_15_min"] = seg.time_s / 60;
-    j["range_90_15_km"] = seg.range_earth_m / km;
-    j["range_90_15_inertial_km"] = seg.range_inertial_m / km;
-    j["range_90_15_earth_km"] = j["range_90_15_km"];
-    j["h_max_q_km"] = r.max_q.altitude_m / km;
-    j["max_q_Pa"] = r.max_q.dynamic_pressure_Pa;
-    j["t_max_q_s"] = r.max_q.time_s;
-    j["h_junction_km"] = nullptr;
-    j["max_decel_g"] = r.max_deceleration.drag_deceleration_m_s2 / kStandardGravity_m_s2;
-    j["h_max_decel_km"] = r.max_deceleration.altitude_m / km;
-    j["max_load_factor_g"] = r.max_deceleration.load_factor_g;
-    j["max_heat_flux_kcal_m2s"] = r.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-    j["max_heat_flux_W_m2"] = r.max_heat_flux.heat_flux_W_m2;
-    j["h_max_heat_flux_km"] = r.max_heat_flux.altitude_m / km;
-    j["total_heat_over_k2S_kcal"] = seg.heat_load_J_m2 / kJoulePerKcal;
-    j["heat_load_J_m2"] = seg.heat_load_J_m2;
-    j["max_wall_temperature_K"] = r.max_heat_flux.wall_temperature_K;
-    j["steps"] = r.steps;
-    for (const EntrySample& s : r.history)
-      rows.push_back({s.time_s, s.altitude_m, s.relative_speed_m_s, s.relative_flight_path_rad, s.dynamic_pressure_Pa,
-                      s.drag_deceleration_m_s2, s.reynolds_per_m, s.heat_flux_W_m2, s.wall_temperature_K,
-                      s.range_earth_m, s.heat_load_J_m2});
+    // The table's file name: None when the table was passed as an object.
+    const studies::EntryTrims table{&trims, a.table_file, a.mass_kg};
+    j = studies::entry_json(echo, r, seg, a.atmosphere, a.heating, a.table ? &table : nullptr);
+    rows = studies::entry_history_rows(r);
   }
   py::dict d = from_json(j);
   d["history"] = history_results(std::move(rows));
@@ -702,7 +569,6 @@ py::object pitch(const PitchKw& a) {
     an = analyse_pitch(flown.run, sc.amplitude0_rad, a.fit_window_s, fixed_times);
   }
   const PitchRun& run = flown.run;
-  const BankProgram& bank = flown.bank;
   if (run.clamped_mach.any || run.clamped_damping_mach.any || run.clamped_alpha_rad.any) {
     std::string w = "tables: ";
     if (run.clamped_mach.any)
@@ -719,79 +585,17 @@ py::object pitch(const PitchKw& a) {
     py::module_::import("warnings").attr("warn")(w + "clamped");
   }
 
-  const PitchSample* mq = &run.history[an.max_q_index];
-  const auto& fit = an.fit;
-  json amp = json::object();
-  for (std::size_t i = 0; i < fixed_times.size(); ++i)
-    amp[fmt::format("{:g}", fixed_times[i])] =
-        an.amplitude_at_fixed_rad[i] ? json(*an.amplitude_at_fixed_rad[i] / kDeg) : json(nullptr);
-  json wkb_json = nullptr;
-  if (an.anchor) {
-    json at = json::object();
-    for (const AmplitudePoint& p : an.slowly_varying_at_fixed) at[fmt::format("{:g}", p.time_s)] = number_or_null(p.amplitude_rad / kDeg);
-    wkb_json = {{"anchor_time_s", an.anchor->time_s}, {"anchor_amplitude_deg", an.anchor->amplitude_rad / kDeg},
-                {"alpha_amplitude_deg", at}};
-  }
-  json peaks = json::array();
-  for (const Extremum& e : an.extrema)
-    if (e.time_s >= mq->time_s) peaks.push_back({{"t_s", e.time_s}, {"alpha_deg", e.alpha_rad / kDeg}, {"max", e.maximum}});
-
-  const PitchDerivatives dmq = flown.derivatives(mq->mach);
-  json j;
-  j["scenario"] = a.scenario;
-  j["model"] = a.model;
-  j["derivatives_source"] = need_tables ? "tables" : "report";
-  j["tables"] = need_tables ? json(lt.source) : json(nullptr);
-  j["control"] = to_string(control);
-  j["vehicle"] = {{"mass_kg", vehicle.mass_kg}, {"Iy_kg_m2", vehicle.Iy_kg_m2}, {"ref_area_m2", vehicle.ref_area_m2},
-                  {"ref_length_m", vehicle.ref_length_m}, {"D_m", D.m}, {"D_source", D.source}};
-  j["derivatives_at_max_q"] = {
-      {"alpha_trim_deg", dmq.alpha_trim_rad / kDeg}, {"Cm_alpha_per_rad", dmq.Cm_alpha},
-      {"CL_alpha_per_rad", dmq.CL_alpha}, {"Cmq_cV", dmq.Cmq_cV}, {"Cmalphadot_cV", dmq.Cmalphadot_cV},
-      {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(dmq.Cmq_cV + dmq.Cmalphadot_cV, vehicle.ref_length_m, D.m)}};
-  j["frequency_constant_rad_s_per_sqrtPa"] = number_or_null(frequency_constant(vehicle, dmq));
-  j["damping_constant_per_sqrt_kg_m3"] = number_or_null(damping_constant(vehicle, dmq));
-  j["bank"] = {{"sigma0_deg", bank.sigma0_rad / kDeg}, {"roll_start_s", bank.roll_start_s},
-               {"roll_rate_deg_s", a.roll_rate_deg_s}, {"ld", a.ld}, {"ld_at_trim", flown.ld_at_trim}};
-  j["amplitude0_deg"] = a.amplitude0_deg;
-  j["max_q_Pa"] = mq->dynamic_pressure_Pa;
-  j["t_max_q_s"] = mq->time_s;
-  j["h_max_q_km"] = mq->altitude_m / km;
-  j["V_max_q_m_s"] = mq->speed_m_s;
-  j["rho_max_q_kg_m3"] = mq->density_kg_m3;
-  j["mach_max_q"] = mq->mach;
-  j["omega_n_at_max_q_rad_s"] = number_or_null(mq->omega_n_rad_s);
-  j["zeta_at_max_q"] = number_or_null(mq->zeta);
-  if (control.kind == ControlLaw::Kind::pd && std::isfinite(mq->omega_n_rad_s)) {
-    const ClosedLoop cl = closed_loop(mq->omega_n_rad_s, mq->zeta, control.K0_Nm_per_rad / vehicle.Iy_kg_m2,
-                                      control.K1_Nms_per_rad / vehicle.Iy_kg_m2);
-    j["closed_loop_at_max_q"] = {{"omega_n_rad_s", cl.omega_n_rad_s}, {"zeta", cl.zeta}};
-  }
-  j["alpha_amplitude_deg"] = amp;
-  j["alpha_amplitude_at_max_q_deg"] = an.amplitude_at_max_q_rad / kDeg;
-  j["alpha_amplitude_at_end_deg"] = an.amplitude_at_end_rad / kDeg;
-  j["equivalent_zeta_after_max_q"] = fit ? number_or_null(fit->zeta_eq) : json(nullptr);
-  if (fit)
-    j["omega_n_fit_after_max_q"] = {{"t0_s", fit->t0_s}, {"t1_s", fit->t1_s}, {"omega_rad_s", fit->omega_rad_s},
-                                    {"slope_rad_s2", fit->slope_rad_s2}};
-  j["slowly_varying_envelope"] = wkb_json;
-  j["peaks_after_max_q"] = peaks;
-  j["divergent"] = an.divergent;
-  j["thruster_on_time_s"] = control.kind == ControlLaw::Kind::pd ? json(nullptr) : json(run.thruster_on_time_s);
-  j["thruster_angular_impulse_Nms"] = run.thruster_angular_impulse_Nms;
-  j["propellant_kg"] = run.propellant_kg ? json(*run.propellant_kg) : json(nullptr);
-  j["clamped"] = {{"mach", run.clamped_mach.any ? json({run.clamped_mach.min, run.clamped_mach.max}) : json(nullptr)},
-                  {"damping_mach", run.clamped_damping_mach.any
-                                       ? json({run.clamped_damping_mach.min, run.clamped_damping_mach.max})
-                                       : json(nullptr)},
-                  {"alpha_deg", run.clamped_alpha_rad.any
-                                    ? json({run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg})
-                                    : json(nullptr)}};
-  j["final"] = {{"t_s", run.final.time_s}, {"altitude_km", run.final.altitude_m / km},
-                {"V_m_s", run.final.speed_m_s}, {"mach", run.final.mach}};
-  j["reached_end"] = run.reached_end;
-  j["steps"] = run.steps;
-  py::dict d = from_json(j);
+  const studies::PitchJsonInputs echo{a.scenario,
+                                      a.model,
+                                      need_tables ? std::optional<std::string>(lt.source) : std::nullopt,
+                                      control,
+                                      vehicle,
+                                      D.m,
+                                      D.source,
+                                      a.roll_rate_deg_s,
+                                      a.ld,
+                                      a.amplitude0_deg};
+  py::dict d = from_json(studies::pitch_summary_json(echo, flown, an, fixed_times));
 
   // The time history: the columns of `capsule pitch --csv` (dynamics::pitch_history_csv), in its units.
   Table h({"t_s", "altitude_km", "V_m_s", "q_Pa", "rho_kg_m3", "mach", "alpha_deg", "alpha_trim_deg", "delta_alpha_deg",
@@ -837,8 +641,8 @@ altitudes and keeps its shape.)doc")
            "The state at each altitude: a mapping with the keys of `capsule atmosphere --json` (altitude_m, T_K, p_Pa, "
            "rho_kg_m3, a_mps, mu_Pa_s), arrays of the altitudes' shape. InputError above the ceiling.")
       .def("__call__", &atmosphere_state, py::arg("altitude_m"), "The same as state(altitude_m).")
-      .def_property_readonly("name", [](const PyAtmosphere& a) { return a.atm->name(); })
-      .def_property_readonly("ceiling_m", [](const PyAtmosphere& a) { return a.atm->ceiling_m(); })
+      .def_property_readonly("name", [](const PyAtmosphere& a) { return a.atm->name(); }, "The model's name (us76 or exponential).")
+      .def_property_readonly("ceiling_m", [](const PyAtmosphere& a) { return a.atm->ceiling_m(); }, "The highest altitude the model covers, m.")
       .def("__repr__", [](const PyAtmosphere& a) {
         std::string s = "<capsule.flight.Atmosphere " + a.atm->name();
         if (const auto* e = dynamic_cast<const ExponentialAtmosphere*>(a.atm.get()))

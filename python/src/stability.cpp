@@ -28,10 +28,9 @@
 #include "capsule/common/budget.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/common/units.hpp"
-#include "capsule/geometry/mass_properties.hpp"
 #include "capsule/geometry/mesh.hpp"
-#include "capsule/geometry/transform.hpp"
 #include "capsule/studies/json.hpp"
+#include "capsule/studies/stability_json.hpp"
 #include "capsule/windtunnel/campaign.hpp"
 #include "capsule/windtunnel/signal_fit.hpp"
 #include "capsule/windtunnel/test_section.hpp"
@@ -41,7 +40,6 @@ namespace {
 
 namespace wt = capsule::windtunnel;
 using nlohmann::json;
-using studies::number_or_null;
 
 // ---- the case keywords -------------------------------------------------------------------
 
@@ -203,20 +201,12 @@ py::object body_coefficients(const Body& b, py::handle alpha_deg, py::handle aft
   return results_object(d, p, "coefficients, afterbody " + aero::to_string(model), shape);
 }
 
-json model_trim_json(const aero::ModelTrim& t) {
-  return json{{"alpha_deg", t.alpha_rad / kDeg}, {"CL", t.at_trim.CL},
-              {"CD", t.at_trim.CD},              {"L_over_D", t.at_trim.L_over_D},
-              {"Cm_alpha_per_rad", t.Cm_alpha},  {"stable", t.stable}};
-}
-
 // The D of NASA's rate convention: diameter_m, else the mesh's maximum diameter normal to x_B
-// (the command line's rate_diameter, apps/cli.cpp).
+// (studies::rate_diameter, as the command line's; D_source names the keyword, "diameter_m").
 std::pair<double, std::string> rate_diameter(const Body& b, std::optional<double> diameter_m) {
-  if (diameter_m) {
-    require_positive(*diameter_m, "diameter_m", "must be a positive length in metres");
-    return {*diameter_m, "diameter_m"};
-  }
-  return {geometry::max_diameter_normal_to_x_m(b.mesh), "mesh: twice the largest distance of a vertex from the x_B axis"};
+  if (diameter_m) require_positive(*diameter_m, "diameter_m", "must be a positive length in metres");
+  studies::RateDiameter D = studies::rate_diameter(diameter_m, b.mesh, "diameter_m");
+  return {D.m, std::move(D.source)};
 }
 
 double check_step_deg(double step_deg) {
@@ -251,100 +241,22 @@ py::object body_derivatives(const Body& b, std::optional<double> alpha0_deg, boo
   const auto [D_m, D_source] = rate_diameter(b, diameter_m);
 
   double a0 = 0.0;
-  json trim = nullptr;
+  std::optional<aero::ModelTrim> trim;
   aero::DampingDerivatives dd;
   {
     py::gil_scoped_release release;
     if (at_trim) {
-      const auto t = aero::find_model_trim(*b.body, c.flow, model, c.ref);
-      if (!t) throw InputError("at_trim", "no stable trim in 0..40 deg with afterbody " + aero::to_string(model));
-      a0 = t->alpha_rad;
-      trim = {{"alpha_deg", a0 / kDeg}, {"CL", t->at_trim.CL}, {"CD", t->at_trim.CD},
-              {"L_over_D", t->at_trim.L_over_D}, {"stable", t->stable}};
+      trim = aero::find_model_trim(*b.body, c.flow, model, c.ref);
+      if (!trim) throw InputError("at_trim", "no stable trim in 0..40 deg with afterbody " + aero::to_string(model));
+      a0 = trim->alpha_rad;
     } else {
       a0 = *alpha0_deg * kDeg;
     }
     dd = aero::damping_derivatives(*b.body, a0, c, model, opt);
   }
-  const aero::SplitDerivatives& s = dd.split;
-  const aero::EricssonDerivatives& e = dd.ericsson;
-  const double Cmq = dd.Cmq_cV, Cmad = dd.Cmalphadot_cV, forebody_Cmq = dd.forebody_Cmq_cV;
-  const double cref = c.ref.length_m;
-  auto partial = [](const aero::SplitPartial& p) {
-    return json{{"value", p.value}, {"error", p.error}, {"forward", p.forward}, {"backward", p.backward}};
-  };
-  json j = {{"body", b.name},
-            {"afterbody", aero::to_string(model)},
-            {"mach", number_or_null(c.flow.mach)},
-            {"alpha0_deg", capsule::degrees_as_given(a0)},
-            {"trim", trim},
-            {"vbar_ratio", vbar_ratio},
-            {"step_deg", step_deg},
-            {"x_N_m", s.x_N_m},
-            {"x_S_m", number_or_null(s.xS_m)},
-            {"xi_N", s.xi_N},
-            {"xi_S", number_or_null(s.xi_S)},
-            {"CS", s.CS0},
-            {"afterbody_CA", s.afterbody.CA},
-            {"afterbody_Cm", s.afterbody.Cm},
-            {"dCS_dalphaS_per_rad", s.CS_aS.value},
-            {"dCS_dalphaN_per_rad", s.CS_aN.value},
-            {"dCS_dalphaS_error_per_rad", s.CS_aS.error},
-            {"dCS_dalphaN_error_per_rad", s.CS_aN.error},
-            {"split_partials_per_rad",
-             {{"CS_alphaS", partial(s.CS_aS)}, {"CS_alphaN", partial(s.CS_aN)}, {"Cm_alphaS", partial(s.Cm_aS)},
-              {"Cm_alphaN", partial(s.Cm_aN)}, {"CL_alphaS", partial(s.CL_aS)}, {"CL_alphaN", partial(s.CL_aN)},
-              {"CA_alphaS", partial(s.CA_aS)}, {"CA_alphaN", partial(s.CA_aN)}}},
-            {"CS_alpha", e.CS_alpha},
-            {"CS_q_cV", e.CS_q_cV},
-            {"CS_alphadot_cV", e.CS_alphadot_cV},
-            {"lag_V_dt_over_c", e.lag_V_over_c},
-            {"CLbar_alpha_per_rad", dd.CLbar_alpha},
-            {"Cmbar_alpha_per_rad", dd.Cmbar_alpha},
-            {"CL_alpha_per_rad", dd.CL_alpha},
-            {"Cm_alpha_per_rad", dd.Cm_alpha},
-            {"afterbody_Cmq_cV", dd.afterbody_Cm.q_cV},
-            {"afterbody_Cmalphadot_cV", dd.afterbody_Cm.alphadot_cV},
-            {"forebody_Cmq_cV", forebody_Cmq},
-            {"Cmq_cV", Cmq},
-            {"Cmalphadot_cV", Cmad},
-            {"Cmq_plus_Cmalphadot_cV", Cmq + Cmad},
-            {"Cmq_plus_Cmalphadot_error_cV", dd.Cmq_plus_Cmalphadot_error_cV},
-            {"ericsson_6_31",
-             {{"CL_alpha_per_rad", e.CL_alpha},
-              {"Cm_alpha_per_rad", e.Cm_alpha},
-              {"afterbody_Cmq_cV", e.Cmq_cV},
-              {"Cmalphadot_cV", e.Cmalphadot_cV},
-              {"Cmq_plus_Cmalphadot_cV", e.Cmq_cV + forebody_Cmq + e.Cmalphadot_cV}}},
-            {"dropped_by_6_31",
-             {{"CL_alpha_per_rad", dd.dropped.CL_alpha},
-              {"CL_alpha_CS0_sin_alpha0", dd.dropped.CL_alpha_CS0_sin_alpha0},
-              {"Cm_alpha_per_rad", dd.dropped.Cm_alpha},
-              {"Cmq_cV", dd.dropped.Cmq_cV},
-              {"Cmalphadot_cV", dd.dropped.Cmalphadot_cV},
-              {"CL_alpha_axial_per_rad", dd.dropped.CL_alpha_axial},
-              {"Cm_alpha_axial_per_rad", dd.dropped.Cm_alpha_axial},
-              {"Cmq_axial_cV", dd.dropped.Cmq_axial_cV},
-              {"Cmalphadot_axial_cV", dd.dropped.Cmalphadot_axial_cV}}},
-            {"D_m", D_m},
-            {"D_source", D_source},
-            {"forebody_Cmq_2VD", aero::cmq_2VD_from_cV(forebody_Cmq, cref, D_m)},
-            {"Cmq_2VD", aero::cmq_2VD_from_cV(Cmq, cref, D_m)},
-            {"Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmad, cref, D_m)},
-            {"Cmq_plus_Cmalphadot_2VD", aero::cmq_2VD_from_cV(Cmq + Cmad, cref, D_m)},
-            {"conventions",
-             {{"cV", "rates non-dimensional with c/V, moments with S c (TR-651)"},
-              {"2VD", "rates with D/(2V), moments with S D (NASA capsule literature)"}}}};
-  if (flight) {
-    aero::FlightCondition f{*q_Pa, *rho, std::sqrt(2 * *q_Pa / *rho), *mass, *Iy};
-    const aero::StabilityPicture p = aero::stability(f, c.ref.area_m2, cref, dd.CL_alpha, dd.Cm_alpha, Cmq, Cmad);
-    j["stability"] = {{"V_mps", f.V_m_s},
-                      {"omega_n_rad_s", number_or_null(p.omega_n_rad_s)},
-                      {"zeta", number_or_null(p.zeta)},
-                      {"two_zeta_omega_n_per_s", p.two_zeta_omega_n},
-                      {"static_stable", p.static_stable},
-                      {"dynamic_stable", p.dynamic_stable}};
-  }
+  json j = studies::derivs_json(b.name, model, c.flow.mach, a0, trim, vbar_ratio, step_deg, dd, c.ref.length_m,
+                                studies::RateDiameter{D_m, D_source});
+  if (flight) j["stability"] = studies::flight_stability_json(*q_Pa, *rho, *mass, *Iy, c.ref, dd);
   return from_json(j);
 }
 
@@ -362,16 +274,7 @@ py::object body_calibrate(const Body& b, double target_trim_deg, std::optional<d
     newt = aero::find_model_trim(*b.body, c.flow, aero::parse_afterbody_model("newtonian"), c.ref);
     cal = aero::calibrate_reattachment(*b.body, c.flow, c.ref, target_trim_deg * kDeg, target_ld, turn_deg * kDeg);
   }
-  json j = {{"body", b.name},
-            {"target_trim_deg", target_trim_deg},
-            {"target_ld", target_ld ? json(*target_ld) : json(nullptr)},
-            {"turn_deg", cal.turn_rad / kDeg},
-            {"q_ratio", cal.q_ratio},
-            {"afterbody", aero::to_string(cal.model)},
-            {"ld_target_met", target_ld ? json(cal.ld_target_met) : json(nullptr)},
-            {"ld_range_scanned", target_ld ? json::array({cal.ld_min, cal.ld_max}) : json(nullptr)},
-            {"calibrated", model_trim_json(cal.trim)},
-            {"newtonian", newt ? model_trim_json(*newt) : json(nullptr)}};
+  const json j = studies::calibration_json(b.name, target_trim_deg, target_ld, cal, newt);
   return from_json(j);
 }
 
@@ -474,10 +377,7 @@ TunnelRun run_tunnel(const Body& b, const TunnelKw& a, aero::AeroCase c) {
     mount.inertia_kg_m2 = *a.inertia;
   } else {
     // As the program: a uniform solid of the scaled mesh, mass 2178 kg F^3 unless given, about the scaled CG.
-    const geometry::Mesh scaled = geometry::scaled(b.mesh, a.scale);
-    const double m = a.model_mass_kg ? *a.model_mass_kg : aero::GeminiCase::mass_kg * std::pow(a.scale, 3);
-    const auto mp = geometry::solid_mass_properties(scaled, {m, 0.0});
-    mount.inertia_kg_m2 = mp.inertia_about(c.ref.point_B * a.scale)(1, 1);
+    mount.inertia_kg_m2 = studies::default_model_inertia_kg_m2(b.mesh, a.scale, a.model_mass_kg, c.ref.point_B);
   }
   mount.validate();
 
@@ -508,63 +408,8 @@ TunnelRun run_tunnel(const Body& b, const TunnelKw& a, aero::AeroCase c) {
     campaign.alpha_neutral_rad = alpha_m;
     cr = wt::run_campaign(*b.body, c, model, s, ms, mount, campaign);
   }
-  const double theta_s = cr.theta_static_rad;
-
-  json sweep = json::array();
-  for (const wt::AmplitudeResult& r : cr.sweep) {
-    json row = {{"amplitude_deg", capsule::degrees_as_given(r.amplitude_rad)}};
-    if (campaign.method == wt::Method::free) {
-      row["omega_on_rad_s"] = r.omega_on_rad_s;
-      row["omega_off_rad_s"] = r.omega_off_rad_s;
-      row["mu_on_1_s"] = r.mu_on_1_s;
-      row["mu_off_1_s"] = r.mu_off_1_s;
-    } else {
-      row["frequency_hz"] = r.omega_rad_s / (2 * kPi);
-      row["amplitude_ratio"] = r.amplitude_ratio;
-      row["amplitude_ratio_unit"] = "rad per N m";
-      row["phase_deg"] = r.phase_deg;
-    }
-    row["k"] = r.k;
-    row["Cm_alpha_minus_k2_Cmqdot"] = r.Cm_alpha_minus_k2_Cmqdot.mean;
-    row["Cmq_plus_Cmalphadot_cV"] = r.Cmq_plus_Cmalphadot_cV.mean;
-    if (a.runs > 1) {
-      row["Cm_alpha_minus_k2_Cmqdot_std_error"] = r.Cm_alpha_minus_k2_Cmqdot.std_error;
-      row["Cmq_plus_Cmalphadot_cV_std_error"] = r.Cmq_plus_Cmalphadot_cV.std_error;
-    }
-    sweep.push_back(row);
-  }
-  json j = sweep[0];
-  j["method"] = a.method;
-  j["runs"] = a.runs;
-  j["alpha_spring_neutral_deg"] = capsule::degrees_as_given(alpha_m);
-  j["alpha_mean_deg"] = (alpha_m + theta_s) / kDeg;
-  j["afterbody"] = aero::to_string(model);
-  j["delay_s"] = cr.delay_s;
-  j["model"] = {{"Cm_alpha", cr.Cm_alpha},
-                {"Cmq_plus_Cmalphadot_cV", cr.Cmq_plus_Cmalphadot_cV},
-                {"Cm_alpha_minus_k2_Cmqdot", cr.at_test_frequency.in_phase},
-                {"Cmq_plus_Cmalphadot_cV_at_k", cr.at_test_frequency.quadrature_cV},
-                {"k", cr.k_test},
-                {"at_alpha_deg", (alpha_m + theta_s) / kDeg}};
-  if (cr.mount_from_tare)
-    j["mount_from_tare"] = {{"spring_Nm_rad", cr.mount_from_tare->spring_Nm_rad},
-                            {"damping_Nms_rad", cr.mount_from_tare->damping_Nms_rad},
-                            {"inertia_kg_m2", cr.mount_from_tare->inertia_kg_m2}};
-  j["test_section"] = {{"mach", s.mach}, {"q_Pa", s.q_Pa}, {"p_Pa", s.p_Pa}, {"T_K", s.T_K}, {"T0_K", s.T0_K},
-                       {"V_mps", s.V_m_s}, {"rho_kg_m3", s.rho_kg_m3}, {"reynolds_per_m", s.reynolds_per_m}};
-  j["mount"] = {{"spring_Nm_rad", mount.spring_Nm_rad}, {"damping_Nms_rad", mount.damping_Nms_rad},
-                {"inertia_kg_m2", mount.inertia_kg_m2}};
-  j["scale"] = a.scale;
-  j["similarity"] = {{"k_tunnel", j["k"]},
-                     {"k_flight", wt::flight_reduced_frequency(c.ref, cr.Cm_alpha, a.flight_q_Pa, a.flight_V_mps, a.flight_Iy)},
-                     {"flight", {{"q_Pa", a.flight_q_Pa}, {"V_mps", a.flight_V_mps}, {"Iy_kg_m2", a.flight_Iy}}}};
-  if (amplitudes.size() > 1) j["sweep"] = sweep;
-  if (const auto& tc = cr.table_check)
-    j["table_check"] = {{"points", tc->samples},
-                        {"max_front_Cm_error", tc->max_front_Cm_error},
-                        {"max_afterbody_Cm_error", tc->max_afterbody_Cm_error},
-                        {"front_Cm_range", tc->front_Cm_range},
-                        {"afterbody_Cm_range", tc->afterbody_Cm_range}};
+  const json j = studies::tunnel_json(campaign, cr, model, s, mount, c.ref,
+                                     studies::TunnelFlight{a.flight_q_Pa, a.flight_V_mps, a.flight_Iy});
   TunnelRun out;
   out.summary = from_json(j);
   out.method = a.method;
@@ -703,16 +548,11 @@ subset); "table:FILE" (C_S and x_S from a CSV). str() gives the model's text, as
         f.validate();
         const aero::StabilityPicture p =
             aero::stability(f, ref_area_m2, ref_length_m, CL_alpha, Cm_alpha, Cmq_cV, Cmalphadot_cV);
-        json j = {{"V_mps", f.V_m_s},
-                  {"omega_n_rad_s", number_or_null(p.omega_n_rad_s)},
-                  {"zeta", number_or_null(p.zeta)},
-                  {"two_zeta_omega_n_per_s", p.two_zeta_omega_n},
-                  {"static_stable", p.static_stable},
-                  {"dynamic_stable", p.dynamic_stable},
-                  {"a", p.a},
-                  {"k1", p.k1},
-                  {"k2", p.k2},
-                  {"k3", p.k3}};
+        json j = studies::stability_picture_json(f, p);
+        j["a"] = p.a;
+        j["k1"] = p.k1;
+        j["k2"] = p.k2;
+        j["k3"] = p.k3;
         return from_json(j);
       },
       py::kw_only(), py::arg("q_Pa"), py::arg("rho"), py::arg("mass"), py::arg("Iy"), py::arg("ref_area_m2"),
@@ -731,13 +571,13 @@ From SplitBody.split_table. CS, xS_m and Cm are (nS, nN) arrays; write(path) wri
                                std::vector<double> v;
                                for (double x : t.alpha_S_rad) v.push_back(x / kDeg);
                                return adopt(std::move(v));
-                             })
+                             }, "The shear layer's separation-side angle axis alpha_S, deg.")
       .def_property_readonly("alpha_N_deg",
                              [](const aero::SplitTable& t) {
                                std::vector<double> v;
                                for (double x : t.alpha_N_rad) v.push_back(x / kDeg);
                                return adopt(std::move(v));
-                             })
+                             }, "The nose-side (heat shield) angle axis alpha_N, deg.")
       .def_property_readonly("CS",
                              [](const aero::SplitTable& t) {
                                return adopt(std::vector<double>(t.CS), {static_cast<py::ssize_t>(t.alpha_S_rad.size()),
@@ -808,7 +648,7 @@ Cmq_plus_Cmalphadot_cV); at(mach) interpolates linearly in Mach (held beyond the
                                  d[kDampingKeys[k]] = adopt(std::move(cols[k]));
                                return results_object(d, py::dict(), "damping table",
                                                      {static_cast<py::ssize_t>(t.rows().size())});
-                             })
+                             }, "The table's rows: a Results keyed by the CSV's columns.")
       .def(
           "at",
           [damping_row_values](const aero::DampingTable& t, double mach) {
@@ -820,9 +660,9 @@ Cmq_plus_Cmalphadot_cV); at(mach) interpolates linearly in Mach (held beyond the
             return d;
           },
           py::arg("mach"), "The row at a Mach number, linear in Mach; 'clamped' says whether the end row was held.")
-      .def_property_readonly("ref_area_m2", [](const aero::DampingTable& t) { return t.reference().area_m2; })
-      .def_property_readonly("ref_length_m", [](const aero::DampingTable& t) { return t.reference().length_m; })
-      .def_property_readonly("cg_m", [](const aero::DampingTable& t) { return to_numpy(t.reference().point_B); })
+      .def_property_readonly("ref_area_m2", [](const aero::DampingTable& t) { return t.reference().area_m2; }, "Reference area S, m^2.")
+      .def_property_readonly("ref_length_m", [](const aero::DampingTable& t) { return t.reference().length_m; }, "Reference length c, m.")
+      .def_property_readonly("cg_m", [](const aero::DampingTable& t) { return to_numpy(t.reference().point_B); }, "The moment reference point (CG), m, body axes.")
       .def_property_readonly("afterbody", &aero::DampingTable::afterbody, "The afterbody model's text.")
       .def_readwrite("description", &aero::DampingTable::description, "One line of free text for the file.")
       .def_readwrite("diameter_m", &aero::DampingTable::diameter_m, "The D of NASA's rate convention, m (or None).")
@@ -841,8 +681,8 @@ amplitudes); run["key"] reads it. The wind-on record of the first run: t_s, thet
 forced run, torque_Nm (numpy arrays, the program's --csv columns); fit (free runs) the fitted
 wind-on oscillation theta = offset + amplitude e^(mu t) cos(omega t + phase), rad, t from the
 record's start.)doc")
-      .def_property_readonly("summary", [](const TunnelRun& r) { return r.summary; })
-      .def_property_readonly("method", [](const TunnelRun& r) { return r.method; })
+      .def_property_readonly("summary", [](const TunnelRun& r) { return r.summary; }, "The run's summary: the dict of `capsule tunnel --json`.")
+      .def_property_readonly("method", [](const TunnelRun& r) { return r.method; }, "\"free\" or \"forced\".")
       .def_property_readonly("t_s", [](const TunnelRun& r) { return record_times(r.theta); }, "Sample times, s.")
       .def_property_readonly("theta_deg",
                              [](const TunnelRun& r) {
@@ -896,10 +736,10 @@ release the GIL.)doc")
              return b;
            }),
            py::arg("mesh"), py::arg("shadow") = "centroid", py::arg("name") = "mesh")
-      .def_property_readonly("name", [](const Body& b) { return b.name; })
+      .def_property_readonly("name", [](const Body& b) { return b.name; }, "The body's name as the results show it.")
       .def_property_readonly("x_N_m", [](const Body& b) { return b.body->x_N_m(); },
                              "The station of the shoulder edge along x_B, m.")
-      .def_property_readonly("num_afterbody_panels", [](const Body& b) { return b.body->afterbody_panels().size(); })
+      .def_property_readonly("num_afterbody_panels", [](const Body& b) { return b.body->afterbody_panels().size(); }, "The number of afterbody panels (behind the heat shield's rim).")
       .def_property_readonly("diameter_m", [](const Body& b) { return geometry::max_diameter_normal_to_x_m(b.mesh); },
                              "The mesh's maximum diameter normal to x_B, m: the default D of the D/(2V) convention.")
       .def_property_readonly(
@@ -968,7 +808,7 @@ heat_shield, shoulder (the front panel) and afterbody (the model's load).)doc")
               t = aero::find_model_trim(*b.body, c.flow, model, c.ref, range.first * kDeg, range.second * kDeg);
             }
             if (!t) return py::none();
-            return from_json(model_trim_json(*t));
+            return from_json(studies::model_trim_json(*t));
           },
           py::kw_only(), py::arg("afterbody") = "newtonian",
           py::arg("alpha_range_deg") = std::make_pair(0.0, 0.7 / kDeg), CAPSULE_CASE_ARGS,

@@ -328,27 +328,15 @@ PyWhatIf whatif(py::handle case_obj, const std::optional<std::string>& output, b
     pc.c = run->c;
     c = &pc.c;
   } else {
-    // The job's computation (studies::run_whatif_job) without its files, with its messages.
-    const std::string file = c->file;
+    // The job's computation without its files, with its messages (studies::compute_whatif).
+    studies::WhatIfComputation computed;
     {
       py::gil_scoped_release release;
-      const auto t0 = std::chrono::steady_clock::now();
-      if (c->body) {
-        try {
-          w.result = studies::run_whatif(c->whatif);
-        } catch (const InputError& e) {
-          const std::string m = studies::whatif_message(e);
-          if (m.starts_with(file)) throw InputError(m);
-          throw InputError(file + ": " + m);
-        }
-      }
-      try {
-        if (c->deorbit) w.deorbit_points = studies::run_deorbit_study(*c->deorbit);
-      } catch (const InputError& e) {
-        throw InputError(file + ": " + studies::whatif_message(e));
-      }
-      w.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      computed = studies::compute_whatif(*c);
     }
+    w.result = std::move(computed.result);
+    w.deorbit_points = std::move(computed.deorbit);
+    w.elapsed_s = computed.elapsed_s;
   }
   if (w.result) {
     const auto& r = *w.result;
@@ -375,156 +363,10 @@ PyWhatIf whatif(py::handle case_obj, const std::optional<std::string>& output, b
 
 // ---- the database ---------------------------------------------------------------------------
 
-/// The grid of a database case, as studies::run_database makes it (database_job.cpp's
-/// database_grid: the same requirements and messages).
-aero::DatabaseGrid database_grid(const studies::Case& c) {
-  const std::string& file = c.file;
-  if (c.cgs_m.empty() && c.preset.empty())
-    throw InputError(file + ": reference.cg_m is required without reference.case (moments are never taken about a guessed point)");
-  if (c.preset.empty() && (!c.given.area || !c.given.length))
-    throw InputError(file + ": reference.area_m2 and reference.length_m are required (or reference.case): reference "
-                     "quantities are never guessed");
-  aero::DatabaseGrid g;
-  g.mach = c.mach;
-  g.alpha_deg = c.alpha_deg;
-  g.beta_deg = c.beta_deg;
-  for (double d : g.alpha_deg) g.alpha_rad.push_back(d * kDeg);
-  for (double d : g.beta_deg) g.beta_rad.push_back(d * kDeg);
-  std::vector<Eigen::Vector3d> cgs = c.cgs_m;
-  if (cgs.empty()) cgs.push_back(c.aero.ref.point_B);
-  for (const auto& p : cgs) {
-    aero::Reference r = c.aero.ref;
-    r.point_B = p;
-    g.refs.push_back(r);
-  }
-  g.flow = c.aero.flow;
-  g.model = c.aero.model;
-  if (c.outputs.chunk_attitudes) g.chunk_attitudes = *c.outputs.chunk_attitudes;
-  try {
-    c.aero.flow.validate();
-    c.aero.ref.validate();
-    g.validate();
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + (e.field().empty() ? std::string(e.what()) : studies::case_key(e.field()) + ": " + e.message()));
-  }
-  try {
-    const double cgs_n = static_cast<double>(g.refs.size());
-    check_budget(BudgetKind::rows, static_cast<double>(g.attitude_count()) * static_cast<double>(g.mach.size()) * cgs_n,
-                 "alpha_deg", "flow.mach x flow.alpha_deg x flow.beta_deg x reference.cg_m");
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + studies::case_key(e.field()) + ": " + e.message());
-  }
-  return g;
-}
-
-/// The computed database: the chunks' rows (the job's chunk files), one damping table or the
-/// reason it has none per CG.
-struct DatabaseData {
-  aero::DatabaseGrid grid;
-  std::array<bool, aero::kNumParts> present{};
-  std::vector<std::pair<std::string, std::string>> chunks;
-  std::vector<std::optional<aero::DampingTable>> damping;
-  std::vector<std::string> missing;  ///< per CG: empty, or why it has no damping table
-  bool damping_on = true;
-};
-
-constexpr std::string_view kNoDamping = "# no damping: ";
-
-/// What studies::run_database computes, in memory: the same mesh, solver, checks, chunks and
-/// damping tables (database_job.cpp), without the folder.
-DatabaseData compute_database(const studies::Case& c) {
-  DatabaseData d;
-  d.grid = database_grid(c);
-  const std::string& file = c.file;
-  std::optional<geometry::Mesh> mesh;
-  std::optional<aero::NewtonianSolver> solver;
-  try {
-    mesh.emplace(studies::build_mesh(*c.body));
-    solver.emplace(*mesh, c.shadow);
-  } catch (const InputError& e) {
-    if (e.field().empty()) throw InputError(file + ": [body]: " + e.what());
-    const std::string key = studies::case_key(e.field());
-    throw InputError(file + ": " + (key != e.field() ? key : "body.parameters." + studies::sweep_key(e.field())) + ": " +
-                     e.message());
-  }
-  const aero::DatabaseGrid& grid = d.grid;
-  d.present = aero::parts_present(*solver);
-  // The corner attitudes' coefficients must be finite (database_job.cpp's check_finite_coefficients).
-  {
-    std::vector<aero::AttitudeGeometry> corners;
-    for (double alpha : {grid.alpha_rad.front(), grid.alpha_rad.back()})
-      for (double beta : {grid.beta_rad.front(), grid.beta_rad.back()}) corners.push_back(solver->geometry(aero::Attitude{alpha, beta}));
-    for (double mach : {grid.mach.front(), grid.mach.back()}) {
-      aero::FlowCondition flow = grid.flow;
-      flow.mach = mach;
-      for (std::size_t i = 0; i < grid.refs.size(); ++i) {
-        bool finite = true;
-        for (const aero::AttitudeGeometry& g : corners) {
-          const aero::Coefficients k = aero::evaluate(g, flow, grid.model, grid.refs[i]).total;
-          finite = finite && k.CF_B.allFinite() && k.CM_B.allFinite();
-        }
-        if (finite) continue;
-        const Eigen::Vector3d& cg = grid.refs[i].point_B;
-        throw InputError(fmt::format(
-            "{}: the coefficients at M {}, CG {} ({} {} {} m) are not finite: a value of the case is out of range "
-            "(reference.cg_m, reference.area_m2 and length_m, flow.mach, flow.cp_max{}); nothing was written",
-            file, rounded_text(mach), i, rounded_text(cg.x()), rounded_text(cg.y()), rounded_text(cg.z()),
-            c.cp_max_text ? " = " + *c.cp_max_text : std::string()));
-      }
-    }
-  }
-  for (std::size_t k = 0; k < grid.chunk_count(); ++k)
-    d.chunks.emplace_back(fmt::format("chunk {}", k), aero::database_chunk_csv(*solver, grid, k));
-  d.damping_on = c.damping.value_or(true);
-  d.damping.resize(grid.refs.size());
-  d.missing.resize(grid.refs.size());
-  if (d.damping_on) {
-    std::optional<aero::SplitBody> split;
-    for (std::size_t i = 0; i < grid.refs.size(); ++i) {
-      aero::AeroCase ac{grid.flow, grid.model, grid.refs[i]};
-      if (!split) split.emplace(*mesh, c.shadow);
-      try {
-        d.damping[i] = aero::build_damping_table(*split, ac, c.afterbody.model, grid.mach);
-      } catch (const InputError& e) {
-        const Eigen::Vector3d& p = grid.refs[i].point_B;
-        d.missing[i] = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
-      }
-    }
-  }
-  return d;
-}
-
-/// The same, read back from a finished run's folder (DIR/chunks: a_NNNNNN.csv, d_NNN.csv).
-DatabaseData read_database_folder(const studies::Case& c, const fs::path& dir) {
-  DatabaseData d;
-  d.grid = database_grid(c);
-  d.damping_on = c.damping.value_or(true);
-  // The parts present: from the chunks' column count (total 11 + 9 per part present)... read
-  // from the manifest instead, which names them.
-  const std::string manifest = read_input_file(dir / "manifest.json", "database manifest", kMaxTableFileBytes);
-  const auto mj = nlohmann::json::parse(manifest);
-  for (const auto& name : mj.at("spec").at("grid").at("parts"))
-    if (const auto part = geometry::part_from_string(name.get<std::string>())) d.present[aero::part_index(*part)] = true;
-  for (std::size_t k = 0; k < d.grid.chunk_count(); ++k) {
-    const fs::path f = dir / "chunks" / fmt::format("a_{:06}.csv", k);
-    d.chunks.emplace_back(f.string(), read_input_file(f, "database chunk", kMaxTableFileBytes));
-  }
-  d.damping.resize(d.grid.refs.size());
-  d.missing.resize(d.grid.refs.size());
-  if (d.damping_on)
-    for (std::size_t i = 0; i < d.grid.refs.size(); ++i) {
-      const fs::path f = dir / "chunks" / fmt::format("d_{:03}.csv", i);
-      const std::string text = read_input_file(f, "database chunk", kMaxTableFileBytes);
-      if (text.starts_with(kNoDamping)) {
-        std::string why = text.substr(kNoDamping.size());
-        while (!why.empty() && why.back() == '\n') why.pop_back();
-        d.missing[i] = why;
-      } else {
-        d.damping[i] = aero::DampingTable::read(f);
-      }
-    }
-  return d;
-}
+// The database's computation, checks and messages are the job's (studies::compute_database,
+// studies::load_database for a folder written, capsule/studies/database_job.hpp); this file
+// only turns them into arrays.
+using studies::DatabaseData;
 
 struct PyDatabase {
   py::object case_;
@@ -613,7 +455,7 @@ void fill_database(PyDatabase& out, const DatabaseData& d) {
   out.rows = results_object(total, parts, "database rows", shape);
 
   // Per CG and Mach: the table's trim and slopes, and the damping table at that Mach
-  // (database_job.cpp's per_mach.csv).
+  // (studies::per_mach_rows: per_mach.csv's rows).
   const std::vector<aero::AeroTable> tables = aero::database_tables(d.chunks, g, d.present);
   const std::size_t nc = g.refs.size(), nm = g.mach.size();
   std::vector<std::int64_t> cg_index;
@@ -621,21 +463,16 @@ void fill_database(PyDatabase& out, const DatabaseData& d) {
   const char* pm_keys[] = {"cg_x_m", "cg_y_m", "cg_z_m", "mach", "alpha_trim_deg", "CL_trim", "CD_trim", "L_over_D_trim",
                            "Cm_alpha_per_rad", "CL_alpha_per_rad", "damping_alpha_trim_deg", "Cmq_cV", "Cmalphadot_cV",
                            "Cmq_plus_Cmalphadot_cV"};
-  const double nan = std::nan("");
+  for (const studies::PerMachRow& r : studies::per_mach_rows(g, tables, d.damping)) {
+    cg_index.push_back(static_cast<std::int64_t>(r.cg_index));
+    const double row[] = {r.cg_m.x(),         r.cg_m.y(),        r.cg_m.z(),
+                          r.mach,             r.alpha_trim_deg,  r.CL_trim,
+                          r.CD_trim,          r.L_over_D_trim,   r.Cm_alpha_per_rad,
+                          r.CL_alpha_per_rad, r.damping_alpha_trim_deg, r.Cmq_cV,
+                          r.Cmalphadot_cV,    r.Cmq_plus_Cmalphadot_cV};
+    for (std::size_t k = 0; k < 14; ++k) pm[k].push_back(row[k]);
+  }
   for (std::size_t i = 0; i < tables.size(); ++i) {
-    const auto trims = aero::table_trims(tables[i]);
-    const Eigen::Vector3d& cg = g.refs[i].point_B;
-    for (const aero::TableTrim& t : trims) {
-      aero::DampingRow dr{};
-      const bool have_d = d.damping[i].has_value();
-      if (have_d) dr = d.damping[i]->at(t.mach);
-      cg_index.push_back(static_cast<std::int64_t>(i));
-      const double row[] = {cg.x(), cg.y(), cg.z(), t.mach, t.found ? t.alpha_rad / kDeg : nan, t.found ? t.CL : nan,
-                            t.found ? t.CD : nan, t.found ? t.L_over_D : nan, t.found ? t.Cm_alpha : nan,
-                            t.found ? t.CL_alpha : nan, have_d ? dr.alpha_trim_rad / kDeg : nan, have_d ? dr.Cmq_cV : nan,
-                            have_d ? dr.Cmalphadot_cV : nan, have_d ? dr.Cmq_plus_Cmalphadot_cV() : nan};
-      for (std::size_t k = 0; k < 14; ++k) pm[k].push_back(row[k]);
-    }
     out.tables.append(py::cast(tables[i]));
     if (!d.missing[i].empty()) {
       py::dict m;
@@ -662,24 +499,15 @@ PyDatabase database(py::handle case_obj, const std::optional<std::string>& outpu
     DatabaseData d;
     {
       py::gil_scoped_release release;
-      d = compute_database(pc.c);
+      d = studies::compute_database(pc.c);
     }
     fill_database(out, d);
   } else {
     studies::DatabaseRequest rq;
     if (shard) {
-      const std::string& s = *shard;
-      const std::size_t slash = s.find('/');
-      std::size_t i = 0, n = 0;
-      bool ok = slash != std::string::npos && slash > 0 && slash + 1 < s.size() &&
-                s.find_first_not_of("0123456789/") == std::string::npos && s.find('/', slash + 1) == std::string::npos;
-      if (ok) {
-        ok = std::from_chars(s.data(), s.data() + slash, i).ec == std::errc() &&
-             std::from_chars(s.data() + slash + 1, s.data() + s.size(), n).ec == std::errc();
-      }
-      if (!ok || n == 0 || i >= n) throw InputError("shard", "expected I/N with 0 <= I < N (e.g. 3/8), got '" + s + "'");
-      rq.shard_index = i;
-      rq.shard_count = n;
+      const studies::Shard sh = studies::parse_shard(*shard, "shard");
+      rq.shard_index = sh.index;
+      rq.shard_count = sh.count;
     }
     if (max_chunks && *max_chunks < 1) throw InputError("max_chunks", fmt::format("must be at least 1, got {}", *max_chunks));
     rq.case_file = case_file_for_job(pc, *output);
@@ -695,7 +523,7 @@ PyDatabase database(py::handle case_obj, const std::optional<std::string>& outpu
     try {
       py::gil_scoped_release release;
       r = studies::run_database(rq);
-      if (r.complete) d = read_database_folder(pc.c, r.output_dir);
+      if (r.complete) d = studies::load_database(r.output_dir);
     } catch (const InputError& e) {
       rethrow_output(e);
     }
@@ -736,7 +564,7 @@ program's folder only when output= is given.)doc");
       .def_property_readonly("text", [](const PyCase& p) { return p.text.empty() ? py::object(py::none()) : py::str(p.text); },
                              "the TOML text read (a dict's as to_toml wrote it); None for a file")
       .def_property_readonly("name", [](const PyCase& p) { return p.c.name; }, "the database's name or the what-if's title")
-      .def_property_readonly("description", [](const PyCase& p) { return p.c.description; })
+      .def_property_readonly("description", [](const PyCase& p) { return p.c.description; }, "The database's description.")
       .def_property_readonly("preset", [](const PyCase& p) { return p.c.preset.empty() ? py::object(py::none()) : py::str(p.c.preset); },
                              "the named case ('gemini') or None")
       .def_property_readonly("body", [](const PyCase& p) { return p.c.body ? py::object(body_dict(*p.c.body)) : py::object(py::none()); },
@@ -754,13 +582,13 @@ program's folder only when output= is given.)doc");
                                return adopt_vec3(std::move(v));
                              },
                              "the CGs, (n, 3), body axes, m (the named case's when the file gives none)")
-      .def_property_readonly("ref_area_m2", [](const PyCase& p) { return p.c.aero.ref.area_m2; })
-      .def_property_readonly("ref_length_m", [](const PyCase& p) { return p.c.aero.ref.length_m; })
-      .def_property_readonly("gamma", [](const PyCase& p) { return p.c.aero.flow.gamma; })
+      .def_property_readonly("ref_area_m2", [](const PyCase& p) { return p.c.aero.ref.area_m2; }, "Reference area S, m^2.")
+      .def_property_readonly("ref_length_m", [](const PyCase& p) { return p.c.aero.ref.length_m; }, "Reference length c, m.")
+      .def_property_readonly("gamma", [](const PyCase& p) { return p.c.aero.flow.gamma; }, "Ratio of specific heats.")
       .def_property_readonly("cp_max", [](const PyCase& p) { return p.c.cp_max_text.value_or("modified"); }, "the Cp_max law as given")
-      .def_property_readonly("shadow", [](const PyCase& p) { return p.c.shadow_text; })
-      .def_property_readonly("leeward", [](const PyCase& p) { return p.c.leeward_text; })
-      .def_property_readonly("afterbody", [](const PyCase& p) { return p.c.afterbody.text; })
+      .def_property_readonly("shadow", [](const PyCase& p) { return p.c.shadow_text; }, "The shadow law as given (centroid or subsample:K).")
+      .def_property_readonly("leeward", [](const PyCase& p) { return p.c.leeward_text; }, "The leeward law as given (zero, vacuum or base:CP).")
+      .def_property_readonly("afterbody", [](const PyCase& p) { return p.c.afterbody.text; }, "The afterbody model as given (newtonian, reattachment[:...] or table:FILE).")
       .def_property_readonly("damping", [](const PyCase& p) { return p.c.damping; }, "laws.damping / [damping] enabled; None if not given")
       .def_property_readonly("sweep",
                              [](const PyCase& p) {
@@ -799,10 +627,10 @@ the file, line and key.)doc");
         for (std::size_t i = 0; i < w.shape.size(); ++i) t[i] = w.shape[i];
         return t;
       }, "the grid's shape (one entry per axis; the last varies fastest)")
-      .def_property_readonly("meshes_built", [](const PyWhatIf& w) { return w.result ? w.result->meshes_built : std::size_t{0}; })
+      .def_property_readonly("meshes_built", [](const PyWhatIf& w) { return w.result ? w.result->meshes_built : std::size_t{0}; }, "How many meshes the sweep built (one per shape point).")
       .def_property_readonly("triangles", [](const PyWhatIf& w) { return w.result ? w.result->triangles : std::vector<std::size_t>{}; },
                              "triangles per mesh built")
-      .def_property_readonly("attitudes_evaluated", [](const PyWhatIf& w) { return w.result ? w.result->attitudes_evaluated : std::size_t{0}; })
+      .def_property_readonly("attitudes_evaluated", [](const PyWhatIf& w) { return w.result ? w.result->attitudes_evaluated : std::size_t{0}; }, "How many attitudes the sweep evaluated.")
       .def_readonly("elapsed_s", &PyWhatIf::elapsed_s, "the computation's wall time, s")
       .def_readonly("json", &PyWhatIf::json, "whatif.json's contents when written (output=), else None")
       .def_readonly("outputs", &PyWhatIf::outputs, "the files written, whatif.json last (empty without output=)")

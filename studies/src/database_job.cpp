@@ -4,14 +4,17 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/core.h>
 
@@ -43,11 +46,11 @@ std::string slurp(const fs::path& p) {
 
 std::string fnv(std::string_view s) { return fnv1a64_hex(s); }
 
+}  // namespace
+
 // ---- the case: its grid ----------------------------------------------------------------------
 
-/// The grid of a database case: every Mach, angle and CG the file gives (a named case gives
-/// the CG when the file does not). The database's own requirements, and the grid's checks
-/// relabelled as the file's keys.
+// The database's own requirements, and the grid's checks relabelled as the file's keys.
 aero::DatabaseGrid database_grid(const Case& c) {
   const std::string& file = c.file;
   if (c.cgs_m.empty() && c.preset.empty())
@@ -80,6 +83,37 @@ aero::DatabaseGrid database_grid(const Case& c) {
   }
   return g;
 }
+
+void check_database_budget(const Case& c, const aero::DatabaseGrid& grid, bool files) {
+  try {
+    const double cgs = static_cast<double>(grid.refs.size());
+    check_budget(BudgetKind::rows, static_cast<double>(grid.attitude_count()) * static_cast<double>(grid.mach.size()) * cgs,
+                 "alpha_deg", "flow.mach x flow.alpha_deg x flow.beta_deg x reference.cg_m");
+    if (files) check_budget(BudgetKind::files, 4 * cgs + 3, "cg_m", "four tables per CG and three more");
+  } catch (const InputError& e) {
+    throw InputError(c.file + ": " + case_key(e.field()) + ": " + e.message());
+  }
+}
+
+Shard parse_shard(std::string_view text, std::string_view what, std::string_view example) {
+  // Digits only on both sides: a sign or a space would read as a huge unsigned number.
+  auto count = [](std::string_view t) -> std::optional<unsigned long long> {
+    unsigned long long v = 0;
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return std::nullopt;
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
+    return v;
+  };
+  const std::size_t slash = text.find('/');
+  const auto i_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(0, slash));
+  const auto n_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(slash + 1));
+  const unsigned long long i = i_.value_or(0), n = n_.value_or(0);
+  if (!i_ || !n_ || n == 0 || i >= n)
+    throw InputError(what, "expected I/N with 0 <= I < N (e.g. " + std::string(example) + "), got '" + std::string(text) + "'");
+  return {static_cast<std::size_t>(i), static_cast<std::size_t>(n)};
+}
+
+namespace {
 
 // ---- the manifest: what a folder's chunks belong to ------------------------------------------
 
@@ -194,9 +228,42 @@ void lock_folder(const fs::path& dir) {
 constexpr std::string_view kNoDamping = "# no damping: ";
 constexpr const char* kStagingFolder = ".finalize";
 
+/// The attitude chunks of a folder, in order: (the file's path, its rows).
+std::vector<std::pair<std::string, std::string>> read_attitude_chunks(const fs::path& dir, const Manifest& m) {
+  std::vector<std::pair<std::string, std::string>> parts;
+  for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
+    const fs::path f = dir / "chunks" / task_file(m, k);
+    parts.emplace_back(f.string(), slurp(f));
+  }
+  return parts;
+}
+
+/// The damping tasks of a folder, per CG (`cgs` of them): a table, or the reason there is none
+/// (the kNoDamping marker's text). Both empty for every CG of a run without damping.
+struct DampingChunks {
+  std::vector<std::optional<aero::DampingTable>> tables;
+  std::vector<std::optional<std::string>> missing;
+};
+DampingChunks read_damping_chunks(const fs::path& dir, const Manifest& m, std::size_t cgs) {
+  DampingChunks d;
+  d.tables.resize(cgs);
+  d.missing.resize(cgs);
+  for (std::size_t i = 0; i < m.damping_tasks; ++i) {
+    const fs::path f = dir / "chunks" / task_file(m, m.attitude_chunks + i);
+    const std::string text = slurp(f);
+    if (text.starts_with(kNoDamping)) {
+      std::string why = text.substr(kNoDamping.size());
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      d.missing[i] = why;
+    } else {
+      d.tables[i] = aero::DampingTable::read(f);
+    }
+  }
+  return d;
+}
+
 nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   const auto [grid, present] = grid_from_json(m.spec.at("grid"));
-  const fs::path chunks = dir / "chunks";
   // Every output is written into a staging folder first; the earlier run's outputs are replaced
   // only when all the new ones are complete (a failed finalize leaves them as they were).
   const fs::path stage = dir / kStagingFolder;
@@ -204,13 +271,9 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   fs::remove_all(stage, ec);
   fs::create_directories(stage, ec);
   if (ec) throw InputError("output", fmt::format("cannot create '{}' ({})", stage.string(), ec.message()));
+  const std::vector<std::pair<std::string, std::string>> parts = read_attitude_chunks(dir, m);
   std::string rows;
-  std::vector<std::pair<std::string, std::string>> parts;
-  for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
-    const fs::path f = chunks / task_file(m, k);
-    parts.emplace_back(f.string(), slurp(f));
-    rows += parts.back().second;
-  }
+  for (const auto& p : parts) rows += p.second;
   const nlohmann::json& out = m.outputs;
   std::vector<std::string> files;
   auto put = [&](const std::string& name, const std::string& bytes) {
@@ -219,41 +282,24 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   };
   const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
   if (out.at("csv")) put("database.csv", aero::database_csv_header(present) + rows);
-  std::vector<std::optional<aero::DampingTable>> damping(grid.refs.size());
+  DampingChunks dc = read_damping_chunks(dir, m, grid.refs.size());
+  const std::vector<std::optional<aero::DampingTable>>& damping = dc.tables;
   nlohmann::json missing = nlohmann::json::array();
-  for (std::size_t i = 0; i < m.damping_tasks; ++i) {
-    const fs::path f = chunks / task_file(m, m.attitude_chunks + i);
-    const std::string text = slurp(f);
-    if (text.starts_with(kNoDamping)) {
-      std::string why = text.substr(kNoDamping.size());
-      while (!why.empty() && why.back() == '\n') why.pop_back();
-      missing.push_back({{"cg_index", i}, {"reason", why}});
-    } else {
-      damping[i] = aero::DampingTable::read(f);
-    }
-  }
+  for (std::size_t i = 0; i < dc.missing.size(); ++i)
+    if (dc.missing[i]) missing.push_back({{"cg_index", i}, {"reason", *dc.missing[i]}});
 
   // Per Mach and CG: the trim on the table, its slopes, and the dynamic derivatives.
   std::string per_mach =
       "cg_index,cg_x_m,cg_y_m,cg_z_m,mach,alpha_trim_deg,CL_trim,CD_trim,L_over_D_trim,Cm_alpha_per_rad,CL_alpha_per_rad,"
       "damping_alpha_trim_deg,Cmq_cV,Cmalphadot_cV,Cmq_plus_Cmalphadot_cV\n";
   auto num = [](double x) { return std::isfinite(x) ? fmt::format("{:.17g}", x) : std::string("nan"); };
+  for (const PerMachRow& r : per_mach_rows(grid, tables, damping))
+    per_mach += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.cg_index, num(r.cg_m.x()), num(r.cg_m.y()),
+                            num(r.cg_m.z()), num(r.mach), num(r.alpha_trim_deg), num(r.CL_trim), num(r.CD_trim),
+                            num(r.L_over_D_trim), num(r.Cm_alpha_per_rad), num(r.CL_alpha_per_rad),
+                            num(r.damping_alpha_trim_deg), num(r.Cmq_cV), num(r.Cmalphadot_cV), num(r.Cmq_plus_Cmalphadot_cV));
   for (std::size_t i = 0; i < tables.size(); ++i) {
-    const auto trims = aero::table_trims(tables[i]);
     const Eigen::Vector3d& cg = grid.refs[i].point_B;
-    for (std::size_t im = 0; im < trims.size(); ++im) {
-      const aero::TableTrim& t = trims[im];
-      const double nan = std::nan("");
-      aero::DampingRow d{};
-      const bool have_d = damping[i].has_value();
-      if (have_d) d = damping[i]->at(t.mach);
-      per_mach += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, num(cg.x()), num(cg.y()), num(cg.z()),
-                              num(t.mach), num(t.found ? t.alpha_rad / kDeg : nan), num(t.found ? t.CL : nan),
-                              num(t.found ? t.CD : nan), num(t.found ? t.L_over_D : nan), num(t.found ? t.Cm_alpha : nan),
-                              num(t.found ? t.CL_alpha : nan), num(have_d ? d.alpha_trim_rad / kDeg : nan),
-                              num(have_d ? d.Cmq_cV : nan), num(have_d ? d.Cmalphadot_cV : nan),
-                              num(have_d ? d.Cmq_plus_Cmalphadot_cV() : nan));
-    }
     const std::string cgname = fmt::format("cg{}", i);
     if (out.at("tables")) {
       tables[i].write(stage / ("aero_table_" + cgname + ".csv"));
@@ -353,13 +399,12 @@ nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, cons
           {"source_identity", source_identity()}};
 }
 
+}  // namespace
 
-/// Every value the case gives is checked before the folder is touched: coefficients at the grid's
-/// corner attitudes, at its lowest and highest Mach, for every CG, must be finite (a CG 1e308 m away,
-/// cp_max = 1e308 or Mach 1e308 pass each value's own check and make infinite moments). Cheap: four
-/// attitudes' shadows, reused over the Mach numbers and CGs.
-void check_finite_coefficients(const std::string& file, const Case& c, const aero::DatabaseGrid& grid,
-                               const aero::NewtonianSolver& solver) {
+// Every value the case gives is checked before the folder is touched. Cheap: four attitudes'
+// shadows, reused over the Mach numbers and CGs.
+void check_finite_coefficients(const Case& c, const aero::DatabaseGrid& grid, const aero::NewtonianSolver& solver) {
+  const std::string& file = c.file;
   std::vector<aero::AttitudeGeometry> corners;
   for (double alpha : {grid.alpha_rad.front(), grid.alpha_rad.back()})
     for (double beta : {grid.beta_rad.front(), grid.beta_rad.back()}) corners.push_back(solver.geometry(aero::Attitude{alpha, beta}));
@@ -383,7 +428,101 @@ void check_finite_coefficients(const std::string& file, const Case& c, const aer
   }
 }
 
-}  // namespace
+std::unique_ptr<DatabaseBody> database_body(const Case& c) {
+  auto b = std::make_unique<DatabaseBody>();
+  try {
+    b->mesh = build_mesh(*c.body);
+    b->solver.emplace(b->mesh, c.shadow);
+  } catch (const InputError& e) {
+    // A value's error under its key: a shape parameter's is body.parameters.KEY.
+    if (e.field().empty()) throw InputError(c.file + ": [body]: " + e.what());
+    const std::string key = case_key(e.field());
+    throw InputError(c.file + ": " + (key != e.field() ? key : "body.parameters." + sweep_key(e.field())) + ": " +
+                     e.message());
+  }
+  return b;
+}
+
+DampingTask database_damping(const aero::SplitBody& split, const Case& c, const aero::DatabaseGrid& grid, std::size_t i) {
+  DampingTask t;
+  aero::AeroCase ac{grid.flow, grid.model, grid.refs[i]};
+  try {
+    t.table = aero::build_damping_table(split, ac, c.afterbody.model, grid.mach);
+  } catch (const InputError& e) {
+    const Eigen::Vector3d& p = grid.refs[i].point_B;
+    t.missing = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
+  }
+  return t;
+}
+
+DatabaseData compute_database(const Case& c) {
+  DatabaseData d;
+  d.grid = database_grid(c);
+  check_database_budget(c, d.grid, false);
+  const std::unique_ptr<DatabaseBody> body = database_body(c);
+  const aero::DatabaseGrid& grid = d.grid;
+  d.present = aero::parts_present(*body->solver);
+  check_finite_coefficients(c, grid, *body->solver);
+  for (std::size_t k = 0; k < grid.chunk_count(); ++k)
+    d.chunks.emplace_back(fmt::format("chunk {}", k), aero::database_chunk_csv(*body->solver, grid, k));
+  d.damping_on = c.damping.value_or(true);
+  d.damping.resize(grid.refs.size());
+  d.missing.resize(grid.refs.size());
+  if (d.damping_on) {
+    // One split body for every CG: it does not depend on the CG (each call takes the reference).
+    std::optional<aero::SplitBody> split;
+    for (std::size_t i = 0; i < grid.refs.size(); ++i) {
+      if (!split) split.emplace(body->mesh, c.shadow);
+      DampingTask t = database_damping(*split, c, grid, i);
+      d.damping[i] = std::move(t.table);
+      d.missing[i] = std::move(t.missing);
+    }
+  }
+  return d;
+}
+
+DatabaseData load_database(const fs::path& dir) {
+  const Manifest m = Manifest::read(dir);
+  DatabaseData d;
+  std::tie(d.grid, d.present) = grid_from_json(m.spec.at("grid"));
+  d.damping_on = m.damping_tasks != 0;
+  d.chunks = read_attitude_chunks(dir, m);
+  DampingChunks dc = read_damping_chunks(dir, m, d.grid.refs.size());
+  d.damping = std::move(dc.tables);
+  for (const auto& why : dc.missing) d.missing.push_back(why.value_or(std::string()));
+  return d;
+}
+
+std::vector<PerMachRow> per_mach_rows(const aero::DatabaseGrid& grid, const std::vector<aero::AeroTable>& tables,
+                                      const std::vector<std::optional<aero::DampingTable>>& damping) {
+  std::vector<PerMachRow> rows;
+  const double nan = std::nan("");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const auto trims = aero::table_trims(tables[i]);
+    const Eigen::Vector3d& cg = grid.refs[i].point_B;
+    for (const aero::TableTrim& t : trims) {
+      aero::DampingRow d{};
+      const bool have_d = damping[i].has_value();
+      if (have_d) d = damping[i]->at(t.mach);
+      PerMachRow r;
+      r.cg_index = i;
+      r.cg_m = cg;
+      r.mach = t.mach;
+      r.alpha_trim_deg = t.found ? t.alpha_rad / kDeg : nan;
+      r.CL_trim = t.found ? t.CL : nan;
+      r.CD_trim = t.found ? t.CD : nan;
+      r.L_over_D_trim = t.found ? t.L_over_D : nan;
+      r.Cm_alpha_per_rad = t.found ? t.Cm_alpha : nan;
+      r.CL_alpha_per_rad = t.found ? t.CL_alpha : nan;
+      r.damping_alpha_trim_deg = have_d ? d.alpha_trim_rad / kDeg : nan;
+      r.Cmq_cV = have_d ? d.Cmq_cV : nan;
+      r.Cmalphadot_cV = have_d ? d.Cmalphadot_cV : nan;
+      r.Cmq_plus_Cmalphadot_cV = have_d ? d.Cmq_plus_Cmalphadot_cV() : nan;
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
 
 DatabaseRun run_database(const DatabaseRequest& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -391,37 +530,19 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   (void)aero::shard_chunks(0, shard_i, shard_n);  // the shard's own check
   const Case c = read_case(a.case_file, fs::path(a.case_file).parent_path(), CaseJob::database);
   const aero::DatabaseGrid grid = database_grid(c);
-  try {
-    const double cgs = static_cast<double>(grid.refs.size());
-    check_budget(BudgetKind::rows, static_cast<double>(grid.attitude_count()) * static_cast<double>(grid.mach.size()) * cgs,
-                 "alpha_deg", "flow.mach x flow.alpha_deg x flow.beta_deg x reference.cg_m");
-    check_budget(BudgetKind::files, 4 * cgs + 3, "cg_m", "four tables per CG and three more");
-  } catch (const InputError& e) {
-    throw InputError(a.case_file + ": " + case_key(e.field()) + ": " + e.message());
-  }
+  check_database_budget(c, grid, true);
   fs::path dir(a.out_dir);
   if (a.out_dir.empty()) {
     dir = a.case_file;
     dir = dir.extension() == ".toml" ? dir.replace_extension("") : fs::path(a.case_file + ".database");
   }
 
-  std::optional<geometry::Mesh> mesh_;
-  std::optional<aero::NewtonianSolver> solver_;
-  try {
-    mesh_.emplace(build_mesh(*c.body));
-    solver_.emplace(*mesh_, c.shadow);
-  } catch (const InputError& e) {
-    // A value's error under its key: a shape parameter's is body.parameters.KEY.
-    if (e.field().empty()) throw InputError(a.case_file + ": [body]: " + e.what());
-    const std::string key = case_key(e.field());
-    throw InputError(a.case_file + ": " + (key != e.field() ? key : "body.parameters." + sweep_key(e.field())) + ": " +
-                     e.message());
-  }
-  const geometry::Mesh& mesh = *mesh_;
-  const aero::NewtonianSolver& solver = *solver_;
+  const std::unique_ptr<DatabaseBody> body = database_body(c);
+  const geometry::Mesh& mesh = body->mesh;
+  const aero::NewtonianSolver& solver = *body->solver;
   const auto present = aero::parts_present(solver);
   const bool damping = c.damping.value_or(true);
-  check_finite_coefficients(a.case_file, c, grid, solver);
+  check_finite_coefficients(c, grid, solver);
 
   Manifest m;
   m.attitude_chunks = grid.chunk_count();
@@ -490,18 +611,15 @@ DatabaseRun run_database(const DatabaseRequest& a) {
       capsule::write_file_atomically(dir / "chunks" / task_file(m, k), aero::database_chunk_csv(solver, grid, k));
     } else {
       const std::size_t i = k - m.attitude_chunks;
-      aero::AeroCase ac{grid.flow, grid.model, grid.refs[i]};
       if (!split) split.emplace(mesh, c.shadow);  // a mesh without its parts fails the run, as before
-      try {
-        const aero::DampingTable t = aero::build_damping_table(*split, ac, c.afterbody.model, grid.mach);
-        t.write(dir / "chunks" / task_file(m, k));
-      } catch (const InputError& e) {
+      const DampingTask t = database_damping(*split, c, grid, i);
+      if (t.table) {
+        t.table->write(dir / "chunks" / task_file(m, k));
+      } else {
         // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot
         // take: the database is still whole; its damping column for this CG is empty.
-        const Eigen::Vector3d& p = grid.refs[i].point_B;
-        const std::string why = fmt::format("CG {} ({} {} {} m): {}", i, p.x(), p.y(), p.z(), e.what());
-        if (a.warning) a.warning("laws.damping: no damping table for " + why);
-        capsule::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + why + "\n");
+        if (a.warning) a.warning("laws.damping: no damping table for " + t.missing);
+        capsule::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + t.missing + "\n");
       }
     }
     ++computed;

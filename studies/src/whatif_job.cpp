@@ -522,6 +522,28 @@ void prepare_output_dir(const fs::path& dir) {
 
 }  // namespace
 
+WhatIfComputation compute_whatif(const Case& c, const WhatIfProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string& file = c.file;
+  WhatIfComputation w;
+  if (c.body) {
+    try {
+      w.result = run_whatif(c.whatif, progress);
+    } catch (const InputError& e) {
+      const std::string m = whatif_message(e);
+      if (m.starts_with(file)) throw InputError(m);
+      throw InputError(file + ": " + m);
+    }
+  }
+  try {
+    if (c.deorbit) w.deorbit = run_deorbit_study(*c.deorbit);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + whatif_message(e));
+  }
+  w.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return w;
+}
+
 WhatIfRun run_whatif_job(const WhatIfRequest& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path case_path(a.case_file);
@@ -531,22 +553,12 @@ WhatIfRun run_whatif_job(const WhatIfRequest& a) {
   const fs::path dir = a.out_dir.empty() ? fs::path(case_path.stem()) : fs::path(a.out_dir);
   prepare_output_dir(dir);
 
+  WhatIfComputation computed = compute_whatif(pc, a.progress);
   std::optional<WhatIfResult>& res = run.result;
-  if (pc.body) {
-    try {
-      res = run_whatif(pc.whatif, a.progress);
-    } catch (const InputError& e) {
-      const std::string m = whatif_message(e);
-      if (m.starts_with(case_path.string())) throw InputError(m);
-      throw InputError(case_path.string() + ": " + m);
-    }
-  }
+  res = std::move(computed.result);
   std::vector<DeorbitPoint>& deorbit = run.deorbit;
-  try {
-    if (pc.deorbit) deorbit = run_deorbit_study(*pc.deorbit);
-  } catch (const InputError& e) {
-    throw InputError(case_path.string() + ": " + whatif_message(e));
-  }
+  deorbit = std::move(computed.deorbit);
+  // The job's time counts the reading and the folder too (whatif.json's elapsed_s, as before).
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::string title = pc.name.empty() ? case_path.stem().string() : pc.name;

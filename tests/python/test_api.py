@@ -26,10 +26,14 @@ def stub_names(area):
         if isinstance(node, ast.ClassDef):
             members[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)
                                   and not (n.name.startswith("__") and n.name != "__init__")}
+            members[node.name] |= {n.target.id for n in node.body if isinstance(n, ast.AnnAssign)}
     return {n for n in names if not n.startswith("_")}, members
 
 
 def public(obj):
+    """A module's __all__ (what `from capsule.X import *` gives), else the names without a leading _."""
+    if inspect.ismodule(obj) and hasattr(obj, "__all__"):
+        return set(obj.__all__)
     return {n for n in dir(obj) if not n.startswith("_")}
 
 
@@ -37,7 +41,7 @@ def public(obj):
 def test_stubs_name_exactly_what_the_module_has(area):
     module = getattr(capsule, area)
     names, members = stub_names(area)
-    assert names == public(module) - {"annotations"}, f"capsule/{area}.pyi against capsule.{area}"
+    assert names == public(module), f"capsule/{area}.pyi against capsule.{area}"
     for cls, stubbed in members.items():
         real = public(getattr(module, cls))
         assert stubbed - {"__init__"} == real, f"{area}.{cls}: stubs {sorted(stubbed)} against {sorted(real)}"

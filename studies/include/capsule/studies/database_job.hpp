@@ -11,15 +11,110 @@
 //
 // Errors: capsule::InputError naming the case file (its reader's), or a request's field:
 // "output" (the folder), "resume" (a folder of another case).
+#include <array>
 #include <cstddef>
+#include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "capsule/aero/damping.hpp"
+#include "capsule/aero/database.hpp"
+#include "capsule/studies/case.hpp"
+
 namespace capsule::studies {
+
+// ---- the pieces of the job (the program's run_database and the Python module's in-memory run) --
+
+/// A shard "I/N": compute the tasks k with k mod count == index.
+struct Shard {
+  std::size_t index = 0, count = 1;
+};
+/// Parses "I/N", digits only on both sides (a sign or a space would read as a huge unsigned
+/// number), 0 <= I < N. InputError(what, "expected I/N with 0 <= I < N (e.g. EXAMPLE), got
+/// 'TEXT'") otherwise: what() is "WHAT: expected ...".
+Shard parse_shard(std::string_view text, std::string_view what, std::string_view example = "3/8");
+
+/// The grid of a database case: every Mach, angle (deg as given, and rad) and CG the file gives
+/// (a named case gives the CG when the file does not), the flow, the laws, the chunk size.
+/// InputError "FILE: ..." for a CG or reference quantities not given (never guessed), and the
+/// flow's, reference's and grid's checks relabelled as the file's keys ("FILE: KEY: message").
+aero::DatabaseGrid database_grid(const Case& c);
+
+/// The budgets (common/budget.hpp) of a grid: its rows (Mach x alpha x beta x CG) and, with
+/// `files`, the files the outputs take (four per CG and three more; a run without a folder has
+/// none). InputError "FILE: KEY: message".
+void check_database_budget(const Case& c, const aero::DatabaseGrid& grid, bool files);
+
+/// The body a database is computed on: the case's mesh and the panel solver on it (its shadow
+/// law). The solver refers to the mesh: the two live together, not moved (hence the pointer).
+struct DatabaseBody {
+  geometry::Mesh mesh;
+  std::optional<aero::NewtonianSolver> solver;
+};
+/// Builds the case's body. InputError "FILE: [body]: ..." for a body error without a field, else
+/// "FILE: KEY: message" (a shape parameter's key is body.parameters.KEY).
+std::unique_ptr<DatabaseBody> database_body(const Case& c);
+
+/// Checks, before anything is written, that the coefficients at the grid's corner attitudes, at
+/// its lowest and highest Mach, are finite for every CG (a CG 1e308 m away, cp_max = 1e308 or
+/// Mach 1e308 pass each value's own check and make infinite moments). InputError "FILE: the
+/// coefficients at M .., CG i (x y z m) are not finite: ...; nothing was written".
+void check_finite_coefficients(const Case& c, const aero::DatabaseGrid& grid, const aero::NewtonianSolver& solver);
+
+/// One CG's damping task: its damping table over the grid's Mach numbers, or, when there is none
+/// (no stable trim for this CG, a Mach the separated-flow model cannot take), the reason
+/// "CG i (x y z m): what()" and no table (the database is still whole; its damping column for
+/// this CG is empty). Other errors (a mesh without its parts in `split`) propagate.
+struct DampingTask {
+  std::optional<aero::DampingTable> table;
+  std::string missing;  ///< empty when there is a table
+};
+DampingTask database_damping(const aero::SplitBody& split, const Case& c, const aero::DatabaseGrid& grid, std::size_t cg_index);
+
+/// A whole database: the rows of its attitude chunks (aero::database_chunk_csv, in order), and
+/// per CG a damping table or the reason it has none.
+struct DatabaseData {
+  aero::DatabaseGrid grid;  ///< from a folder: the manifest's (angles, Mach, CGs, chunking; no flow or laws)
+  std::array<bool, aero::kNumParts> present{};  ///< the parts the mesh has (their columns in the rows)
+  /// (name, CSV rows without a header) per chunk; the name is what messages call it: "chunk K"
+  /// in memory, the file's path when read from a folder.
+  std::vector<std::pair<std::string, std::string>> chunks;
+  std::vector<std::optional<aero::DampingTable>> damping;  ///< per CG; all empty without damping
+  std::vector<std::string> missing;                       ///< per CG: empty, or why it has no damping table
+  bool damping_on = true;                                  ///< laws.damping (default true)
+};
+
+/// What run_database computes, in memory, without a folder: database_grid, the rows budget,
+/// database_body, check_finite_coefficients, every chunk and every damping task. Throws what
+/// those throw.
+DatabaseData compute_database(const Case& c);
+
+/// A finished database folder read back (its manifest.json and chunks/, whatever their layout):
+/// what compute_database returns, the chunks named by their files. InputError for a folder
+/// without a manifest, a manifest of another format, or a chunk that cannot be read.
+DatabaseData load_database(const std::filesystem::path& dir);
+
+/// One row of per_mach.csv: per CG and Mach, the table's stable trim (aero::table_trims) and
+/// its slopes, and the damping table at that Mach. NaN where there is no trim or no damping
+/// table. Angles deg, slopes per rad, rates non-dimensional with c/V.
+struct PerMachRow {
+  std::size_t cg_index = 0;
+  Eigen::Vector3d cg_m = Eigen::Vector3d::Zero();  ///< body axes, m
+  double mach = 0, alpha_trim_deg = 0, CL_trim = 0, CD_trim = 0, L_over_D_trim = 0, Cm_alpha_per_rad = 0,
+         CL_alpha_per_rad = 0, damping_alpha_trim_deg = 0, Cmq_cV = 0, Cmalphadot_cV = 0, Cmq_plus_Cmalphadot_cV = 0;
+};
+/// per_mach.csv's rows, CG by CG, Mach by Mach (tables[i] and damping[i] are CG i of `grid`).
+std::vector<PerMachRow> per_mach_rows(const aero::DatabaseGrid& grid, const std::vector<aero::AeroTable>& tables,
+                                      const std::vector<std::optional<aero::DampingTable>>& damping);
+
+// ---- the job -----------------------------------------------------------------------------------
 
 struct DatabaseRequest {
   std::string case_file;

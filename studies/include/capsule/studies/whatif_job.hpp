@@ -40,6 +40,19 @@ struct WhatIfRun {
   double elapsed_s = 0.0;              ///< the computation, the outputs aside
 };
 
+/// What a what-if case computes, without files: its sweep (run_whatif, when it has a [body]) and
+/// its deorbit variations (run_deorbit_study, when it has a [deorbit]).
+struct WhatIfComputation {
+  std::optional<WhatIfResult> result;
+  std::vector<DeorbitPoint> deorbit;
+  double elapsed_s = 0.0;  ///< the computation's wall time, s
+};
+/// Computes an already-read what-if case (read_case or read_case_text with CaseJob::whatif).
+/// InputError "FILE: [section] key: message" (Case::file; whatif_message's words) for a value
+/// the sweep or the deorbit study refuses; a message already naming the file is kept whole.
+WhatIfComputation compute_whatif(const Case& c, const WhatIfProgress& progress = {});
+
+/// Reads the case file, prepares the folder, computes (compute_whatif) and writes the outputs.
 WhatIfRun run_whatif_job(const WhatIfRequest& request);
 
 /// Up to `n` indices spread evenly over 0..size-1 (all of them when size <= n).
