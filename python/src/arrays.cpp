@@ -1,4 +1,8 @@
+#include <array>
+#include <optional>
 #include <string>
+
+#include "capsule/common/angles.hpp"
 
 #include "bindings.hpp"
 #include "capsule/common/error.hpp"
@@ -86,6 +90,99 @@ std::vector<Eigen::Vector3d> as_points(py::handle obj, std::string_view what, bo
     points[i] = {a.data()[3 * i], a.data()[3 * i + 1], a.data()[3 * i + 2]};
   return points;
 }
+
+py::object results_object(py::dict values, py::dict parts, const std::string& title,
+                          const std::vector<py::ssize_t>& shape) {
+  py::tuple s(shape.size());
+  for (std::size_t i = 0; i < shape.size(); ++i) s[i] = shape[i];
+  return py::module_::import("capsule._results").attr("Results")(values, parts, title, s);
+}
+
+std::vector<py::ssize_t> with3(std::vector<py::ssize_t> shape) {
+  shape.push_back(3);
+  return shape;
+}
+
+namespace {
+constexpr std::array<const char*, 12> kCoefficientKeys = {"CA", "CY", "CN", "Cl", "Cm", "Cn",
+                                                          "CL", "CD", "CC", "L_over_D", "x_cp_m", "delta_cp_deg"};
+
+double coefficient(const aero::Coefficients& c, std::size_t k) {
+  switch (k) {
+    case 0: return c.CA;
+    case 1: return c.CY;
+    case 2: return c.CN;
+    case 3: return c.Cl;
+    case 4: return c.Cm;
+    case 5: return c.Cn;
+    case 6: return c.CL;
+    case 7: return c.CD;
+    case 8: return c.CC;
+    case 9: return c.L_over_D;
+    case 10: return c.x_cp_m;
+    default: return c.delta_cp_rad / kDeg;
+  }
+}
+
+// Columns of coefficients, one value per result, as numpy arrays of `shape` (+ (3,) for vectors).
+struct Columns {
+  std::vector<std::vector<double>> scalar = std::vector<std::vector<double>>(kCoefficientKeys.size());
+  std::vector<Eigen::Vector3d> CF_B, CM_B;
+  void add(const aero::Coefficients& c) {
+    for (std::size_t k = 0; k < kCoefficientKeys.size(); ++k) scalar[k].push_back(coefficient(c, k));
+    CF_B.push_back(c.CF_B);
+    CM_B.push_back(c.CM_B);
+  }
+  py::dict to_dict(const std::vector<py::ssize_t>& shape) {
+    py::dict d;
+    for (std::size_t k = 0; k < kCoefficientKeys.size(); ++k) d[kCoefficientKeys[k]] = adopt(std::move(scalar[k]), shape);
+    d["CF_B"] = adopt_vec3(std::move(CF_B)).reshape(with3(shape));
+    d["CM_B"] = adopt_vec3(std::move(CM_B)).reshape(with3(shape));
+    return d;
+  }
+};
+
+// The coefficients of `results`, laid out as aero::sweep leaves them (attitude, flow, ref).
+}  // namespace
+
+py::object coefficient_results(const std::vector<aero::AeroResult>& results, const std::vector<py::ssize_t>& shape,
+                               const std::vector<double>& alpha_deg, const std::vector<double>& beta_deg,
+                               std::size_t per_attitude, const std::string& title) {
+  Columns total;
+  std::array<std::optional<Columns>, aero::kNumParts> parts;
+  std::vector<double> mach, cp_max, wetted, alpha, beta;
+  std::vector<Eigen::Vector3d> F, M;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const aero::AeroResult& r = results[i];
+    total.add(r.total);
+    for (std::size_t k = 0; k < aero::kNumParts; ++k)
+      if (r.parts[k]) {
+        if (!parts[k]) parts[k].emplace();
+        parts[k]->add(*r.parts[k]);
+      }
+    mach.push_back(r.mach);
+    cp_max.push_back(r.cp_max);
+    wetted.push_back(r.wetted_fraction);
+    alpha.push_back(alpha_deg[i / per_attitude]);
+    beta.push_back(beta_deg[i / per_attitude]);
+    F.push_back(r.F_over_q_B);
+    M.push_back(r.M_nose_over_q_B);
+  }
+  py::dict d = total.to_dict(shape);
+  d["mach"] = adopt(std::move(mach), shape);
+  d["alpha_deg"] = adopt(std::move(alpha), shape);
+  d["beta_deg"] = adopt(std::move(beta), shape);
+  d["cp_max"] = adopt(std::move(cp_max), shape);
+  d["wetted_fraction"] = adopt(std::move(wetted), shape);
+  d["F_over_q_B"] = adopt_vec3(std::move(F)).reshape(with3(shape));
+  d["M_nose_over_q_B"] = adopt_vec3(std::move(M)).reshape(with3(shape));
+  py::dict p;
+  for (std::size_t k = 0; k < aero::kNumParts; ++k)
+    if (parts[k] && parts[k]->CF_B.size() == results.size())
+      p[py::str(std::string(geometry::to_string(geometry::kAllParts[k])))] = parts[k]->to_dict(shape);
+  return results_object(d, p, title, shape);
+}
+
 
 py::object from_json(const nlohmann::json& j) {
   switch (j.type()) {

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "capsule/aero/coefficients.hpp"
 #include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -72,8 +74,24 @@ Eigen::Vector3d as_vec3(py::handle obj, std::string_view what);
 /// One or several points: a (3,) array gives one and `many` false; an (n, 3) array gives n.
 std::vector<Eigen::Vector3d> as_points(py::handle obj, std::string_view what, bool& many);
 
+/// A capsule.Results (python/capsule/_results.py): `values` key -> array over cases of `shape`,
+/// `parts` part name -> a dict of the same keys, `title` what its repr calls it.
+py::object results_object(py::dict values, py::dict parts, const std::string& title,
+                          const std::vector<py::ssize_t>& shape);
+
+/// `shape` with a last axis of 3 (the shape of a vector per case).
+std::vector<py::ssize_t> with3(std::vector<py::ssize_t> shape);
+
 /// A JSON value as the Python value json.loads gives (dict, list, float, int, str, bool, None):
 /// the command line's JSON, so a key reads the same from Python as from the program.
 py::object from_json(const nlohmann::json& j);
+
+/// The coefficients of `results` as a capsule.Results of `shape` with the keys of `capsule aero
+/// --json` (CA ... delta_cp_deg, mach, alpha_deg, beta_deg, cp_max, wetted_fraction), the vectors
+/// CF_B, CM_B, F_over_q_B, M_nose_over_q_B (last axis 3), and a part's coefficients per part
+/// present. Result i is at attitude i / per_attitude of alpha_deg, beta_deg (degrees as given).
+py::object coefficient_results(const std::vector<aero::AeroResult>& results, const std::vector<py::ssize_t>& shape,
+                               const std::vector<double>& alpha_deg, const std::vector<double>& beta_deg,
+                               std::size_t per_attitude, const std::string& title);
 
 }  // namespace capsule::python

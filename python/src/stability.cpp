@@ -97,61 +97,12 @@ const char* kind_name(aero::AfterbodyModel::Kind k) {
   }
 }
 
-py::object results_object(py::dict values, py::dict parts, const std::string& title,
-                          const std::vector<py::ssize_t>& shape) {
-  py::tuple s(shape.size());
-  for (std::size_t i = 0; i < shape.size(); ++i) s[i] = shape[i];
-  return py::module_::import("capsule._results").attr("Results")(values, parts, title, s);
-}
-
-std::vector<py::ssize_t> with3(std::vector<py::ssize_t> s) {
-  s.push_back(3);
-  return s;
-}
-
 // ---- the split body ------------------------------------------------------------------------
 
 struct Body {
   std::unique_ptr<aero::SplitBody> body;
   geometry::Mesh mesh;  // for the rate convention's diameter and the tunnel model's inertia
   std::string name, shadow;
-};
-
-constexpr std::array<const char*, 12> kCoefficientKeys = {"CA", "CY", "CN", "Cl", "Cm", "Cn",
-                                                          "CL", "CD", "CC", "L_over_D", "x_cp_m", "delta_cp_deg"};
-
-double coefficient(const aero::Coefficients& c, std::size_t k) {
-  switch (k) {
-    case 0: return c.CA;
-    case 1: return c.CY;
-    case 2: return c.CN;
-    case 3: return c.Cl;
-    case 4: return c.Cm;
-    case 5: return c.Cn;
-    case 6: return c.CL;
-    case 7: return c.CD;
-    case 8: return c.CC;
-    case 9: return c.L_over_D;
-    case 10: return c.x_cp_m;
-    default: return c.delta_cp_rad / kDeg;
-  }
-}
-
-struct Columns {
-  std::vector<std::vector<double>> scalar = std::vector<std::vector<double>>(kCoefficientKeys.size());
-  std::vector<Eigen::Vector3d> CF_B, CM_B;
-  void add(const aero::Coefficients& c) {
-    for (std::size_t k = 0; k < kCoefficientKeys.size(); ++k) scalar[k].push_back(coefficient(c, k));
-    CF_B.push_back(c.CF_B);
-    CM_B.push_back(c.CM_B);
-  }
-  py::dict to_dict(const std::vector<py::ssize_t>& shape) {
-    py::dict d;
-    for (std::size_t k = 0; k < kCoefficientKeys.size(); ++k) d[kCoefficientKeys[k]] = adopt(std::move(scalar[k]), shape);
-    d["CF_B"] = adopt_vec3(std::move(CF_B)).reshape(with3(shape));
-    d["CM_B"] = adopt_vec3(std::move(CM_B)).reshape(with3(shape));
-    return d;
-  }
 };
 
 py::object body_coefficients(const Body& b, py::handle alpha_deg, py::handle afterbody, const aero::AeroCase& c) {
@@ -168,37 +119,8 @@ py::object body_coefficients(const Body& b, py::handle alpha_deg, py::handle aft
     py::gil_scoped_release release;
     for (double x : alphas) results.push_back(b.body->result(x * kDeg, c.flow, model, c.ref));
   }
-  Columns total;
-  std::array<std::optional<Columns>, aero::kNumParts> parts;
-  std::vector<double> mach, cp_max, wetted, beta;
-  std::vector<Eigen::Vector3d> F, M;
-  for (const aero::AeroResult& r : results) {
-    total.add(r.total);
-    for (std::size_t k = 0; k < aero::kNumParts; ++k)
-      if (r.parts[k]) {
-        if (!parts[k]) parts[k].emplace();
-        parts[k]->add(*r.parts[k]);
-      }
-    mach.push_back(r.mach);
-    cp_max.push_back(r.cp_max);
-    wetted.push_back(r.wetted_fraction);
-    beta.push_back(0.0);
-    F.push_back(r.F_over_q_B);
-    M.push_back(r.M_nose_over_q_B);
-  }
-  py::dict d = total.to_dict(shape);
-  d["mach"] = adopt(std::move(mach), shape);
-  d["alpha_deg"] = adopt(std::move(alphas), shape);
-  d["beta_deg"] = adopt(std::move(beta), shape);
-  d["cp_max"] = adopt(std::move(cp_max), shape);
-  d["wetted_fraction"] = adopt(std::move(wetted), shape);
-  d["F_over_q_B"] = adopt_vec3(std::move(F)).reshape(with3(shape));
-  d["M_nose_over_q_B"] = adopt_vec3(std::move(M)).reshape(with3(shape));
-  py::dict p;
-  for (std::size_t k = 0; k < aero::kNumParts; ++k)
-    if (parts[k] && parts[k]->CF_B.size() == results.size())
-      p[py::str(std::string(geometry::to_string(geometry::kAllParts[k])))] = parts[k]->to_dict(shape);
-  return results_object(d, p, "coefficients, afterbody " + aero::to_string(model), shape);
+  const std::vector<double> beta(alphas.size(), 0.0);  // the split model is a pitch-plane model
+  return coefficient_results(results, shape, alphas, beta, 1, "coefficients, afterbody " + aero::to_string(model));
 }
 
 // The D of NASA's rate convention: diameter_m, else the mesh's maximum diameter normal to x_B
@@ -783,11 +705,10 @@ heat_shield, shoulder (the front panel) and afterbody (the model's load).)doc")
               f = aero::afterbody_force(*b.body, alpha_S_deg * kDeg, alpha_N_deg.value_or(alpha_S_deg) * kDeg, c.flow,
                                         model, c.ref);
             }
-            py::dict d;
+            py::dict d = from_json(studies::coefficients_json(f.coefficients));  // the JSON's keys (null: None)
             d["CS"] = f.CS;
             d["xS_m"] = f.xS_m;
             d["xi_S"] = f.xi_S;
-            for (std::size_t k = 0; k < kCoefficientKeys.size(); ++k) d[kCoefficientKeys[k]] = coefficient(f.coefficients, k);
             return d;
           },
           py::arg("alpha_S_deg"), py::arg("alpha_N_deg") = py::none(), py::kw_only(), py::arg("afterbody") = "newtonian",

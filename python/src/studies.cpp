@@ -134,11 +134,6 @@ std::string case_file_for_job(const PyCase& p, const fs::path& dir) {
   throw;
 }
 
-py::object results_object(py::dict values, py::dict parts, const std::string& title, const std::vector<py::ssize_t>& shape) {
-  py::tuple s(shape.size());
-  for (std::size_t i = 0; i < shape.size(); ++i) s[i] = shape[i];
-  return py::module_::import("capsule._results").attr("Results")(values, parts, title, s);
-}
 
 py::object path_or_none(const std::filesystem::path& p) { return p.empty() ? py::object(py::none()) : py::str(p.string()); }
 
