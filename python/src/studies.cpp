@@ -648,7 +648,17 @@ the file, line and key.)doc");
              }
              return studies::trim_slope(*w.result, k) / kDeg;
            },
-           py::arg("axis"), "The pooled trim slope along an axis (index or key), deg per unit of the axis (studies::trim_slope).");
+           py::arg("axis"), "The pooled trim slope along an axis (index or key), deg per unit of the axis (studies::trim_slope).")
+      .def("__repr__", [](const PyWhatIf& w) {
+        std::string text = "<capsule.studies.WhatIf: ";
+        std::string grid;
+        for (py::ssize_t n : w.shape) grid += (grid.empty() ? "" : " x ") + std::to_string(n);
+        text += w.points.is_none() ? "no body sweep" : "points " + (grid.empty() ? std::string("1") : grid);
+        if (!w.curves.is_none()) text += ", C_m curves";
+        if (!w.deorbit.is_none()) text += ", deorbit rows";
+        if (!w.output_dir.is_none()) text += ", in " + py::str(w.output_dir).cast<std::string>();
+        return text + ">";
+      });
 
   s.def("run_whatif", &whatif, py::arg("case"), py::kw_only(), py::arg("output") = py::none(), py::arg("plots") = true,
         py::arg("folder") = py::none(), py::arg("name") = py::none(),
@@ -667,7 +677,16 @@ there as case.toml for the job to read.)doc");
       .def_readonly("complete", &PyDatabase::complete, "False for a shard or a run stopped by max_chunks")
       .def_readonly("summary", &PyDatabase::summary, "the program's --json summary when a folder was written, else None")
       .def_readonly("files", &PyDatabase::files, "the files written (empty without output=)")
-      .def_readonly("output_dir", &PyDatabase::output_dir, "the folder written, or None");
+      .def_readonly("output_dir", &PyDatabase::output_dir, "the folder written, or None")
+      .def("__repr__", [](const PyDatabase& d) {
+        std::string text = "<capsule.studies.Database: ";
+        if (d.rows.is_none()) text += "incomplete (a shard or stopped)";
+        else text += std::to_string(d.rows.attr("__getitem__")("mach").attr("size").cast<long long>()) + " rows";
+        text += ", " + std::to_string(py::len(d.tables)) + " tables";
+        if (py::len(d.damping_missing)) text += ", " + std::to_string(py::len(d.damping_missing)) + " CGs without damping";
+        if (!d.output_dir.is_none()) text += ", in " + py::str(d.output_dir).cast<std::string>();
+        return text + ">";
+      });
 
   s.def("run_database", &database, py::arg("case"), py::kw_only(), py::arg("output") = py::none(), py::arg("resume") = false,
         py::arg("shard") = py::none(), py::arg("max_chunks") = py::none(), py::arg("folder") = py::none(),

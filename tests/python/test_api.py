@@ -75,3 +75,13 @@ def test_the_contracts_names():
     sig = capsule.Solver.coefficients.__doc__.splitlines()[0]
     for kw in ["alpha_deg", "beta_deg", "mach", "cg_m", "ref_area_m2", "ref_length_m"]:
         assert kw in sig
+
+
+@pytest.mark.parametrize("area", AREAS)
+def test_every_class_prints_itself(area):
+    # Results print readably: every class of the module has a repr of its own, not object's.
+    module = getattr(capsule, area)
+    for name in public(module):
+        obj = getattr(module, name)
+        if inspect.isclass(obj) and not issubclass(obj, BaseException):
+            assert "__repr__" in obj.__dict__, f"capsule.{area}.{name} has no __repr__"
