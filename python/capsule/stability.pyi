@@ -111,8 +111,8 @@ class SplitBody:
         """The stable trim under the model nearest alpha 0, or None."""
     def derivatives(self, alpha0_deg: float | None = None, *, at_trim: bool = False, afterbody: _Afterbody = "newtonian",
                     vbar_ratio: float = 1.0, step_deg: float = 0.5, diameter_m: float | None = None,
-                    q_Pa: float | None = None, rho: float | None = None, mass: float | None = None,
-                    Iy: float | None = None, mach: float | None = None, cg_m: _ArrayLike | None = None,
+                    q_Pa: float | None = None, rho_kg_m3: float | None = None, mass_kg: float | None = None,
+                    Iy_kg_m2: float | None = None, mach: float | None = None, cg_m: _ArrayLike | None = None,
                     ref_area_m2: float | None = None, ref_length_m: float | None = None, case: str | None = None,
                     gamma: float | None = None, cp_max: str | None = None, leeward: str = "zero") -> dict[str, Any]:
         """The dynamic derivatives, as `capsule derivs --json` (c/V and D/(2V))."""
@@ -136,13 +136,13 @@ class SplitBody:
                   ref_length_m: float | None = None, case: str | None = None, gamma: float | None = None,
                   cp_max: str | None = None, leeward: str = "zero") -> dict[str, Any]:
         """The reattachment model fitted to a trim angle (and |L/D|), as `capsule calibrate --json`."""
-    def tunnel(self, method: Literal["free", "forced"], *, q_Pa: float, spring: float, damping: float,
-               T0_K: float = 500.0, T_K: float | None = None, scale: float = 0.1, inertia: float | None = None,
+    def tunnel(self, method: Literal["free", "forced"], *, q_Pa: float, spring_Nm_per_rad: float, damping_Nms_per_rad: float,
+               T0_K: float = 500.0, T_K: float | None = None, scale: float = 0.1, inertia_kg_m2: float | None = None,
                model_mass_kg: float | None = None, alpha_deg: float | None = None,
                amplitude_deg: float | Sequence[float] = 2.0, frequency_hz: float | None = None,
                sample_rate_hz: float | None = None, noise_deg: float = 0.0, seed: int = 1, runs: int = 1,
                cycles: int = 20, afterbody: _Afterbody = "newtonian", vbar_ratio: float = 1.0,
-               flight_q_Pa: float = 20000.0, flight_V_mps: float = 3300.0, flight_Iy: float = 2845.0,
+               flight_q_Pa: float = 20000.0, flight_V_mps: float = 3300.0, flight_Iy_kg_m2: float = 2845.0,
                check_tables: int | None = None, mach: float | None = None, cg_m: _ArrayLike | None = None,
                ref_area_m2: float | None = None, ref_length_m: float | None = None, case: str | None = None,
                gamma: float | None = None, cp_max: str | None = None, leeward: str = "zero") -> TunnelRun:
@@ -154,22 +154,22 @@ def prandtl_meyer_deg(mach: float, gamma: float = 1.4) -> float:
     """The Prandtl-Meyer function nu(M), deg."""
 def prandtl_meyer_mach(nu_deg: float, gamma: float = 1.4) -> float:
     """The Mach number whose Prandtl-Meyer angle is nu_deg."""
-def cmq_2VD_from_cV(cmq_cV: float, c_m: float, D_m: float) -> float:
+def cmq_2VD_from_cV(cmq_cV: float, ref_length_m: float, diameter_m: float) -> float:
     """A moment rate derivative from c/V to NASA's D/(2V): x 2 c^2 / D^2."""
-def force_rate_2VD_from_cV(x_cV: float, c_m: float, D_m: float) -> float:
+def force_rate_2VD_from_cV(x_cV: float, ref_length_m: float, diameter_m: float) -> float:
     """A force rate derivative from c/V to NASA's D/(2V): x 2 c / D."""
 def ericsson(dCS_dalphaS: float, dCS_dalphaN: float, xi_S: float, xi_N: float, *, alpha0_deg: float = 0.0,
              CLbar_alpha: float = 0.0, Cmbar_alpha: float = 0.0, vbar_ratio: float = 1.0) -> dict[str, float]:
     """Ericsson's (6.30)-(6.31), corrected."""
 def lagged(X_aS: float, X_aN: float, xi_S: float, xi_N: float, vbar_ratio: float = 1.0) -> dict[str, float]:
     """The lumped time lag applied to one afterbody coefficient: alpha, q_cV, alphadot_cV."""
-def flight_stability(*, q_Pa: float, rho: float, mass: float, Iy: float, ref_area_m2: float, ref_length_m: float,
+def flight_stability(*, q_Pa: float, rho_kg_m3: float, mass_kg: float, Iy_kg_m2: float, ref_area_m2: float, ref_length_m: float,
                      CL_alpha: float, Cm_alpha: float, Cmq_cV: float, Cmalphadot_cV: float) -> dict[str, Any]:
     """The pitching motion about trim at a flight condition: omega_n, zeta, stability verdicts, a, k1, k2, k3."""
 def test_section(mach: float, q_Pa: float, *, gamma: float = 1.4, T0_K: float = 500.0,
                  T_K: float | None = None) -> dict[str, float]:
     """The free stream of a tunnel's test section."""
-def flight_reduced_frequency(Cm_alpha: float, *, q_Pa: float, V_mps: float, Iy: float, ref_area_m2: float,
+def flight_reduced_frequency(Cm_alpha: float, *, q_Pa: float, V_mps: float, Iy_kg_m2: float, ref_area_m2: float,
                              ref_length_m: float) -> float:
     """The flight's reduced frequency c omega / V."""
 def fit_free_oscillation(theta: _ArrayLike, dt_s: float, t0_s: float = 0.0) -> dict[str, float]:

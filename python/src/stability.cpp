@@ -156,8 +156,8 @@ py::object body_derivatives(const Body& b, std::optional<double> alpha0_deg, boo
   opt.vbar_ratio = vbar_ratio;
   const bool flight = q_Pa || rho || mass || Iy;
   if (flight && !(q_Pa && rho && mass && Iy))
-    throw InputError(!q_Pa ? "q_Pa" : !rho ? "rho" : !mass ? "mass" : "Iy",
-                     "a flight condition needs all of q_Pa, rho, mass, Iy");
+    throw InputError(!q_Pa ? "q_Pa" : !rho ? "rho_kg_m3" : !mass ? "mass_kg" : "Iy_kg_m2",
+                     "a flight condition needs all of q_Pa, rho_kg_m3, mass_kg, Iy_kg_m2");
   if (alpha0_deg && !(std::isfinite(*alpha0_deg) && std::abs(*alpha0_deg) < 60))
     throw InputError("alpha0_deg", "must lie in (-60, 60), got " + number_text(*alpha0_deg));
   const auto [D_m, D_source] = rate_diameter(b, diameter_m);
@@ -281,7 +281,7 @@ TunnelRun run_tunnel(const Body& b, const TunnelKw& a, aero::AeroCase c) {
     amplitudes.push_back(x * kDeg);
   }
   for (auto [v, name] : {std::pair{a.flight_q_Pa, "flight_q_Pa"}, std::pair{a.flight_V_mps, "flight_V_mps"},
-                         std::pair{a.flight_Iy, "flight_Iy"}})
+                         std::pair{a.flight_Iy, "flight_Iy_kg_m2"}})
     require_positive(v, name);
   if (a.frequency_hz) require_positive(*a.frequency_hz, "frequency_hz");
   if (!(std::isfinite(a.noise_deg) && a.noise_deg >= 0))
@@ -420,9 +420,9 @@ subset); "table:FILE" (C_S and x_S from a CSV). str() gives the model's text, as
       py::arg("nu_deg"), py::arg("gamma") = 1.4, "The Mach number whose Prandtl-Meyer angle is nu_deg.");
 
   // ---- rate conventions, Ericsson's relations, stability at a flight condition ----
-  area.def("cmq_2VD_from_cV", &aero::cmq_2VD_from_cV, py::arg("cmq_cV"), py::arg("c_m"), py::arg("D_m"),
+  area.def("cmq_2VD_from_cV", &aero::cmq_2VD_from_cV, py::arg("cmq_cV"), py::arg("ref_length_m"), py::arg("diameter_m"),
            "A moment rate derivative from the c/V convention (length c) to NASA's D/(2V) (length D): x 2 c^2 / D^2.");
-  area.def("force_rate_2VD_from_cV", &aero::force_rate_2VD_from_cV, py::arg("x_cV"), py::arg("c_m"), py::arg("D_m"),
+  area.def("force_rate_2VD_from_cV", &aero::force_rate_2VD_from_cV, py::arg("x_cV"), py::arg("ref_length_m"), py::arg("diameter_m"),
            "A force rate derivative from the c/V convention to NASA's D/(2V): x 2 c / D.");
   area.def(
       "ericsson",
@@ -477,7 +477,7 @@ subset); "table:FILE" (C_S and x_S from a CSV). str() gives the model's text, as
         j["k3"] = p.k3;
         return from_json(j);
       },
-      py::kw_only(), py::arg("q_Pa"), py::arg("rho"), py::arg("mass"), py::arg("Iy"), py::arg("ref_area_m2"),
+      py::kw_only(), py::arg("q_Pa"), py::arg("rho_kg_m3"), py::arg("mass_kg"), py::arg("Iy_kg_m2"), py::arg("ref_area_m2"),
       py::arg("ref_length_m"), py::arg("CL_alpha"), py::arg("Cm_alpha"), py::arg("Cmq_cV"), py::arg("Cmalphadot_cV"),
       "The pitching motion about trim at a flight condition (sec. 6.3, corrected signs): the keys of `capsule derivs "
       "--json`'s 'stability' (V_mps, omega_n_rad_s, zeta (None when statically unstable), two_zeta_omega_n_per_s, "
@@ -746,8 +746,8 @@ heat_shield, shoulder (the front panel) and afterbody (the model's load).)doc")
           py::arg("alpha0_deg") = py::none(), py::kw_only(), py::arg("at_trim") = false,
           py::arg("afterbody") = "newtonian", py::arg("vbar_ratio") = 1.0,
           py::arg("step_deg") = aero::kDefaultSplitStepRad / kDeg, py::arg("diameter_m") = py::none(),
-          py::arg("q_Pa") = py::none(), py::arg("rho") = py::none(), py::arg("mass") = py::none(),
-          py::arg("Iy") = py::none(), CAPSULE_CASE_ARGS,
+          py::arg("q_Pa") = py::none(), py::arg("rho_kg_m3") = py::none(), py::arg("mass_kg") = py::none(),
+          py::arg("Iy_kg_m2") = py::none(), CAPSULE_CASE_ARGS,
           R"doc(The dynamic derivatives at alpha0_deg (or at_trim=True: the stable trim under the model), as
 `capsule derivs --json`, key for key: the split-model partials and arms, Ericsson's (6.30)-(6.31)
 as printed and what they drop, the complete linearisation (CL_alpha_per_rad, Cm_alpha_per_rad,
@@ -899,13 +899,13 @@ stability at that flight condition ('stability').)doc")
             k.check_tables = check_tables;
             return run_tunnel(b, k, c);
           },
-          py::arg("method"), py::kw_only(), py::arg("q_Pa"), py::arg("spring"), py::arg("damping"),
-          py::arg("T0_K") = 500.0, py::arg("T_K") = py::none(), py::arg("scale") = 0.1, py::arg("inertia") = py::none(),
+          py::arg("method"), py::kw_only(), py::arg("q_Pa"), py::arg("spring_Nm_per_rad"), py::arg("damping_Nms_per_rad"),
+          py::arg("T0_K") = 500.0, py::arg("T_K") = py::none(), py::arg("scale") = 0.1, py::arg("inertia_kg_m2") = py::none(),
           py::arg("model_mass_kg") = py::none(), py::arg("alpha_deg") = py::none(), py::arg("amplitude_deg") = 2.0,
           py::arg("frequency_hz") = py::none(), py::arg("sample_rate_hz") = py::none(), py::arg("noise_deg") = 0.0,
           py::arg("seed") = 1u, py::arg("runs") = 1, py::arg("cycles") = 20, py::arg("afterbody") = "newtonian",
           py::arg("vbar_ratio") = 1.0, py::arg("flight_q_Pa") = 20000.0, py::arg("flight_V_mps") = 3300.0,
-          py::arg("flight_Iy") = 2845.0, py::arg("check_tables") = py::none(), CAPSULE_CASE_ARGS,
+          py::arg("flight_Iy_kg_m2") = 2845.0, py::arg("check_tables") = py::none(), CAPSULE_CASE_ARGS,
           R"doc(A virtual wind-tunnel campaign, as `capsule tunnel free|forced --json` (docs/windtunnel.md).
 
 method "free" or "forced"; the test section from mach (or case=), q_Pa and T0_K (or T_K); the
@@ -952,7 +952,7 @@ the flags. Returns a TunnelRun: its summary and the first run's wind-on time his
   area.def(
       "flight_reduced_frequency",
       [](double Cm_alpha, double q_Pa, double V_mps, double Iy, double ref_area_m2, double ref_length_m) {
-        for (auto [v, name] : {std::pair{q_Pa, "q_Pa"}, std::pair{V_mps, "V_mps"}, std::pair{Iy, "Iy"},
+        for (auto [v, name] : {std::pair{q_Pa, "q_Pa"}, std::pair{V_mps, "V_mps"}, std::pair{Iy, "Iy_kg_m2"},
                                std::pair{ref_area_m2, "ref_area_m2"}, std::pair{ref_length_m, "ref_length_m"}})
           require_positive(v, name);
         require_finite(Cm_alpha, "Cm_alpha");
@@ -961,7 +961,7 @@ the flags. Returns a TunnelRun: its summary and the first run's wind-on time his
         ref.length_m = ref_length_m;
         return wt::flight_reduced_frequency(ref, Cm_alpha, q_Pa, V_mps, Iy);
       },
-      py::arg("Cm_alpha"), py::kw_only(), py::arg("q_Pa"), py::arg("V_mps"), py::arg("Iy"), py::arg("ref_area_m2"),
+      py::arg("Cm_alpha"), py::kw_only(), py::arg("q_Pa"), py::arg("V_mps"), py::arg("Iy_kg_m2"), py::arg("ref_area_m2"),
       py::arg("ref_length_m"),
       "The flight's reduced frequency k = c omega / V, omega^2 = -S q c C_m_alpha / I_y (0 when statically unstable).");
   area.def(

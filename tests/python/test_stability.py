@@ -48,7 +48,7 @@ def test_afterbody_model_round_trip():
 def test_derivatives_equal_the_program(body):
     cli = program("derivs", *SHAPE, "--alpha0-deg", "10", "--afterbody", MODEL, "--q-Pa", "20000", "--rho", "0.01",
                   "--mass", "3000", "--Iy", "2845", "--json")
-    py = body.derivatives(10, afterbody=MODEL, case="gemini", q_Pa=20000, rho=0.01, mass=3000, Iy=2845)
+    py = body.derivatives(10, afterbody=MODEL, case="gemini", q_Pa=20000, rho_kg_m3=0.01, mass_kg=3000, Iy_kg_m2=2845)
     assert py == cli  # every key, nested dicts included, to the last digit
     assert py["Cmq_plus_Cmalphadot_cV"] != 0  # the reattaching afterbody does contribute
 
@@ -103,7 +103,7 @@ def test_ericsson_closed_form():
 def test_flight_stability_closed_form():
     S, c, q, rho, m, I = 3.0, 2.0, 20000.0, 0.01, 3000.0, 2845.0
     CLa, Cma, Cmq, Cmad = -1.4, -0.2, -0.4, -0.05
-    p = st.flight_stability(q_Pa=q, rho=rho, mass=m, Iy=I, ref_area_m2=S, ref_length_m=c, CL_alpha=CLa, Cm_alpha=Cma,
+    p = st.flight_stability(q_Pa=q, rho_kg_m3=rho, mass_kg=m, Iy_kg_m2=I, ref_area_m2=S, ref_length_m=c, CL_alpha=CLa, Cm_alpha=Cma,
                             Cmq_cV=Cmq, Cmalphadot_cV=Cmad)
     V = math.sqrt(2 * q / rho)
     a = S * q / (m * V) * CLa
@@ -193,7 +193,7 @@ def read_csv(path):
 def test_tunnel_free_equals_the_program(body, tmp_path):
     out = tmp_path / "free.csv"
     cli = program("tunnel", "free", *SHAPE, *TUNNEL, "--damping", "0", "--amplitude-deg", "2,3", "--csv", out, "--json")
-    run = body.tunnel("free", q_Pa=50000, spring=50, damping=0, amplitude_deg=[2, 3], case="gemini")
+    run = body.tunnel("free", q_Pa=50000, spring_Nm_per_rad=50, damping_Nms_per_rad=0, amplitude_deg=[2, 3], case="gemini")
     assert run.summary == cli and run["k"] == cli["k"] and len(run["sweep"]) == 2
     rec = read_csv(out)
     assert run.t_s.shape == run.theta_deg.shape == (rec.shape[0],) and run.torque_Nm is None
@@ -207,7 +207,7 @@ def test_tunnel_forced_equals_the_program(body, tmp_path):
     out = tmp_path / "forced.csv"
     cli = program("tunnel", "forced", *SHAPE, *TUNNEL, "--damping", "0.05", "--alpha-deg", "10", "--afterbody", MODEL,
                   "--noise-deg", "0.01", "--runs", "2", "--csv", out, "--json")
-    run = body.tunnel("forced", q_Pa=50000, spring=50, damping=0.05, alpha_deg=10, afterbody=MODEL, noise_deg=0.01,
+    run = body.tunnel("forced", q_Pa=50000, spring_Nm_per_rad=50, damping_Nms_per_rad=0.05, alpha_deg=10, afterbody=MODEL, noise_deg=0.01,
                       runs=2, case="gemini")
     assert run.summary == cli
     rec = read_csv(out)
@@ -219,13 +219,13 @@ def test_tunnel_forced_equals_the_program(body, tmp_path):
 
 def test_tunnel_errors(body):
     with pytest.raises(capsule.InputError, match="method"):
-        body.tunnel("sideways", q_Pa=5e4, spring=50, damping=0, case="gemini")
+        body.tunnel("sideways", q_Pa=5e4, spring_Nm_per_rad=50, damping_Nms_per_rad=0, case="gemini")
     with pytest.raises(capsule.InputError, match="scale"):
-        body.tunnel("free", q_Pa=5e4, spring=50, damping=0, scale=2, case="gemini")
+        body.tunnel("free", q_Pa=5e4, spring_Nm_per_rad=50, damping_Nms_per_rad=0, scale=2, case="gemini")
     with pytest.raises(capsule.InputError, match="amplitude_deg"):
-        body.tunnel("free", q_Pa=5e4, spring=50, damping=0, amplitude_deg=45, case="gemini")
+        body.tunnel("free", q_Pa=5e4, spring_Nm_per_rad=50, damping_Nms_per_rad=0, amplitude_deg=45, case="gemini")
     with pytest.raises(capsule.InputError, match="check_tables"):
-        body.tunnel("free", q_Pa=5e4, spring=50, damping=0, check_tables=0, case="gemini")
+        body.tunnel("free", q_Pa=5e4, spring_Nm_per_rad=50, damping_Nms_per_rad=0, check_tables=0, case="gemini")
 
 
 def test_derivative_errors(body):
@@ -277,9 +277,9 @@ def test_signal_analysis_closed_form():
 
 
 def test_flight_reduced_frequency_closed_form():
-    k = st.flight_reduced_frequency(-0.2, q_Pa=2e4, V_mps=3300, Iy=2845, ref_area_m2=3.0, ref_length_m=2.0)
+    k = st.flight_reduced_frequency(-0.2, q_Pa=2e4, V_mps=3300, Iy_kg_m2=2845, ref_area_m2=3.0, ref_length_m=2.0)
     assert k == pytest.approx(2.0 * math.sqrt(3.0 * 2e4 * 2.0 * 0.2 / 2845) / 3300, rel=1e-14)
-    assert st.flight_reduced_frequency(0.2, q_Pa=2e4, V_mps=3300, Iy=2845, ref_area_m2=3.0, ref_length_m=2.0) == 0
+    assert st.flight_reduced_frequency(0.2, q_Pa=2e4, V_mps=3300, Iy_kg_m2=2845, ref_area_m2=3.0, ref_length_m=2.0) == 0
 
 
 def test_split_body_repr_and_rim(body):
