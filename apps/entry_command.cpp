@@ -1,26 +1,18 @@
 // capsule entry: Chapman's equations (original and with the Earth's rotation) and the point mass
-// (TR-651 ch. 5).
+// (TR-651 ch. 5): the flags as a studies::EntryScenario, flown by studies::fly_entry, printed.
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <optional>
-#include <sstream>
 
 #include <fmt/core.h>
 
 #include "capsule/common/angles.hpp"
-#include "capsule/aero/table.hpp"
-#include "capsule/dynamics/aero_tables.hpp"
-#include "capsule/dynamics/atmosphere.hpp"
-#include "capsule/dynamics/chapman.hpp"
-#include "capsule/dynamics/orbit.hpp"
-#include "capsule/dynamics/point_mass.hpp"
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "orbit_args.hpp"
-#include "capsule/studies/flight_json.hpp"
+#include "capsule/studies/entry.hpp"
 #include "capsule/studies/flight_outputs.hpp"
 
 namespace capsule::cli {
@@ -50,112 +42,66 @@ struct EntryArgs {
   bool json = false;
 };
 
-void run_entry(const EntryArgs& a) {
-  const ReferenceOrbit o = a.orbit.orbit();
-  const double inc = a.orbit.inclination_rad();
-  const double H_i = a.entry_altitude_km * km, H_end = a.end_altitude_km * km;
+// The flags' scenario (studies::fly_entry). The flags' own checks come first, in km and as usage
+// errors where the library's (in metres, for the Python keywords) would not say what was typed.
+studies::EntryScenario scenario_of(const EntryArgs& a) {
+  studies::EntryScenario s;
+  s.orbit = a.orbit.orbit();
+  s.inclination_rad = a.orbit.inclination_rad();
   if (!(std::isfinite(a.entry_altitude_km) && a.entry_altitude_km > 0 && a.entry_altitude_km <= 200))
     throw InputError(fmt::format("--entry-altitude-km: must lie in (0, 200] km, got {}", a.entry_altitude_km));
   if (!(std::isfinite(a.end_altitude_km) && a.end_altitude_km >= 0 && a.end_altitude_km < a.entry_altitude_km))
     throw InputError(fmt::format("--end-altitude-km: must lie in [0, entry altitude), got {}", a.end_altitude_km));
   if (a.u_bar.has_value() != a.gamma_deg.has_value()) throw UsageError("--u-bar and --gamma-deg go together");
-  if (a.junction != "u-offset" && a.junction != "r-tilde")
-    throw UsageError("--junction: expected r-tilde or u-offset, got '" + a.junction + "'");
-  if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 2.0))
-    throw InputError(fmt::format("--ld: L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5), got {}", a.ld));
-  if (!(std::isfinite(a.ballistic_coefficient) && a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0))
-    throw InputError(fmt::format("--ballistic-coefficient: B = C_D S/(2m) must lie in (1e-5, 1) m^2/kg (Gemini: "
-                                 "1.46e-3), got {}",
-                                 a.ballistic_coefficient));
+  s.model = a.model;
+  s.dv_m_s = a.orbit.dv_mps;
+  if (a.orbit.phi_deg) s.phi_rad = *a.orbit.phi_deg * kDeg;
+  s.u_bar = a.u_bar;
+  s.gamma_deg = a.gamma_deg;
+  s.entry_altitude_m = a.entry_altitude_km * km;
+  s.end_altitude_m = a.end_altitude_km * km;
+  s.entry_altitude_km_given = a.entry_altitude_km;
+  s.end_altitude_km_given = a.end_altitude_km;
+  s.ld = a.ld;
+  s.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+  s.junction = a.junction;
+  s.atmosphere = a.atmosphere;
+  s.heating = a.heating;
+  s.nose_radius_m = a.nose_radius_m;
+  s.emissivity = a.emissivity;
+  s.bank_deg = a.bank_deg;
+  if (!a.aero_table.empty()) s.aero_table_file = a.aero_table;
+  s.mass_kg = a.mass_kg;
+  s.value_text = [](double x) { return fmt::format("{}", x); };
+  return s;
+}
 
-  const bool point_mass = a.model == "point-mass";
-  const ChapmanForm form = a.model == "chapman-rotating" ? ChapmanForm::rotating : ChapmanForm::original;
-  if (!point_mass && a.model != "chapman" && a.model != "chapman-rotating")
-    throw UsageError("--model: expected chapman, chapman-rotating or point-mass, got '" + a.model + "'");
+// The scenario's errors under this command's flags: a value that is not one of a flag's choices
+// is a usage error (exit 2), as CLI11's own.
+[[noreturn]] void throw_as_flags(const studies::EntryInputError& e, const EntryArgs& a) {
+  const std::string& f = e.field();
+  if (f == "junction" || f == "model" || f == "heating") throw UsageError(field_as_flag(f) + ": " + e.message());
+  if (f == "atmosphere" && a.model != "point-mass")
+    throw UsageError("--atmosphere: Chapman's equations assume the exponential atmosphere; use --model point-mass for " +
+                     a.atmosphere);
+  if (f == "ballistic_coefficient_m2_kg") throw InputError("--ballistic-coefficient: " + e.message());
+  if (f == "dv_m_s") throw InputError("--dv-mps: " + e.message());
+  throw InputError(field_as_flag(f) + ": " + e.message());  // --ld, --u-bar, --gamma-deg, --bank-deg
+}
 
-  // The entry point: from the coast (Table 4.1) unless --u-bar/--gamma-deg give it.
-  double u_i = 0, g_i = 0;
-  if (a.u_bar) {
-    u_i = *a.u_bar;
-    g_i = *a.gamma_deg * kDeg;
-    if (!(std::isfinite(u_i) && u_i > 0.1 && u_i < 1.5))
-      throw InputError(fmt::format("--u-bar: must lie in (0.1, 1.5), got {}", u_i));
-    if (!(std::isfinite(g_i) && g_i < 0 && g_i > -30 * kDeg))
-      throw InputError(fmt::format("--gamma-deg: must lie in (-30, 0), got {}", *a.gamma_deg));
-  } else {
-    const auto burn = a.orbit.burn(o);
-    if (!burn) throw InputError("--dv-mps: " + not_reaching(o, a.orbit.dv_mps));
-    const KeplerArc coast = kepler_after_burn(o, *burn);
-    const auto iv = chapman_initial_values(coast, H_i, point_mass ? ChapmanForm::original : form, inc);
-    u_i = iv.u_bar;
-    g_i = iv.gamma_rad;
-  }
-  const ChapmanForm start_form = point_mass ? ChapmanForm::original : form;
-  const KeplerArc upper = arc_through_entry_point(H_i, u_i, g_i, start_form, inc);
-
-  const studies::EntryJsonInputs echo{a.model, a.entry_altitude_km, a.end_altitude_km, a.ld, a.ballistic_coefficient,
-                                      !a.aero_table.empty(), u_i, g_i, a.nose_radius_m, a.emissivity};
-  nlohmann::json j;
-  std::vector<studies::EntryHistoryRow> rows;
-
-  if (!point_mass) {
-    ChapmanInput in;
-    in.lift_to_drag = a.ld;
-    in.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-    in.entry_altitude_m = H_i;
-    in.end_altitude_m = H_end;
-    in.u_bar_i = u_i;
-    in.gamma_i_rad = g_i;
-    in.form = form;
-    in.inclination_rad = inc;
-    in.junction = a.junction == "r-tilde" ? JunctionRule::r_tilde : JunctionRule::u_offset;
-    in.nose_radius_m = a.nose_radius_m;
-    in.emissivity = a.emissivity;
-    in.upper_arc = upper;
-    if (a.atmosphere != "exponential")
-      throw UsageError("--atmosphere: Chapman's equations assume the exponential atmosphere; use --model point-mass for " +
-                       a.atmosphere);
-    const ChapmanResult c = solve_chapman(in);
-    j = studies::entry_json(echo, c, form, a.junction);
-    rows = studies::entry_history_rows(c, form);
-  } else {
-    const auto atm = make_atmosphere(a.atmosphere);
-    std::unique_ptr<EntryAerodynamics> aerodynamics;
-    std::vector<TrimmedRow> trims;
-    if (a.aero_table.empty()) {
-      aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
-    } else {
-      // Trimmed B and L/D per Mach from the table (B and --ld are then not used).
-      trims = trimmed_rows(aero::AeroTable::read(a.aero_table), a.mass_kg);
-      aerodynamics = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trims));
+void run_entry(const EntryArgs& a) {
+  studies::EntryRun run;
+  {
+    const studies::EntryScenario s = scenario_of(a);
+    try {
+      run = studies::fly_entry(s);
+    } catch (const studies::EntryInputError& e) {
+      throw_as_flags(e, a);
     }
-    EntryOptions opt;
-    opt.atmosphere = atm.get();
-    opt.inclination_rad = inc;
-    opt.end_altitude_m = H_end;
-    opt.nose_radius_m = a.nose_radius_m;
-    opt.emissivity = a.emissivity;
-    if (a.heating == "sutton-graves") opt.heating = HeatingLaw::sutton_graves;
-    else if (a.heating != "chapman") throw UsageError("--heating: expected chapman or sutton-graves, got '" + a.heating + "'");
-    if (!(std::isfinite(a.bank_deg) && std::abs(a.bank_deg) <= 180))
-      throw InputError(fmt::format("--bank-deg: must lie in [-180, 180], got {}", a.bank_deg));
-    if (a.bank_deg != 0.0) {
-      const double bank = a.bank_deg * kDeg;
-      opt.bank_angle_rad = [bank](double, const PlanarState&) { return bank; };
-    }
-    const double H90 = std::min(90.0 * km, H_i);
-    if (H90 < H_i) opt.altitude_events_m = {H90};
-    const PlanarState s0 = planar_state_from(H_i, upper.start().speed_m_s, upper.start().flight_path_rad);
-    const EntryResult r = simulate_entry(s0, *aerodynamics, opt);
-    if (!r.reached_end_altitude)
-      throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within {:g} s (it skips out or "
-                                   "stays in orbit)",
-                                   a.end_altitude_km, opt.max_time_s));
-    const ReportSegment seg = report_segment(r, H90);
-    const studies::EntryTrims table{&trims, a.aero_table, a.mass_kg};
-    j = studies::entry_json(echo, r, seg, a.atmosphere, a.heating, a.aero_table.empty() ? nullptr : &table);
-    rows = studies::entry_history_rows(r);
   }
+  const nlohmann::json& j = run.json;
+  const std::vector<studies::EntryHistoryRow>& rows = run.rows;
+  const double u_i = run.u_bar_i, g_i = run.gamma_i_rad;
 
   // The plot first: a failing plot (no gnuplot, a bad path) then leaves no CSV behind either.
   if (!a.csv.empty()) {

@@ -1,15 +1,12 @@
 // capsule pitch: the pitching motion along the entry, free and controlled (TR-651 sec. 6.3).
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <optional>
 
 #include <fmt/core.h>
 
 #include "capsule/aero/cases.hpp"
 #include "capsule/common/angles.hpp"
-#include "capsule/aero/damping.hpp"
-#include "capsule/aero/rate_derivatives.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/common/atomic_file.hpp"
@@ -19,6 +16,7 @@
 #include "commands.hpp"
 #include "capsule/studies/flight_json.hpp"
 #include "capsule/studies/flight_outputs.hpp"
+#include "capsule/studies/pitch.hpp"
 
 namespace capsule::cli {
 namespace {
@@ -56,54 +54,6 @@ struct PitchArgs {
   std::string csv, plot;
   bool json = false;
 };
-
-// The tables of the nonlinear model (and of --derivatives computed): DIR/aero_table.csv and
-// DIR/damping_table.csv, or built here from the gemini preset.
-struct LoadedTables {
-  std::unique_ptr<PitchTables> tables;
-  aero::AeroTable statics;
-  std::string source;
-  std::optional<Diameter> diameter;  ///< the damping table's D, or the in-process mesh's
-};
-
-LoadedTables load_tables(const PitchArgs& a) {
-  LoadedTables t;
-  if (!a.tables.empty()) {
-    const std::filesystem::path dir(a.tables);
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) throw InputError("--tables: '" + a.tables + "' is not a folder");
-    const auto st = dir / "aero_table.csv", dm = dir / "damping_table.csv";
-    if (!std::filesystem::exists(st, ec))
-      throw InputError("--tables: no " + st.string() + " (write it with `capsule aero ... --table`)");
-    if (!std::filesystem::exists(dm, ec))
-      throw InputError("--tables: no " + dm.string() + " (write it with `capsule derivs ... --damping-table`)");
-    t.statics = aero::AeroTable::read(st);
-    const aero::DampingTable damping = aero::DampingTable::read(dm);
-    if (damping.diameter_m) t.diameter = Diameter{*damping.diameter_m, "damping table: " + damping.diameter_source};
-    t.tables = std::make_unique<PitchTables>(t.statics, damping);
-    t.source = a.tables;
-    return t;
-  }
-  // The gemini preset: the Newtonian table over the Mach numbers of the entry, the damping of the
-  // separated-flow model (--afterbody) at each Mach's trim.
-  AeroOptions o;
-  o.shape = "gemini";
-  o.case_name = "gemini";
-  o.mach = 20.0;
-  const geometry::Mesh mesh = o.mesh();
-  const aero::AeroCase c = o.aero_case();
-  t.diameter = rate_diameter(std::nullopt, mesh);
-  const aero::NewtonianSolver solver(mesh, o.shadow_options());
-  std::vector<double> alpha;
-  for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
-  const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
-  const aero::SplitBody body(mesh, o.shadow_options());
-  BuiltPitchTables built = build_pitch_tables(solver, body, c, model, {1.5, 2, 3, 5, 10, 20, 30}, alpha);
-  t.statics = std::move(built.statics);
-  t.tables = std::move(built.tables);
-  t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
-  return t;
-}
 
 // The flags' given derivatives (dynamics::given_derivatives applies them).
 GivenDerivatives given_of(const PitchArgs& a) {
@@ -177,9 +127,9 @@ void run_pitch(const PitchArgs& a) {
   opt.max_time_s = a.max_time_s;
 
   const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
-  LoadedTables lt;
+  studies::PitchTableSet lt;
   if (need_tables) {
-    lt = load_tables(a);
+    lt = studies::load_pitch_tables(a.tables.empty() ? std::nullopt : std::optional<std::string>(a.tables), a.afterbody);
     vehicle.ref_area_m2 = lt.tables->reference().area_m2;
     vehicle.ref_length_m = lt.tables->reference().length_m;
     if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
@@ -187,14 +137,10 @@ void run_pitch(const PitchArgs& a) {
 
   // The D of NASA's rate convention, for the inputs and outputs in it: --diameter, else the damping
   // table's (or the in-process mesh's), else 2 c (the report's c is the maximum radius).
-  Diameter D{2 * vehicle.ref_length_m, "2 x ref_length_m (the report's c is the maximum radius)"};
-  if (a.diameter_m) {
-    if (!(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
-      throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *a.diameter_m));
-    D = {*a.diameter_m, "--diameter"};
-  } else if (lt.diameter) {
-    D = *lt.diameter;
-  }
+  if (a.diameter_m && !(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
+    throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *a.diameter_m));
+  const studies::RateDiameter D =
+      studies::pitch_rate_diameter(a.diameter_m, "--diameter", need_tables ? &lt : nullptr, vehicle.ref_length_m);
   const auto atm = make_atmosphere(a.atmosphere);
   if (!need_tables) check_given(a);
   GeminiXiiPitch sc;

@@ -6,6 +6,8 @@ capsule_library(capsule_studies ALIAS studies INCLUDE ${CMAKE_CURRENT_SOURCE_DIR
   src/database_job.cpp
   src/json.cpp
   src/flight_json.cpp
+  src/entry.cpp
+  src/pitch.cpp
   src/stability_json.cpp
   src/plot.cpp
   src/flight_outputs.cpp

@@ -5,7 +5,6 @@
 // `deorbit`, `coast`, `entry` and `pitch`; the results carry the keys of their --json and the
 // histories the columns of their --csv.
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,13 +14,8 @@
 #include <fmt/core.h>
 #include <pybind11/stl.h>
 
-#include "aero_case.hpp"
 #include "bindings.hpp"
-#include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/cases.hpp"
-#include "capsule/aero/damping.hpp"
-#include "capsule/aero/rate_derivatives.hpp"
-#include "capsule/aero/solver.hpp"
 #include "capsule/aero/table.hpp"
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
@@ -31,11 +25,11 @@
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/dynamics/point_mass.hpp"
-#include "capsule/geometry/mesh.hpp"
-#include "capsule/geometry/shapes.hpp"
+#include "capsule/studies/entry.hpp"
 #include "capsule/studies/flight_json.hpp"
 #include "capsule/studies/flight_outputs.hpp"
 #include "capsule/studies/json.hpp"
+#include "capsule/studies/pitch.hpp"
 
 namespace capsule::python {
 namespace {
@@ -45,11 +39,6 @@ using json = nlohmann::json;
 using studies::number_or_null;
 constexpr double km = 1e3;
 
-py::object results_object(py::dict values, const std::string& title, const std::vector<py::ssize_t>& shape) {
-  py::tuple s(shape.size());
-  for (std::size_t i = 0; i < shape.size(); ++i) s[i] = shape[i];
-  return py::module_::import("capsule._results").attr("Results")(values, py::dict(), title, s);
-}
 
 // Columns of a history, each a vector adopted by numpy at the end.
 struct Table {
@@ -68,7 +57,7 @@ struct Table {
     const py::ssize_t n = columns.empty() ? 0 : static_cast<py::ssize_t>(columns.front().size());
     py::dict d;
     for (std::size_t i = 0; i < keys.size(); ++i) d[py::str(keys[i])] = adopt(std::move(columns[i]));
-    return results_object(d, title, {n});
+    return results_object(d, py::dict(), title, {n});
   }
 };
 
@@ -191,7 +180,7 @@ py::object atmosphere_state(const PyAtmosphere& a, py::handle altitude_m) {
   d["rho_kg_m3"] = new_array(shape, rho);
   d["a_mps"] = new_array(shape, c);
   d["mu_Pa_s"] = new_array(shape, mu);
-  return results_object(d, a.atm->name() + " atmosphere", shape);
+  return results_object(d, py::dict(), a.atm->name() + " atmosphere", shape);
 }
 
 // ---- deorbit and coast -------------------------------------------------------------------------
@@ -258,22 +247,6 @@ py::object two_burn_of(const OrbitKw& a, double impulse_Ns, double mass_kg, doub
 
 // ---- entry -------------------------------------------------------------------------------------
 
-struct EntryKw {
-  OrbitKw orbit;
-  std::string model = "chapman";
-  double ld = 0.19;
-  double ballistic_coefficient = 1.46045e-3;
-  double entry_altitude_m = 90e3, end_altitude_m = 15e3;
-  std::optional<double> u_bar, gamma_deg;
-  std::string junction = "u-offset";
-  std::string atmosphere = "exponential";
-  std::string heating = "chapman";
-  double nose_radius_m = 3.658, emissivity = 0.8, bank_deg = 0.0;
-  const aero::AeroTable* table = nullptr;
-  std::optional<std::string> table_file;
-  double mass_kg = aero::GeminiCase::mass_kg;
-};
-
 std::string path_text(py::handle obj) { return py::str(py::module_::import("os").attr("fspath")(obj)); }
 
 py::object history_results(std::vector<studies::EntryHistoryRow> rows) {
@@ -286,118 +259,20 @@ py::object history_results(std::vector<studies::EntryHistoryRow> rows) {
   return t.results("entry history");
 }
 
-py::object entry(const EntryKw& a) {
-  const ReferenceOrbit o = a.orbit.orbit();
-  const double inc = a.orbit.inclination_rad();
-  const double H_i = a.entry_altitude_m, H_end = a.end_altitude_m;
-  if (!(std::isfinite(H_i) && H_i > 0 && H_i <= 200e3))
-    throw InputError("entry_altitude_m", "must lie in (0, 200e3] m, got " + number_text(H_i));
-  if (!(std::isfinite(H_end) && H_end >= 0 && H_end < H_i))
-    throw InputError("end_altitude_m", "must lie in [0, entry_altitude_m), got " + number_text(H_end));
-  if (a.u_bar.has_value() != a.gamma_deg.has_value()) throw InputError("u_bar", "u_bar and gamma_deg go together");
-  if (a.junction != "u-offset" && a.junction != "r-tilde")
-    throw InputError("junction", "expected r-tilde or u-offset, got '" + a.junction + "'");
-  if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 2.0))
-    throw InputError("ld", "L/D must lie in [-2, 2] (a capsule has |L/D| < 0.5), got " + number_text(a.ld));
-  if (!(std::isfinite(a.ballistic_coefficient) && a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0))
-    throw InputError("ballistic_coefficient_m2_kg", "B = C_D S/(2m) must lie in (1e-5, 1) m^2/kg (Gemini: 1.46e-3), got " +
-                                                        number_text(a.ballistic_coefficient));
-  const bool point_mass = a.model == "point-mass";
-  const ChapmanForm form = a.model == "chapman-rotating" ? ChapmanForm::rotating : ChapmanForm::original;
-  if (!point_mass && a.model != "chapman" && a.model != "chapman-rotating")
-    throw InputError("model", "expected chapman, chapman-rotating or point-mass, got '" + a.model + "'");
-  if (!point_mass && a.table) throw InputError("aero_table", "the aerodynamic table is for model='point-mass'");
-
-  double u_i = 0, g_i = 0;
-  if (a.u_bar) {
-    u_i = *a.u_bar;
-    g_i = *a.gamma_deg * kDeg;
-    if (!(std::isfinite(u_i) && u_i > 0.1 && u_i < 1.5)) throw InputError("u_bar", "must lie in (0.1, 1.5), got " + number_text(u_i));
-    if (!(std::isfinite(g_i) && g_i < 0 && g_i > -30 * kDeg))
-      throw InputError("gamma_deg", "must lie in (-30, 0), got " + number_text(*a.gamma_deg));
-  } else {
-    const auto burn = a.orbit.burn(o);
-    if (!burn) throw InputError("dv_m_s", a.orbit.not_reaching(o));
-    const KeplerArc coast_arc = kepler_after_burn(o, *burn);
-    const auto iv = chapman_initial_values(coast_arc, H_i, point_mass ? ChapmanForm::original : form, inc);
-    u_i = iv.u_bar;
-    g_i = iv.gamma_rad;
+// The keywords' entry (studies::fly_entry; its fields are these keywords). The orbit keywords
+// are checked here, as deorbit's and coast's.
+py::object entry(const OrbitKw& orbit, studies::EntryScenario s) {
+  s.orbit = orbit.orbit();
+  s.inclination_rad = orbit.inclination_rad();
+  s.dv_m_s = orbit.dv_m_s;
+  if (orbit.phi_deg) s.phi_rad = *orbit.phi_deg * kDeg;
+  studies::EntryRun run;
+  {
+    py::gil_scoped_release release;
+    run = studies::fly_entry(s);
   }
-  const KeplerArc upper = arc_through_entry_point(H_i, u_i, g_i, point_mass ? ChapmanForm::original : form, inc);
-
-  const studies::EntryJsonInputs echo{a.model, H_i / km, H_end / km, a.ld, a.ballistic_coefficient,
-                                      a.table != nullptr, u_i, g_i, a.nose_radius_m, a.emissivity};
-  json j;
-  std::vector<studies::EntryHistoryRow> rows;
-
-  if (!point_mass) {
-    ChapmanInput in;
-    in.lift_to_drag = a.ld;
-    in.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-    in.entry_altitude_m = H_i;
-    in.end_altitude_m = H_end;
-    in.u_bar_i = u_i;
-    in.gamma_i_rad = g_i;
-    in.form = form;
-    in.inclination_rad = inc;
-    in.junction = a.junction == "r-tilde" ? JunctionRule::r_tilde : JunctionRule::u_offset;
-    in.nose_radius_m = a.nose_radius_m;
-    in.emissivity = a.emissivity;
-    in.upper_arc = upper;
-    if (a.atmosphere != "exponential")
-      throw InputError("atmosphere", "Chapman's equations assume the exponential atmosphere; use model='point-mass' for " +
-                                         a.atmosphere);
-    ChapmanResult c;
-    {
-      py::gil_scoped_release release;
-      c = solve_chapman(in);
-    }
-    j = studies::entry_json(echo, c, form, a.junction);
-    rows = studies::entry_history_rows(c, form);
-  } else {
-    const auto atm = make_atmosphere(a.atmosphere, "atmosphere");
-    std::unique_ptr<EntryAerodynamics> aerodynamics;
-    std::vector<TrimmedRow> trims;
-    if (!a.table) {
-      aerodynamics = std::make_unique<ConstantAerodynamics>(a.ballistic_coefficient, a.ld);
-    } else {
-      trims = trimmed_rows(*a.table, a.mass_kg);
-      aerodynamics = std::make_unique<TabulatedAerodynamics>(trimmed_aerodynamics(trims));
-    }
-    EntryOptions opt;
-    opt.atmosphere = atm.get();
-    opt.inclination_rad = inc;
-    opt.end_altitude_m = H_end;
-    opt.nose_radius_m = a.nose_radius_m;
-    opt.emissivity = a.emissivity;
-    if (a.heating == "sutton-graves") opt.heating = HeatingLaw::sutton_graves;
-    else if (a.heating != "chapman") throw InputError("heating", "expected chapman or sutton-graves, got '" + a.heating + "'");
-    if (!(std::isfinite(a.bank_deg) && std::abs(a.bank_deg) <= 180))
-      throw InputError("bank_deg", "must lie in [-180, 180], got " + number_text(a.bank_deg));
-    if (a.bank_deg != 0.0) {
-      const double bank = a.bank_deg * kDeg;
-      opt.bank_angle_rad = [bank](double, const PlanarState&) { return bank; };
-    }
-    const double H90 = std::min(90.0 * km, H_i);
-    if (H90 < H_i) opt.altitude_events_m = {H90};
-    const PlanarState s0 = planar_state_from(H_i, upper.start().speed_m_s, upper.start().flight_path_rad);
-    EntryResult r;
-    {
-      py::gil_scoped_release release;
-      r = simulate_entry(s0, *aerodynamics, opt);
-    }
-    if (!r.reached_end_altitude)
-      throw InputError("ld", fmt::format("the capsule does not come down to {:g} km within {:g} s (it skips out or stays "
-                                         "in orbit)",
-                                         H_end / km, opt.max_time_s));
-    const ReportSegment seg = report_segment(r, H90);
-    // The table's file name: None when the table was passed as an object.
-    const studies::EntryTrims table{&trims, a.table_file, a.mass_kg};
-    j = studies::entry_json(echo, r, seg, a.atmosphere, a.heating, a.table ? &table : nullptr);
-    rows = studies::entry_history_rows(r);
-  }
-  py::dict d = from_json(j);
-  d["history"] = history_results(std::move(rows));
+  py::dict d = from_json(run.json);
+  d["history"] = history_results(std::move(run.rows));
   return d;
 }
 
@@ -419,58 +294,6 @@ struct PitchKw {
   std::string atmosphere = "us76";
   double output_interval_s = 0.02, max_time_s = 3600.0, fit_window_s = 80.0;
 };
-
-struct Diameter {
-  double m = 0.0;
-  std::string source;
-};
-
-struct LoadedTables {
-  std::unique_ptr<PitchTables> tables;
-  aero::AeroTable statics;
-  std::string source;
-  std::optional<Diameter> diameter;
-};
-
-// The program's load_tables (apps/pitch_command.cpp): DIR/aero_table.csv and DIR/damping_table.csv,
-// or built in process from the gemini preset.
-LoadedTables load_tables(const PitchKw& a) {
-  LoadedTables t;
-  if (a.tables) {
-    const std::filesystem::path dir(*a.tables);
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) throw InputError("tables", "'" + *a.tables + "' is not a folder");
-    const auto st = dir / "aero_table.csv", dm = dir / "damping_table.csv";
-    if (!std::filesystem::exists(st, ec))
-      throw InputError("tables", "no " + st.string() + " (write it with `capsule aero ... --table`)");
-    if (!std::filesystem::exists(dm, ec))
-      throw InputError("tables", "no " + dm.string() + " (write it with `capsule derivs ... --damping-table`)");
-    t.statics = aero::AeroTable::read(st);
-    const aero::DampingTable damping = aero::DampingTable::read(dm);
-    if (damping.diameter_m) t.diameter = Diameter{*damping.diameter_m, "damping table: " + damping.diameter_source};
-    t.tables = std::make_unique<PitchTables>(t.statics, damping);
-    t.source = *a.tables;
-    return t;
-  }
-  CaseArgs ca;
-  ca.case_name = "gemini";
-  ca.mach = 20.0;
-  const aero::AeroCase c = make_aero_case(ca, true);
-  const geometry::Mesh mesh = geometry::generate_shape("gemini");
-  t.diameter = Diameter{geometry::max_diameter_normal_to_x_m(mesh),
-                        "mesh: twice the largest distance of a vertex from the x_B axis"};
-  const aero::ShadowOptions shadow = aero::parse_shadow_options("centroid");
-  const aero::NewtonianSolver solver(mesh, shadow);
-  std::vector<double> alpha;
-  for (int d = -10; d <= 45; ++d) alpha.push_back(d * kDeg);
-  const aero::AfterbodyModel model = aero::parse_afterbody_model(a.afterbody);
-  const aero::SplitBody body(mesh, shadow);
-  BuiltPitchTables built = build_pitch_tables(solver, body, c, model, {1.5, 2, 3, 5, 10, 20, 30}, alpha);
-  t.statics = std::move(built.statics);
-  t.tables = std::move(built.tables);
-  t.source = "gemini preset (Newtonian statics, damping with afterbody " + aero::to_string(model) + ")";
-  return t;
-}
 
 void check_range(double x, bool ok, const char* field, const std::string& what) {
   if (!(std::isfinite(x) && ok)) throw InputError(field, what + ", got " + number_text(x));
@@ -522,28 +345,24 @@ py::object pitch(const PitchKw& a) {
   opt.output_interval_s = a.output_interval_s;
   opt.max_time_s = a.max_time_s;
 
-  LoadedTables lt;
+  studies::PitchTableSet lt;
   std::unique_ptr<Atmosphere> atm;
   GeminiXiiPitchRun flown;
   PitchAnalysis an;
   const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
-  Diameter D{2 * vehicle.ref_length_m, "2 x ref_length_m (the report's c is the maximum radius)"};
+  studies::RateDiameter D;
   GeminiXiiPitch sc;
   {
     py::gil_scoped_release release;
     if (need_tables) {
-      lt = load_tables(a);
+      lt = studies::load_pitch_tables(a.tables, a.afterbody);
       vehicle.ref_area_m2 = lt.tables->reference().area_m2;
       vehicle.ref_length_m = lt.tables->reference().length_m;
       if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
     }
-    if (a.diameter_m) {
-      if (!(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
-        throw InputError("diameter_m", "must be a positive length in metres, got " + number_text(*a.diameter_m));
-      D = {*a.diameter_m, "diameter_m"};
-    } else if (lt.diameter) {
-      D = *lt.diameter;
-    }
+    if (a.diameter_m && !(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
+      throw InputError("diameter_m", "must be a positive length in metres, got " + number_text(*a.diameter_m));
+    D = studies::pitch_rate_diameter(a.diameter_m, "diameter_m", need_tables ? &lt : nullptr, vehicle.ref_length_m);
     atm = make_atmosphere(a.atmosphere, "atmosphere");
     sc.vehicle = vehicle;
     sc.control = control;
@@ -708,11 +527,10 @@ altitudes and keeps its shape.)doc")
          std::optional<double> gamma_deg, const std::string& junction, const std::string& atmosphere,
          const std::string& heating, double nose_radius_m, double emissivity, double bank_deg, py::object aero_table,
          double mass_kg) {
-        EntryKw a;
-        a.orbit = orbit_kw(apogee, perigee, altitude, dv, phi, inclination);
+        studies::EntryScenario a;
         a.model = model;
         a.ld = ld;
-        a.ballistic_coefficient = bc;
+        a.ballistic_coefficient_m2_kg = bc;
         a.entry_altitude_m = entry_altitude_m;
         a.end_altitude_m = end_altitude_m;
         a.u_bar = u_bar;
@@ -727,17 +545,17 @@ altitudes and keeps its shape.)doc")
         std::optional<aero::AeroTable> read;
         if (!aero_table.is_none()) {
           if (py::isinstance<aero::AeroTable>(aero_table)) {
-            a.table = &aero_table.cast<const aero::AeroTable&>();
+            a.aero_table = &aero_table.cast<const aero::AeroTable&>();
           } else {
-            a.table_file = path_text(aero_table);
+            a.aero_table_file = path_text(aero_table);
             {
               py::gil_scoped_release release;
-              read = aero::AeroTable::read(*a.table_file);
+              read = aero::AeroTable::read(*a.aero_table_file);
             }
-            a.table = &*read;
+            a.aero_table = &*read;
           }
         }
-        return entry(a);
+        return entry(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), a);
       },
       py::arg("model") = "chapman", py::kw_only(), py::arg("apogee_altitude_m") = py::none(),
       py::arg("perigee_altitude_m") = py::none(), py::arg("orbit_altitude_m") = py::none(),
