@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """The Python module's speed against the C++ benchmark on the same work (issue 17).
 
-    /usr/bin/python3 bench/python_sweep.py BUILD_DIR [--repeat N] [--max-ratio R]
+    /usr/bin/python3 bench/python_sweep.py BUILD_DIR [--rounds N] [--repeat N] [--max-ratio R]
 
 Problem: the Gemini preset at ~200k triangles (azimuthal segments round(sqrt(200000 / 1.367)),
 as bench_file_path.cpp makes it), the alpha sweep 0..180 deg step 1 (181 attitudes, beta 0) at
-the Gemini case, on the machine's threads (TBB, 2 here). Timed, best of N:
+the Gemini case, on the machine's threads (TBB, 2 here). Timed in rounds that alternate Python
+and C++ (--rounds, default 3; --repeat timings each, default 3), each figure the best of all:
 
 - file path:  capsule.load_mesh(STL) + capsule.Solver(mesh) + solver.coefficients(alpha) in
   Python, against BM_FilePath/gemini_stl/200k_triangles/alpha_0..180_step_1/threads:2 (read,
@@ -54,7 +55,8 @@ def cpp_times(build, repeat):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("build", help="the build folder (its python/ and bench/bench_aero)")
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=3, help="timings per figure and round")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds, alternating Python and C++")
     ap.add_argument("--max-ratio", type=float)
     a = ap.parse_args()
     sys.path.insert(0, str(Path(a.build) / "python"))
@@ -67,15 +69,23 @@ def main():
         stl = os.path.join(tmp, "gemini_200k.stl")
         mesh = capsule.shape("gemini", segments=segments)
         mesh.write(stl)
-        file_s = best(a.repeat, lambda: capsule.Solver(capsule.load_mesh(stl)).coefficients(alpha, case="gemini"))
-    memory_s = best(a.repeat, lambda: capsule.Solver(mesh).coefficients(alpha, case="gemini"))
-    solver = capsule.Solver(mesh)
-    sweep_s = best(a.repeat, lambda: solver.coefficients(alpha, case="gemini"))
-    cpp = cpp_times(a.build, a.repeat)
+        solver = capsule.Solver(mesh)
+        # Rounds alternate Python and C++ so that a shared host's drift falls on both; each figure is
+        # the best over all rounds.
+        file_s = memory_s = sweep_s = math.inf
+        cpp = {"BM_FilePath": (math.inf, math.inf), "BM_InMemoryPath": (math.inf, math.inf)}
+        for _ in range(a.rounds):
+            file_s = min(file_s, best(a.repeat, lambda: capsule.Solver(capsule.load_mesh(stl)).coefficients(
+                alpha, case="gemini")))
+            memory_s = min(memory_s, best(a.repeat, lambda: capsule.Solver(mesh).coefficients(alpha, case="gemini")))
+            sweep_s = min(sweep_s, best(a.repeat, lambda: solver.coefficients(alpha, case="gemini")))
+            for kind, (total, sweep) in cpp_times(a.build, a.repeat).items():
+                cpp[kind] = (min(cpp[kind][0], total), min(cpp[kind][1], sweep))
     rows = [("file path (read + build + 181-attitude sweep)", file_s, cpp["BM_FilePath"][0]),
             ("in memory (build + sweep)", memory_s, cpp["BM_InMemoryPath"][0]),
             ("sweep only, per attitude", sweep_s / alpha.size, cpp["BM_InMemoryPath"][1] / alpha.size)]
-    print(f"Gemini, {mesh.num_triangles} triangles (segments {segments}), alpha 0..180 step 1, best of {a.repeat}")
+    print(f"Gemini, {mesh.num_triangles} triangles (segments {segments}), alpha 0..180 step 1, "
+          f"best of {a.rounds} rounds x {a.repeat}")
     print(f"{'':48s} {'Python':>12s} {'C++':>12s} {'ratio':>7s}")
     worst = 0.0
     for name, py_s, cpp_s in rows:
