@@ -5,7 +5,6 @@
 // folder only when an output folder is given (studies::run_database, studies::run_whatif_job:
 // the program's own jobs).
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <optional>
