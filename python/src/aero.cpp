@@ -259,23 +259,11 @@ void bind_aero(py::module_& m) {
       "coefficients in body and wind axes (docs/notation.md), per part, centre of pressure, trims, derivatives and "
       "the aerodynamic table.");
 
-  py::class_<aero::AeroTable>(a, "AeroTable",
+  py::class_<aero::AeroTable> aero_table(a, "AeroTable",
                               "An aerodynamic table over (Mach, alpha, beta): coefficients of the total and each part, "
-                              "multilinear between grid points (docs/aero.md).")
-      .def_static(
-          "read",
-          [](const std::string& path) {
-            py::gil_scoped_release release;
-            return aero::AeroTable::read(path);
-          },
-          py::arg("path"), "Reads a table file (the CSV of `capsule aero --table`, or DAVE-ML).")
-      .def(
-          "write",
-          [](const aero::AeroTable& t, const std::string& path) {
-            py::gil_scoped_release release;
-            t.write(path);
-          },
-          py::arg("path"), "Writes the documented CSV (a temporary file, then renamed into place).")
+                              "multilinear between grid points (docs/aero.md).");
+  def_file_io<aero::AeroTable>(aero_table, "Reads a table file (the CSV of `capsule aero --table`, or DAVE-ML).",
+                               "Writes the documented CSV (a temporary file, then renamed into place).")
       .def_property_readonly(
           "mach", [](const aero::AeroTable& t) { return adopt(std::vector<double>(t.mach())); }, "The Mach axis.")
       .def_property_readonly("alpha_deg",

@@ -82,6 +82,27 @@ py::object results_object(py::dict values, py::dict parts, const std::string& ti
 /// `shape` with a last axis of 3 (the shape of a vector per case).
 std::vector<py::ssize_t> with3(std::vector<py::ssize_t> shape);
 
+/// A table class's file methods: the static read(path) and write(path) of the library's Table
+/// (Table::read, Table::write), the GIL released while they work.
+template <typename Table, typename Class>
+Class& def_file_io(Class& cls, const char* read_doc, const char* write_doc) {
+  cls.def_static(
+      "read",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return Table::read(path);
+      },
+      py::arg("path"), read_doc);
+  cls.def(
+      "write",
+      [](const Table& t, const std::string& path) {
+        py::gil_scoped_release release;
+        t.write(path);
+      },
+      py::arg("path"), write_doc);
+  return cls;
+}
+
 /// A JSON value as the Python value json.loads gives (dict, list, float, int, str, bool, None):
 /// the command line's JSON, so a key reads the same from Python as from the program.
 py::object from_json(const nlohmann::json& j);

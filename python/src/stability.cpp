@@ -537,27 +537,16 @@ From SplitBody.split_table. CS, xS_m and Cm are (nS, nN) arrays; write(path) wri
     return std::array<double, 7>{r.mach,     r.alpha_trim_rad / kDeg, r.CL_alpha, r.Cm_alpha,
                                  r.Cmq_cV,   r.Cmalphadot_cV,         r.Cmq_plus_Cmalphadot_cV()};
   };
-  py::class_<aero::DampingTable>(area, "DampingTable", R"doc(The damping table: per Mach number, the stable trim and the
+  py::class_<aero::DampingTable> damping_table(area, "DampingTable", R"doc(The damping table: per Mach number, the stable trim and the
 dynamic derivatives there (c/V, per rad), as `capsule derivs --damping-table` writes it and
 `capsule pitch` reads it.
 
 From SplitBody.damping_table or DampingTable.read(path). rows is a Results with the CSV's
 columns (mach, alpha_trim_deg, CL_alpha_per_rad, Cm_alpha_per_rad, Cmq_cV, Cmalphadot_cV,
-Cmq_plus_Cmalphadot_cV); at(mach) interpolates linearly in Mach (held beyond the ends).)doc")
-      .def_static(
-          "read",
-          [](const std::string& path) {
-            py::gil_scoped_release release;
-            return aero::DampingTable::read(path);
-          },
-          py::arg("path"), "Reads a damping table CSV (capsule.InputError naming the file and line otherwise).")
-      .def(
-          "write",
-          [](const aero::DampingTable& t, const std::string& path) {
-            py::gil_scoped_release release;
-            t.write(path);
-          },
-          py::arg("path"), "Writes the documented CSV, 17 significant digits (atomically).")
+Cmq_plus_Cmalphadot_cV); at(mach) interpolates linearly in Mach (held beyond the ends).)doc");
+  def_file_io<aero::DampingTable>(damping_table,
+                                  "Reads a damping table CSV (capsule.InputError naming the file and line otherwise).",
+                                  "Writes the documented CSV, 17 significant digits (atomically).")
       .def_property_readonly("rows",
                              [damping_row_values](const aero::DampingTable& t) {
                                std::vector<std::vector<double>> cols(kDampingKeys.size());
