@@ -55,55 +55,67 @@ struct PitchArgs {
   bool json = false;
 };
 
-// The flags' given derivatives (dynamics::given_derivatives applies them).
-GivenDerivatives given_of(const PitchArgs& a) {
-  GivenDerivatives g{a.damping_bracket_given, a.cm_alpha, a.cl_alpha, a.cmq_sum, a.cmq_sum_2VD, std::nullopt};
-  if (a.alpha_trim_deg) g.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
-  return g;
+// The scenario of the flags (studies::fly_pitch's fields are their names, the altitudes in km).
+studies::PitchScenario scenario_of(const PitchArgs& a) {
+  studies::PitchScenario s;
+  s.scenario = a.scenario;
+  s.model = a.model;
+  s.derivatives = a.derivatives;
+  s.damping_bracket = a.damping_bracket_given;
+  s.cm_alpha = a.cm_alpha;
+  s.cl_alpha = a.cl_alpha;
+  s.cmq_sum = a.cmq_sum;
+  s.cmq_sum_2VD = a.cmq_sum_2VD;
+  s.alpha_trim_deg = a.alpha_trim_deg;
+  s.diameter_m = a.diameter_m;
+  s.diameter_source = "--diameter";
+  s.control = a.control;
+  s.control_period_s = a.control_period_s;
+  s.moment_arm_m = a.moment_arm_m;
+  s.isp_s = a.isp_s;
+  s.amplitude0_deg = a.amplitude0_deg;
+  if (!a.tables.empty()) s.tables = a.tables;
+  s.afterbody = a.afterbody;
+  s.ld = a.ld;
+  s.roll_start_s = a.roll_start_s;
+  s.roll_rate_deg_s = a.roll_rate_deg_s;
+  s.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
+  s.mass_kg = a.mass_kg;
+  s.Iy_kg_m2 = a.Iy;
+  s.entry_altitude_m = a.entry_altitude_km * km;
+  s.end_altitude_m = a.end_altitude_km * km;
+  s.entry_altitude_km_given = a.entry_altitude_km;
+  s.end_altitude_km_given = a.end_altitude_km;
+  s.inclination_deg = a.inclination_deg;
+  s.atmosphere = a.atmosphere;
+  s.options.output_interval_s = a.output_interval_s;
+  s.options.max_time_s = a.max_time_s;
+  s.fit_window_s = a.fit_window_s;
+  s.value_text = [](double x) { return fmt::format("{}", x); };
+  return s;
 }
 
-void check_given(const PitchArgs& a) {
-  if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket_given.has_value()) > 1)
-    throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
-  auto finite = [](const std::optional<double>& x, const char* flag) {
-    if (x && !std::isfinite(*x)) throw InputError(fmt::format("{}: must be finite, got {}", flag, *x));
-  };
-  finite(a.cm_alpha, "--cm-alpha");
-  finite(a.cl_alpha, "--cl-alpha");
-  finite(a.cmq_sum, "--cmq-plus-cmalphadot");
-  finite(a.cmq_sum_2VD, "--cmq-plus-cmalphadot-2VD");
-  if (a.alpha_trim_deg && !(std::isfinite(*a.alpha_trim_deg) && std::abs(*a.alpha_trim_deg) < 60))
-    throw InputError(fmt::format("--alpha-trim-deg: must lie in (-60, 60), got {}", *a.alpha_trim_deg));
-}
-
-void run_pitch(const PitchArgs& a) {
-  if (a.scenario != "gemini-xii") throw InputError("--scenario: unknown scenario '" + a.scenario + "' (known: gemini-xii)");
-  if (a.model != "linear" && a.model != "nonlinear")
-    throw UsageError("--model: expected linear or nonlinear, got '" + a.model + "'");
-  if (a.derivatives != "report" && a.derivatives != "computed")
-    throw UsageError("--derivatives: expected report or computed, got '" + a.derivatives + "'");
-  const GivenDerivatives given = given_of(a);
-  if (given.any() && (a.model == "nonlinear" || a.derivatives == "computed"))
+// The scenario's errors as the flags' (UsageError, exit 2, for the names and combinations of the
+// flags; InputError, exit 3, for their values).
+[[noreturn]] void throw_as_flags(const studies::PitchInputError& e, const PitchArgs& a) {
+  const std::string& f = e.field();
+  if (f == "model") throw UsageError("--model: " + e.message());
+  if (f == "derivatives" && a.derivatives != "report" && a.derivatives != "computed")
+    throw UsageError("--derivatives: " + e.message());
+  if (f == "derivatives")
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot(-2VD) and --alpha-trim-deg set the "
                      "linear model's given derivatives (not with --model nonlinear or --derivatives computed)");
-  if (!(std::isfinite(a.amplitude0_deg) && std::abs(a.amplitude0_deg) <= 45))
-    throw InputError(fmt::format("--amplitude0-deg: must lie in [-45, 45], got {}", a.amplitude0_deg));
-  if (!(std::isfinite(a.ld) && std::abs(a.ld) <= 1))
-    throw InputError(fmt::format("--ld: the lift-up phase's L/D must lie in [-1, 1], got {}", a.ld));
-  if (!(std::isfinite(a.roll_start_s) && a.roll_start_s >= 0))
-    throw InputError(fmt::format("--roll-start-s: must be >= 0, got {}", a.roll_start_s));
-  if (!(std::isfinite(a.roll_rate_deg_s) && std::abs(a.roll_rate_deg_s) <= 360))
-    throw InputError(fmt::format("--roll-rate-deg-s: must lie in [-360, 360], got {}", a.roll_rate_deg_s));
-  if (!(std::isfinite(a.entry_altitude_km) && a.entry_altitude_km > 20 && a.entry_altitude_km <= 200))
-    throw InputError(fmt::format("--entry-altitude-km: must lie in (20, 200] km, got {}", a.entry_altitude_km));
-  if (!(std::isfinite(a.end_altitude_km) && a.end_altitude_km >= 0 && a.end_altitude_km < a.entry_altitude_km))
-    throw InputError(fmt::format("--end-altitude-km: must lie in [0, entry altitude), got {}", a.end_altitude_km));
-  if (!(std::isfinite(a.ballistic_coefficient) && a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0))
-    throw InputError(fmt::format("--ballistic-coefficient: must lie in (1e-5, 1) m^2/kg, got {}", a.ballistic_coefficient));
-  if (!(std::isfinite(a.fit_window_s) && a.fit_window_s > 0))
-    throw InputError(fmt::format("--fit-window-s: must be positive, got {}", a.fit_window_s));
-  if (!(std::isfinite(a.inclination_deg) && std::abs(a.inclination_deg) <= 180))
-    throw InputError(fmt::format("--inclination-deg: must lie in [-180, 180], got {}", a.inclination_deg));
+  if (f == "damping_bracket")
+    throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
+  if (f == "ld" && e.message().rfind("the capsule does not come down", 0) == 0)
+    throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
+                                 a.end_altitude_km, a.max_time_s));
+  if (f == "ballistic_coefficient_m2_kg") throw InputError("--ballistic-coefficient: " + e.message());
+  if (f == "diameter_m") throw InputError("--diameter: " + e.message());
+  throw InputError(field_as_flag(f) + ": " + e.message());  // --scenario, --amplitude0-deg, --ld, ...
+}
+
+void check_output_files(const PitchArgs& a) {
   for (const auto& [flag, file] : {std::pair{"--csv", a.csv}, std::pair{"--plot", a.plot}}) {
     if (file.empty()) continue;
     std::error_code ec;
@@ -113,92 +125,29 @@ void run_pitch(const PitchArgs& a) {
   }
   if (!a.plot.empty() && std::filesystem::path(a.plot).extension() != ".png")
     throw InputError("--plot: the figure is a PNG; give a file name ending in .png, got '" + a.plot + "'");
+}
 
-  PitchVehicle vehicle;
-  vehicle.mass_kg = a.mass_kg;
-  vehicle.Iy_kg_m2 = a.Iy ? *a.Iy : a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
-  vehicle.validate();
-  ControlLaw control = parse_control(a.control);
-  control.period_s = a.control_period_s;
-  control.moment_arm_m = a.moment_arm_m;
-  control.isp_s = a.isp_s;
-  PitchOptions opt;
-  opt.output_interval_s = a.output_interval_s;
-  opt.max_time_s = a.max_time_s;
-
-  const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
-  studies::PitchTableSet lt;
-  if (need_tables) {
-    lt = studies::load_pitch_tables(a.tables.empty() ? std::nullopt : std::optional<std::string>(a.tables), a.afterbody);
-    vehicle.ref_area_m2 = lt.tables->reference().area_m2;
-    vehicle.ref_length_m = lt.tables->reference().length_m;
-    if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
+void run_pitch(const PitchArgs& a) {
+  const studies::PitchScenario s = scenario_of(a);
+  studies::PitchRun flown;
+  try {
+    s.validate();  // the values first, then the output files, then the run (fly_pitch's own checks)
+    check_output_files(a);
+    flown = studies::fly_pitch(s);
+  } catch (const studies::PitchInputError& e) {
+    throw_as_flags(e, a);
   }
-
-  // The D of NASA's rate convention, for the inputs and outputs in it: --diameter, else the damping
-  // table's (or the in-process mesh's), else 2 c (the report's c is the maximum radius).
-  if (a.diameter_m && !(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
-    throw InputError(fmt::format("--diameter: must be a positive length in metres, got {}", *a.diameter_m));
-  const studies::RateDiameter D =
-      studies::pitch_rate_diameter(a.diameter_m, "--diameter", need_tables ? &lt : nullptr, vehicle.ref_length_m);
-  const auto atm = make_atmosphere(a.atmosphere);
-  if (!need_tables) check_given(a);
-  GeminiXiiPitch sc;
-  sc.vehicle = vehicle;
-  sc.control = control;
-  sc.options = opt;
-  sc.nonlinear = a.model == "nonlinear";
-  sc.tables = need_tables ? lt.tables.get() : nullptr;
-  sc.statics = need_tables ? &lt.statics : nullptr;
-  sc.given = given;
-  sc.diameter_m = D.m;
-  sc.atmosphere = atm.get();
-  sc.inclination_rad = a.inclination_deg * kDeg;
-  sc.entry_altitude_m = a.entry_altitude_km * km;
-  sc.end_altitude_m = a.end_altitude_km * km;
-  sc.ld = a.ld;
-  sc.roll_start_s = a.roll_start_s;
-  sc.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
-  sc.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-  sc.amplitude0_rad = a.amplitude0_deg * kDeg;
-  const GeminiXiiPitchRun flown = fly_gemini_xii_pitch(sc);
+  for (const std::string& c : flown.clamps) fmt::print(stderr, "warning: --tables: {}; clamped\n", c);
   const PitchRun& run = flown.run;
-  const double A0 = sc.amplitude0_rad;
-  if (sc.nonlinear && !run.reached_end)
-    throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
-                                 a.end_altitude_km, a.max_time_s));
-  if (run.clamped_mach.any)
-    fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; clamped\n",
-               run.clamped_mach.min, run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
-  if (run.clamped_damping_mach.any)
-    fmt::print(stderr, "warning: --tables: Mach {:.3g} to {:.3g} lies outside the damping table's {:g} to {:g}; clamped\n",
-               run.clamped_damping_mach.min, run.clamped_damping_mach.max, lt.tables->damping().rows().front().mach,
-               lt.tables->damping().rows().back().mach);
-  if (run.clamped_alpha_rad.any)
-    fmt::print(stderr, "warning: --tables: alpha {:.3g} to {:.3g} deg lies outside the table's {:g} to {:g} deg; clamped\n",
-               run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg, lt.tables->alpha_rad().front() / kDeg,
-               lt.tables->alpha_rad().back() / kDeg);
-
-  // ---- analysis ----
-  const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
-  const PitchAnalysis an = analyse_pitch(run, A0, a.fit_window_s, fixed_times);
+  const PitchAnalysis& an = flown.analysis;
+  const ControlLaw& control = flown.control;
   const PitchSample* mq = &run.history[an.max_q_index];
   const auto& fit = an.fit;
-  const studies::PitchJsonInputs echo{a.scenario,
-                                      a.model,
-                                      need_tables ? std::optional<std::string>(lt.source) : std::nullopt,
-                                      control,
-                                      vehicle,
-                                      D.m,
-                                      D.source,
-                                      a.roll_rate_deg_s,
-                                      a.ld,
-                                      a.amplitude0_deg};
-  const nlohmann::json j = studies::pitch_summary_json(echo, flown, an, fixed_times);
+  const nlohmann::json& j = flown.json;
   const nlohmann::json& amp = j.at("alpha_amplitude_deg");
 
   const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
-                                        need_tables ? "tabulated" : "report", to_string(control));
+                                        flown.tabulated ? "tabulated" : "report", to_string(control));
   if (!a.plot.empty()) studies::draw_pitch_figure(a.plot, run, an.envelope, an.slowly_varying, title);
   if (!a.csv.empty()) capsule::write_file_atomically(a.csv, pitch_history_csv(run));
   if (a.json) {
@@ -211,7 +160,7 @@ void run_pitch(const PitchArgs& a) {
   fmt::print("  max q {:.0f} Pa at {:.1f} s ({:.2f} km, M {:.2f}): omega_n {:.4f} rad/s, zeta {:.4g}\n",
              mq->dynamic_pressure_Pa, mq->time_s, mq->altitude_m / km, mq->mach, mq->omega_n_rad_s, mq->zeta);
   fmt::print("  amplitude (deg):");
-  for (double t : fixed_times)
+  for (double t : flown.fixed_times_s)
     if (!amp.at(fmt::format("{:g}", t)).is_null()) fmt::print(" {:g} s {:.2f};", t, amp.at(fmt::format("{:g}", t)).get<double>());
   fmt::print("\n");
   if (fit)

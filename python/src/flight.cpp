@@ -278,143 +278,22 @@ py::object entry(const OrbitKw& orbit, studies::EntryScenario s) {
 
 // ---- pitch -------------------------------------------------------------------------------------
 
-struct PitchKw {
-  std::string scenario = "gemini-xii";
-  std::string model = "linear";
-  std::string derivatives = "report";
-  std::optional<double> damping_bracket, cm_alpha, cl_alpha, cmq_sum, cmq_sum_2VD, alpha_trim_deg, diameter_m;
-  std::string control = "none";
-  double control_period_s = 0.01, moment_arm_m = 0.0, isp_s = 0.0, amplitude0_deg = 10.0;
-  std::optional<std::string> tables;
-  std::string afterbody = "newtonian";
-  double ld = 0.19, roll_start_s = 170.0, roll_rate_deg_s = 15.0, ballistic_coefficient = 1.46045e-3;
-  double mass_kg = aero::GeminiCase::mass_kg;
-  std::optional<double> Iy;
-  double entry_altitude_m = 90e3, end_altitude_m = 15e3, inclination_deg = 30.0;
-  std::string atmosphere = "us76";
-  double output_interval_s = 0.02, max_time_s = 3600.0, fit_window_s = 80.0;
-};
-
-void check_range(double x, bool ok, const char* field, const std::string& what) {
-  if (!(std::isfinite(x) && ok)) throw InputError(field, what + ", got " + number_text(x));
-}
-
-py::object pitch(const PitchKw& a) {
-  if (a.scenario != "gemini-xii") throw InputError("scenario", "unknown scenario '" + a.scenario + "' (known: gemini-xii)");
-  if (a.model != "linear" && a.model != "nonlinear")
-    throw InputError("model", "expected linear or nonlinear, got '" + a.model + "'");
-  if (a.derivatives != "report" && a.derivatives != "computed")
-    throw InputError("derivatives", "expected report or computed, got '" + a.derivatives + "'");
-  GivenDerivatives given{a.damping_bracket, a.cm_alpha, a.cl_alpha, a.cmq_sum, a.cmq_sum_2VD, std::nullopt};
-  if (a.alpha_trim_deg) given.alpha_trim_rad = *a.alpha_trim_deg * kDeg;
-  if (given.any() && (a.model == "nonlinear" || a.derivatives == "computed"))
-    throw InputError("derivatives", "damping_bracket, cm_alpha, cl_alpha, cmq_plus_cmalphadot(_2VD) and alpha_trim_deg set "
-                                    "the linear model's given derivatives (not with model='nonlinear' or "
-                                    "derivatives='computed')");
-  check_range(a.amplitude0_deg, std::abs(a.amplitude0_deg) <= 45, "amplitude0_deg", "must lie in [-45, 45]");
-  check_range(a.ld, std::abs(a.ld) <= 1, "ld", "the lift-up phase's L/D must lie in [-1, 1]");
-  check_range(a.roll_start_s, a.roll_start_s >= 0, "roll_start_s", "must be >= 0");
-  check_range(a.roll_rate_deg_s, std::abs(a.roll_rate_deg_s) <= 360, "roll_rate_deg_s", "must lie in [-360, 360]");
-  check_range(a.entry_altitude_m, a.entry_altitude_m > 20e3 && a.entry_altitude_m <= 200e3, "entry_altitude_m",
-              "must lie in (20e3, 200e3] m");
-  check_range(a.end_altitude_m, a.end_altitude_m >= 0 && a.end_altitude_m < a.entry_altitude_m, "end_altitude_m",
-              "must lie in [0, entry_altitude_m)");
-  check_range(a.ballistic_coefficient, a.ballistic_coefficient > 1e-5 && a.ballistic_coefficient < 1.0,
-              "ballistic_coefficient_m2_kg", "must lie in (1e-5, 1) m^2/kg");
-  check_range(a.fit_window_s, a.fit_window_s > 0, "fit_window_s", "must be positive");
-  check_range(a.inclination_deg, std::abs(a.inclination_deg) <= 180, "inclination_deg", "must lie in [-180, 180]");
-  const bool need_tables = a.model == "nonlinear" || a.derivatives == "computed";
-  if (!need_tables) {
-    if (int(a.cmq_sum.has_value()) + int(a.cmq_sum_2VD.has_value()) + int(a.damping_bracket.has_value()) > 1)
-      throw InputError("damping_bracket", "give one of damping_bracket, cmq_plus_cmalphadot and cmq_plus_cmalphadot_2VD");
-    for (const auto& [x, f] : {std::pair{a.cm_alpha, "cm_alpha"}, std::pair{a.cl_alpha, "cl_alpha"},
-                               std::pair{a.cmq_sum, "cmq_plus_cmalphadot"}, std::pair{a.cmq_sum_2VD, "cmq_plus_cmalphadot_2VD"}})
-      if (x) check_finite(*x, f);
-    if (a.alpha_trim_deg) check_range(*a.alpha_trim_deg, std::abs(*a.alpha_trim_deg) < 60, "alpha_trim_deg", "must lie in (-60, 60)");
-  }
-
-  PitchVehicle vehicle;
-  vehicle.mass_kg = a.mass_kg;
-  vehicle.Iy_kg_m2 = a.Iy ? *a.Iy : a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
-  vehicle.validate();
-  ControlLaw control = parse_control(a.control);
-  control.period_s = a.control_period_s;
-  control.moment_arm_m = a.moment_arm_m;
-  control.isp_s = a.isp_s;
-  PitchOptions opt;
-  opt.output_interval_s = a.output_interval_s;
-  opt.max_time_s = a.max_time_s;
-
-  studies::PitchTableSet lt;
-  std::unique_ptr<Atmosphere> atm;
-  GeminiXiiPitchRun flown;
-  PitchAnalysis an;
-  const std::vector<double> fixed_times = {0, 100, 170, 280, 360};
-  studies::RateDiameter D;
-  GeminiXiiPitch sc;
+// The keywords' pitch run (studies::fly_pitch; its fields are these keywords), with the GIL
+// released around it (it touches no Python object).
+py::object pitch(const studies::PitchScenario& scenario) {
+  studies::PitchRun flown;
   {
     py::gil_scoped_release release;
-    if (need_tables) {
-      lt = studies::load_pitch_tables(a.tables, a.afterbody);
-      vehicle.ref_area_m2 = lt.tables->reference().area_m2;
-      vehicle.ref_length_m = lt.tables->reference().length_m;
-      if (!a.Iy) vehicle.Iy_kg_m2 = a.mass_kg * vehicle.ref_length_m * vehicle.ref_length_m;
-    }
-    if (a.diameter_m && !(std::isfinite(*a.diameter_m) && *a.diameter_m > 0))
-      throw InputError("diameter_m", "must be a positive length in metres, got " + number_text(*a.diameter_m));
-    D = studies::pitch_rate_diameter(a.diameter_m, "diameter_m", need_tables ? &lt : nullptr, vehicle.ref_length_m);
-    atm = make_atmosphere(a.atmosphere, "atmosphere");
-    sc.vehicle = vehicle;
-    sc.control = control;
-    sc.options = opt;
-    sc.nonlinear = a.model == "nonlinear";
-    sc.tables = need_tables ? lt.tables.get() : nullptr;
-    sc.statics = need_tables ? &lt.statics : nullptr;
-    sc.given = given;
-    sc.diameter_m = D.m;
-    sc.atmosphere = atm.get();
-    sc.inclination_rad = a.inclination_deg * kDeg;
-    sc.entry_altitude_m = a.entry_altitude_m;
-    sc.end_altitude_m = a.end_altitude_m;
-    sc.ld = a.ld;
-    sc.roll_start_s = a.roll_start_s;
-    sc.roll_rate_rad_s = a.roll_rate_deg_s * kDeg;
-    sc.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-    sc.amplitude0_rad = a.amplitude0_deg * kDeg;
-    flown = fly_gemini_xii_pitch(sc);
-    if (sc.nonlinear && !flown.run.reached_end)
-      throw InputError("ld", fmt::format("the capsule does not come down to {:g} km within max_time_s {:g} s",
-                                         a.end_altitude_m / km, a.max_time_s));
-    an = analyse_pitch(flown.run, sc.amplitude0_rad, a.fit_window_s, fixed_times);
+    flown = studies::fly_pitch(scenario);
   }
   const PitchRun& run = flown.run;
-  if (run.clamped_mach.any || run.clamped_damping_mach.any || run.clamped_alpha_rad.any) {
+  const PitchAnalysis& an = flown.analysis;
+  if (!flown.clamps.empty()) {
     std::string w = "tables: ";
-    if (run.clamped_mach.any)
-      w += fmt::format("Mach {:.3g} to {:.3g} lies outside the table's {:g} to {:g}; ", run.clamped_mach.min,
-                       run.clamped_mach.max, lt.tables->mach().front(), lt.tables->mach().back());
-    if (run.clamped_damping_mach.any)
-      w += fmt::format("Mach {:.3g} to {:.3g} lies outside the damping table's {:g} to {:g}; ", run.clamped_damping_mach.min,
-                       run.clamped_damping_mach.max, lt.tables->damping().rows().front().mach,
-                       lt.tables->damping().rows().back().mach);
-    if (run.clamped_alpha_rad.any)
-      w += fmt::format("alpha {:.3g} to {:.3g} deg lies outside the table's {:g} to {:g} deg; ",
-                       run.clamped_alpha_rad.min / kDeg, run.clamped_alpha_rad.max / kDeg,
-                       lt.tables->alpha_rad().front() / kDeg, lt.tables->alpha_rad().back() / kDeg);
+    for (const std::string& c : flown.clamps) w += c + "; ";
     py::module_::import("warnings").attr("warn")(w + "clamped");
   }
-
-  const studies::PitchJsonInputs echo{a.scenario,
-                                      a.model,
-                                      need_tables ? std::optional<std::string>(lt.source) : std::nullopt,
-                                      control,
-                                      vehicle,
-                                      D.m,
-                                      D.source,
-                                      a.roll_rate_deg_s,
-                                      a.ld,
-                                      a.amplitude0_deg};
-  py::dict d = from_json(studies::pitch_summary_json(echo, flown, an, fixed_times));
+  py::dict d = from_json(flown.json);
 
   // The time history: the columns of `capsule pitch --csv` (dynamics::pitch_history_csv), in its units.
   Table h({"t_s", "altitude_km", "V_m_s", "q_Pa", "rho_kg_m3", "mach", "alpha_deg", "alpha_trim_deg", "delta_alpha_deg",
@@ -589,7 +468,7 @@ q_s_kcal_m2s, T_ws_K, range_km, Q_over_k2S_kcal_m2).)doc");
          double roll_start_s, double roll_rate_deg_s, double bc, double mass_kg, std::optional<double> Iy,
          double entry_altitude_m, double end_altitude_m, double inclination_deg, const std::string& atmosphere,
          double output_interval_s, double max_time_s, double fit_window_s) {
-        PitchKw a;
+        studies::PitchScenario a;
         a.model = model;
         a.scenario = scenario;
         a.derivatives = derivatives;
@@ -599,6 +478,7 @@ q_s_kcal_m2s, T_ws_K, range_km, Q_over_k2S_kcal_m2).)doc");
         a.cmq_sum = cmq_sum;
         a.cmq_sum_2VD = cmq_sum_2VD;
         a.diameter_m = diameter_m;
+        a.diameter_source = "diameter_m";
         a.alpha_trim_deg = alpha_trim_deg;
         a.control = control;
         a.control_period_s = control_period_s;
@@ -610,15 +490,15 @@ q_s_kcal_m2s, T_ws_K, range_km, Q_over_k2S_kcal_m2).)doc");
         a.ld = ld;
         a.roll_start_s = roll_start_s;
         a.roll_rate_deg_s = roll_rate_deg_s;
-        a.ballistic_coefficient = bc;
+        a.ballistic_coefficient_m2_kg = bc;
         a.mass_kg = mass_kg;
-        a.Iy = Iy;
+        a.Iy_kg_m2 = Iy;
         a.entry_altitude_m = entry_altitude_m;
         a.end_altitude_m = end_altitude_m;
         a.inclination_deg = inclination_deg;
         a.atmosphere = atmosphere;
-        a.output_interval_s = output_interval_s;
-        a.max_time_s = max_time_s;
+        a.options.output_interval_s = output_interval_s;
+        a.options.max_time_s = max_time_s;
         a.fit_window_s = fit_window_s;
         return pitch(a);
       },
