@@ -2,7 +2,9 @@
 # the pure-Python package around it, laid out in the build tree as <build>/python/capsule/ so
 # that PYTHONPATH=<build>/python imports it, and installed by `cmake --install` into the
 # interpreter's site-packages (CAPSULE_PYTHON_INSTALL_DIR). docs/python.md is its guide.
-pybind11_add_module(_capsule
+# NO_EXTRAS: no link-time optimisation (the libraries it links are not LTO objects, so it buys nothing
+# and slows the link) and no strip.
+pybind11_add_module(_capsule NO_EXTRAS
   src/module.cpp
   src/arrays.cpp
   src/geometry.cpp

@@ -80,10 +80,12 @@ py::dict part_counts(const Mesh& mesh) {
 std::string mesh_repr(const Mesh& mesh) {
   std::ostringstream s;
   s << "<capsule.Mesh: " << mesh.num_vertices() << " vertices, " << mesh.num_triangles() << " triangles";
-  std::string parts;
-  for (const auto& [part, n] : mesh.part_counts())
-    parts += (parts.empty() ? "" : ", ") + std::string(geometry::to_string(part)) + " " + std::to_string(n);
-  if (!parts.empty()) s << " (" << parts << ")";
+  const char* sep = " (";
+  for (const auto& [part, n] : mesh.part_counts()) {
+    s << sep << geometry::to_string(part) << ' ' << n;
+    sep = ", ";
+  }
+  if (!mesh.part_counts().empty()) s << ")";
   s << ">";
   return s.str();
 }

@@ -765,13 +765,19 @@ bool is_prefix(const std::vector<std::string>& a, const std::vector<std::string>
 
 std::string join(const std::vector<std::string>& v, std::string_view sep) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : std::string(sep)) + x;
+  for (const auto& x : v) {
+    if (!s.empty()) s += sep;
+    s += x;
+  }
   return s;
 }
 
 std::string numbers_text(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + fmt::format("{}", x);
+  for (double x : v) {
+    if (!s.empty()) s += ',';
+    s += fmt::format("{}", x);
+  }
   return s;
 }
 
