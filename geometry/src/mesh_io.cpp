@@ -754,10 +754,10 @@ void check_gltf_json(const fs::path& path, std::string_view text) {
   std::vector<bool> is_child(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     const nlohmann::json& node = (*nodes)[i];
-    if (!node.is_object()) continue;
-    const auto c = node.find("children");
-    if (c == node.end() || !c->is_array()) continue;
-    for (const nlohmann::json& k : *c)
+    if (!node.is_object() || !node.contains("children")) continue;
+    const nlohmann::json& c = node["children"];  // present: the const operator[] finds it
+    if (!c.is_array()) continue;
+    for (const nlohmann::json& k : c)
       if (k.is_number_unsigned() && k.get<std::uint64_t>() < n) {
         children[i].push_back(k.get<std::size_t>());
         is_child[k.get<std::size_t>()] = true;
