@@ -48,20 +48,6 @@ namespace {
 
 using aero::NewtonianSolver;
 
-CaseArgs case_args(std::optional<std::string> case_name, std::optional<double> mach, std::optional<double> gamma,
-                   std::optional<std::string> cp_max, std::optional<double> area, std::optional<double> length,
-                   std::string leeward) {
-  CaseArgs a;
-  a.case_name = std::move(case_name);
-  a.mach = mach;
-  a.gamma = gamma;
-  a.cp_max = std::move(cp_max);
-  a.ref_area_m2 = area;
-  a.ref_length_m = length;
-  a.leeward = std::move(leeward);
-  return a;
-}
-
 // The moment reference points: cg_m, else the named case's CG, else the nose.
 std::vector<Eigen::Vector3d> reference_points(py::handle cg_m, const aero::AeroCase& c, bool& many) {
   many = false;

@@ -57,14 +57,7 @@ using nlohmann::json;
 aero::AeroCase case_of(std::optional<double> mach, py::handle cg_m, std::optional<double> area,
                        std::optional<double> length, std::optional<std::string> case_name, std::optional<double> gamma,
                        std::optional<std::string> cp_max, std::string leeward) {
-  CaseArgs a;
-  a.case_name = std::move(case_name);
-  a.mach = mach;
-  a.gamma = gamma;
-  a.cp_max = std::move(cp_max);
-  a.ref_area_m2 = area;
-  a.ref_length_m = length;
-  a.leeward = std::move(leeward);
+  const CaseArgs a = case_args(std::move(case_name), mach, gamma, std::move(cp_max), area, length, std::move(leeward));
   aero::AeroCase c = make_aero_case(a, true);
   if (!cg_m.is_none()) c.ref.point_B = as_vec3(cg_m, "cg_m");
   c.ref.validate();
