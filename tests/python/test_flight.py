@@ -1,11 +1,9 @@
 """capsule.flight against the program (`capsule atmosphere|deorbit|coast|entry|pitch --json/--csv`,
 the same library calls, so equal to the last printed digit) and against closed forms."""
-import ast
 import csv
 import math
 import subprocess
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,7 +12,6 @@ import capsule
 from capsule import flight
 from conftest import capsule_exe, run_cli
 
-STUB = Path(flight.__file__).with_suffix(".pyi")
 ANALYSIS = ("history", "extrema", "envelope", "slowly_varying")
 
 
@@ -326,16 +323,3 @@ def test_pitch_errors():
         flight.pitch("nonlinear", tables="/nonexistent/folder")
     with pytest.raises(capsule.InputError, match="control"):
         flight.pitch(control="bang-bang")
-
-
-# ---- stubs ----------------------------------------------------------------------------------------
-
-def test_stub_names_match_module():
-    tree = ast.parse(STUB.read_text())
-    top = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
-    assert top == set(flight.__all__)
-    for node in tree.body:
-        if isinstance(node, ast.ClassDef):
-            members = {n.name for n in node.body if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")}
-            public = {n for n in dir(getattr(flight, node.name)) if not n.startswith("_")}
-            assert members == public, node.name

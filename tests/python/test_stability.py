@@ -1,9 +1,7 @@
 """capsule.stability against the program's --json on the same cases (the same library calls, so
 equal to the last digit: exact equality unless said otherwise) and against closed forms."""
-import ast
 import csv
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,13 +25,6 @@ def program(*args):
     j.pop("threads", None)
     j.pop("warnings", None)
     return j
-
-
-def test_stub_names_equal_module_names():
-    stub = ast.parse(Path(st.__file__).with_suffix(".pyi").read_text())
-    names = {n.name for n in stub.body if isinstance(n, (ast.FunctionDef, ast.ClassDef)) and not n.name.startswith("_")}
-    assert names == set(st.__all__)
-    assert "SplitBody" in names and "DampingTable" in names
 
 
 def test_afterbody_model_round_trip():

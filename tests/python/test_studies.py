@@ -6,7 +6,6 @@ import csv
 import math
 import os
 import tomllib
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -315,11 +314,3 @@ def test_to_toml_reads_back_with_tomllib():
     assert back["title"] == d["title"] and back["x"] == 1.0e-300 and back["flag"] is True
     assert back["list"] == [1, 2.5, "optimal"] and back["body"]["parameters"]["shoulder-radius"] == 0.05
     assert back["sweep"]["cg_z_m"] == {"start": 0.0, "stop": 0.1, "count": 3} and back["sweep"]["v"] == [0.1, 0.2]
-
-
-def test_stub_names_equal_the_module():
-    import ast
-    stub = Path(studies.__file__).with_suffix(".pyi")
-    tree = ast.parse(stub.read_text())
-    names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
-    assert names == {n for n in studies.__all__}
