@@ -255,8 +255,8 @@ void run_trim(const TrimArgs& a) {
 }  // namespace
 
 void add_aero_commands(CLI::App& app) {
-  auto aa = std::make_shared<AeroArgs>();
-  CLI::App* a = app.add_subcommand("aero", "static aerodynamic coefficients by the modified-Newtonian panel method");
+  const auto [a, aa] =
+      add_command(app, "aero", "static aerodynamic coefficients by the modified-Newtonian panel method", run_aero);
   aa->in.add_to(*a);
   a->add_option("--alpha-deg", aa->alpha_deg, "angles of attack: a,b,c or start:stop:step")->capture_default_str();
   a->add_option("--beta-deg", aa->beta_deg, "sideslip angles: a,b,c or start:stop:step")->capture_default_str();
@@ -269,11 +269,10 @@ void add_aero_commands(CLI::App& app) {
   a->add_option("--table", aa->table, "write an aerodynamic table (Mach x alpha x beta, docs/aero.md) to this CSV");
   a->add_option("--table-mach", aa->table_mach, "Mach numbers of the table: a,b,c or start:stop:step (default: --mach)");
   a->add_option("--vtk", aa->vtk_dir, "write one ParaView surface file (.vtp) per case into this folder");
-  a->add_flag("--json", aa->json, "one JSON object on stdout");
-  a->callback([aa] { run_aero(*aa); });
+  add_json_flag(*a, aa->json);
 
-  auto ta = std::make_shared<TrimArgs>();
-  CLI::App* t = app.add_subcommand("trim", "trim angles (C_m = 0), their stability and static derivatives");
+  const auto [t, ta] =
+      add_command(app, "trim", "trim angles (C_m = 0), their stability and static derivatives", run_trim);
   ta->in.add_to(*t);
   t->add_option("--beta-deg", ta->beta_deg, "sideslip, deg")->capture_default_str();
   t->add_option("--alpha-range-deg", ta->alpha_range_deg, "alpha range A:B, deg")->capture_default_str();
@@ -281,8 +280,7 @@ void add_aero_commands(CLI::App& app) {
                 "afterbody model: newtonian (the panel solver) | reattachment[:turn_deg=N,q_ratio=E,...] | table:FILE "
                 "(the stable trim nearest 0, beta 0)")
       ->capture_default_str();
-  t->add_flag("--json", ta->json, "one JSON object on stdout");
-  t->callback([ta] { run_trim(*ta); });
+  add_json_flag(*t, ta->json);
 }
 
 }  // namespace capsule::cli

@@ -136,6 +136,15 @@ void add_budget_options(CLI::App& app) {
   }
 }
 
+void EntryAltitudes::add_to(CLI::App& cmd, const std::string& entry_description, const std::string& end_description) {
+  cmd.add_option("--entry-altitude-km", entry_km, entry_description)->capture_default_str();
+  cmd.add_option("--end-altitude-km", end_km, end_description)->capture_default_str();
+}
+
+void add_json_flag(CLI::App& cmd, bool& json, const std::string& description) {
+  cmd.add_flag("--json", json, description);
+}
+
 void warn(const std::string& message) {
   if (std::find(warnings().begin(), warnings().end(), message) != warnings().end()) return;
   warnings().push_back(message);

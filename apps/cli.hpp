@@ -2,6 +2,7 @@
 // Shared pieces of the `capsule` program: the exit-code contract of DESIGN.md, the shape
 // and resolution flags every shape-taking command has, and small output helpers.
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -94,6 +95,26 @@ struct Diameter {
 };
 Diameter rate_diameter(const std::optional<double>& given_m, const geometry::Mesh& mesh);
 
+/// --entry-altitude-km and --end-altitude-km of the commands that fly an entry (entry, pitch),
+/// in km as typed.
+struct EntryAltitudes {
+  double entry_km = 90.0;
+  double end_km = 15.0;
+  static constexpr double kMetresPerKm = 1e3;
+
+  /// Registers the two flags on `cmd`, with their defaults shown.
+  void add_to(CLI::App& cmd, const std::string& entry_description, const std::string& end_description);
+  /// Into a scenario of the studies (studies::EntryScenario, studies::PitchScenario): the
+  /// altitudes in metres, and in km as given for the messages.
+  template <class Scenario>
+  void set_on(Scenario& s) const {
+    s.entry_altitude_m = entry_km * kMetresPerKm;
+    s.end_altitude_m = end_km * kMetresPerKm;
+    s.entry_altitude_km_given = entry_km;
+    s.end_altitude_km_given = end_km;
+  }
+};
+
 /// "X,Y,Z" and angle lists in degrees: the case layer's parsers (studies/case.hpp).
 using studies::parse_angle_list_deg;
 using studies::parse_vector3;
@@ -120,6 +141,28 @@ void print_json(const nlohmann::json& j);
 /// are refused as invalid input naming the flag (exit 3). No flag means "the default" by an
 /// empty text, and NaN is no value any flag takes (inf, where a flag takes it, is given as inf).
 void refuse_empty_and_nan_values(CLI::App& app);
+
+/// A command as add_command registers it: the subcommand, to add its flags to, and the values
+/// they fill.
+template <class Args>
+struct Command {
+  CLI::App* app;
+  Args* args;
+};
+
+/// The subcommand `name` of `parent`: its flags fill one Args, which lives as long as the
+/// command, and its callback runs `run` on them once CLI11 has parsed the command line.
+template <class Args>
+Command<Args> add_command(CLI::App& parent, const std::string& name, const std::string& description,
+                          void (*run)(const Args&)) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = parent.add_subcommand(name, description);
+  cmd->callback([args, run] { run(*args); });
+  return {cmd, args.get()};
+}
+
+/// --json on `cmd`: the result as one JSON object on stdout (print_json) instead of the text.
+void add_json_flag(CLI::App& cmd, bool& json, const std::string& description = "one JSON object on stdout");
 
 /// The run budget's flags on the program: --max-rows, --max-files, --max-samples, --max-points
 /// (capsule/common/budget.hpp), each a positive number that replaces its limit.

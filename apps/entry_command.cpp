@@ -22,22 +22,12 @@ using namespace capsule::dynamics;
 
 // ---- entry -------------------------------------------------------------------------------
 
+// The flags: most are the scenario's own fields (studies::fly_entry's names), read into it directly.
 struct EntryArgs {
   OrbitArgs orbit;
-  std::string model = "chapman";
-  double ld = 0.19;
-  double ballistic_coefficient = 1.46045e-3;
-  double entry_altitude_km = 90.0;
-  double end_altitude_km = 15.0;
-  std::optional<double> u_bar, gamma_deg;
-  std::string junction = "u-offset";
-  std::string atmosphere = "exponential";
-  std::string heating = "chapman";
-  double nose_radius_m = 3.658;
-  double emissivity = 0.8;
-  double bank_deg = 0.0;
+  studies::EntryScenario s;
+  EntryAltitudes altitudes;
   std::string aero_table;
-  double mass_kg = aero::GeminiCase::mass_kg;
   std::string csv, plot;
   bool json = false;
 };
@@ -45,33 +35,18 @@ struct EntryArgs {
 // The flags' scenario (studies::fly_entry). The flags' own checks come first, in km and as usage
 // errors where the library's (in metres, for the Python keywords) would not say what was typed.
 studies::EntryScenario scenario_of(const EntryArgs& a) {
-  studies::EntryScenario s;
+  studies::EntryScenario s = a.s;
   s.orbit = a.orbit.orbit();
   s.inclination_rad = a.orbit.inclination_rad();
-  if (!(std::isfinite(a.entry_altitude_km) && a.entry_altitude_km > 0 && a.entry_altitude_km <= 200))
-    throw InputError(fmt::format("--entry-altitude-km: must lie in (0, 200] km, got {}", a.entry_altitude_km));
-  if (!(std::isfinite(a.end_altitude_km) && a.end_altitude_km >= 0 && a.end_altitude_km < a.entry_altitude_km))
-    throw InputError(fmt::format("--end-altitude-km: must lie in [0, entry altitude), got {}", a.end_altitude_km));
-  if (a.u_bar.has_value() != a.gamma_deg.has_value()) throw UsageError("--u-bar and --gamma-deg go together");
-  s.model = a.model;
+  if (!(std::isfinite(a.altitudes.entry_km) && a.altitudes.entry_km > 0 && a.altitudes.entry_km <= 200))
+    throw InputError(fmt::format("--entry-altitude-km: must lie in (0, 200] km, got {}", a.altitudes.entry_km));
+  if (!(std::isfinite(a.altitudes.end_km) && a.altitudes.end_km >= 0 && a.altitudes.end_km < a.altitudes.entry_km))
+    throw InputError(fmt::format("--end-altitude-km: must lie in [0, entry altitude), got {}", a.altitudes.end_km));
+  if (a.s.u_bar.has_value() != a.s.gamma_deg.has_value()) throw UsageError("--u-bar and --gamma-deg go together");
   s.dv_m_s = a.orbit.dv_mps;
   if (a.orbit.phi_deg) s.phi_rad = *a.orbit.phi_deg * kDeg;
-  s.u_bar = a.u_bar;
-  s.gamma_deg = a.gamma_deg;
-  s.entry_altitude_m = a.entry_altitude_km * km;
-  s.end_altitude_m = a.end_altitude_km * km;
-  s.entry_altitude_km_given = a.entry_altitude_km;
-  s.end_altitude_km_given = a.end_altitude_km;
-  s.ld = a.ld;
-  s.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-  s.junction = a.junction;
-  s.atmosphere = a.atmosphere;
-  s.heating = a.heating;
-  s.nose_radius_m = a.nose_radius_m;
-  s.emissivity = a.emissivity;
-  s.bank_deg = a.bank_deg;
+  a.altitudes.set_on(s);
   if (!a.aero_table.empty()) s.aero_table_file = a.aero_table;
-  s.mass_kg = a.mass_kg;
   s.value_text = [](double x) { return fmt::format("{}", x); };
   return s;
 }
@@ -81,9 +56,9 @@ studies::EntryScenario scenario_of(const EntryArgs& a) {
 [[noreturn]] void throw_as_flags(const studies::EntryInputError& e, const EntryArgs& a) {
   const std::string& f = e.field();
   if (f == "junction" || f == "model" || f == "heating") throw UsageError(field_as_flag(f) + ": " + e.message());
-  if (f == "atmosphere" && a.model != "point-mass")
+  if (f == "atmosphere" && a.s.model != "point-mass")
     throw UsageError("--atmosphere: Chapman's equations assume the exponential atmosphere; use --model point-mass for " +
-                     a.atmosphere);
+                     a.s.atmosphere);
   if (f == "ballistic_coefficient_m2_kg") throw InputError("--ballistic-coefficient: " + e.message());
   if (f == "dv_m_s") throw InputError("--dv-mps: " + e.message());
   throw InputError(field_as_flag(f) + ": " + e.message());  // --ld, --u-bar, --gamma-deg, --bank-deg
@@ -111,18 +86,20 @@ void run_entry(const EntryArgs& a) {
       throw InputError("--csv: the folder of '" + a.csv + "' does not exist");
   }
   if (!a.plot.empty())
-    studies::draw_entry_figure(a.plot, rows, fmt::format("{} entry, L/D {:g}, B {:g} m2/kg", a.model, a.ld, a.ballistic_coefficient));
+    studies::draw_entry_figure(
+        a.plot, rows,
+        fmt::format("{} entry, L/D {:g}, B {:g} m2/kg", a.s.model, a.s.ld, a.s.ballistic_coefficient_m2_kg));
   if (!a.csv.empty()) capsule::write_file_atomically(a.csv, studies::entry_history_csv(rows));
   if (a.json) {
     print_json(j);
     return;
   }
   const std::string source =
-      a.aero_table.empty() ? fmt::format("L/D {:g}, B {:g} m^2/kg", a.ld, a.ballistic_coefficient)
+      a.aero_table.empty() ? fmt::format("L/D {:g}, B {:g} m^2/kg", a.s.ld, a.s.ballistic_coefficient_m2_kg)
                            : fmt::format("trimmed aerodynamics of {} (at the top Mach: L/D {:.4f}, B {:.5g} m^2/kg)",
                                          a.aero_table, j["ld"].get<double>(), j["ballistic_coefficient_m2_kg"].get<double>());
-  fmt::print("{} entry from {:g} km (u-bar {:.5f}, gamma {:.4f} deg), {}, to {:g} km\n", a.model, a.entry_altitude_km,
-             u_i, g_i / kDeg, source, a.end_altitude_km);
+  fmt::print("{} entry from {:g} km (u-bar {:.5f}, gamma {:.4f} deg), {}, to {:g} km\n", a.s.model,
+             a.altitudes.entry_km, u_i, g_i / kDeg, source, a.altitudes.end_km);
   if (j["range_frame"] == "inertial")
     fmt::print("  t 90-15 {:.4f} min, range {:.1f} km (inertial)\n", j["t_90_15_min"].get<double>(),
                j["range_90_15_km"].get<double>());
@@ -135,38 +112,38 @@ void run_entry(const EntryArgs& a) {
   if (!j["h_junction_km"].is_null()) fmt::print("  Kepler/Chapman junction at {:.3f} km\n", j["h_junction_km"].get<double>());
   fmt::print("  stagnation heating (R_s {:g} m, eps {:g}): max {:.2f} kcal/(m^2 s), Q/(k2 S) {:.0f} kcal/m^2, max "
              "T_ws {:.0f} K\n",
-             a.nose_radius_m, a.emissivity, j["max_heat_flux_kcal_m2s"].get<double>(),
+             a.s.nose_radius_m, a.s.emissivity, j["max_heat_flux_kcal_m2s"].get<double>(),
              j["total_heat_over_k2S_kcal"].get<double>(), j["max_wall_temperature_K"].get<double>());
 }
 
 }  // namespace
 
 void add_entry_command(CLI::App& app) {
-  auto ea = std::make_shared<EntryArgs>();
-  CLI::App* e = app.add_subcommand("entry", "atmospheric entry: Chapman, Chapman with Earth rotation, point mass (ch. 5)");
+  const auto [e, ea] = add_command(
+      app, "entry", "atmospheric entry: Chapman, Chapman with Earth rotation, point mass (ch. 5)", run_entry);
   ea->orbit.add_to(*e, true);
-  e->add_option("--model", ea->model, "chapman | chapman-rotating | point-mass")->capture_default_str();
-  e->add_option("--ld", ea->ld, "lift-to-drag ratio (Gemini: 0.19; 0 for a rolling capsule)")->capture_default_str();
-  e->add_option("--ballistic-coefficient", ea->ballistic_coefficient, "B = C_D S / (2 m), m^2/kg")->capture_default_str();
-  e->add_option("--entry-altitude-km", ea->entry_altitude_km, "entry interface, km (90 or 120)")->capture_default_str();
-  e->add_option("--end-altitude-km", ea->end_altitude_km, "end of the entry (drogue), km")->capture_default_str();
-  e->add_option("--u-bar", ea->u_bar, "initial u-bar = V/V_c (relative for chapman-rotating); with --gamma-deg");
-  e->add_option("--gamma-deg", ea->gamma_deg, "initial flight-path angle, deg (negative down)");
-  e->add_option("--junction", ea->junction, "Kepler/Chapman junction: r-tilde (r_m = 0.2) | u-offset (u_i - 0.005)")
+  e->add_option("--model", ea->s.model, "chapman | chapman-rotating | point-mass")->capture_default_str();
+  e->add_option("--ld", ea->s.ld, "lift-to-drag ratio (Gemini: 0.19; 0 for a rolling capsule)")->capture_default_str();
+  e->add_option("--ballistic-coefficient", ea->s.ballistic_coefficient_m2_kg, "B = C_D S / (2 m), m^2/kg")
       ->capture_default_str();
-  e->add_option("--atmosphere", ea->atmosphere, "exponential | us76 (point-mass)")->capture_default_str();
-  e->add_option("--heating", ea->heating, "chapman | sutton-graves (point-mass)")->capture_default_str();
-  e->add_option("--nose-radius-m", ea->nose_radius_m, "stagnation-point radius R_s, m (Gemini heat shield: 3.658)")
+  ea->altitudes.add_to(*e, "entry interface, km (90 or 120)", "end of the entry (drogue), km");
+  e->add_option("--u-bar", ea->s.u_bar, "initial u-bar = V/V_c (relative for chapman-rotating); with --gamma-deg");
+  e->add_option("--gamma-deg", ea->s.gamma_deg, "initial flight-path angle, deg (negative down)");
+  e->add_option("--junction", ea->s.junction, "Kepler/Chapman junction: r-tilde (r_m = 0.2) | u-offset (u_i - 0.005)")
       ->capture_default_str();
-  e->add_option("--emissivity", ea->emissivity, "heat-shield emissivity for T_ws (assumed)")->capture_default_str();
-  e->add_option("--bank-deg", ea->bank_deg, "constant bank angle, deg, 0 = lift up (point-mass)")->capture_default_str();
+  e->add_option("--atmosphere", ea->s.atmosphere, "exponential | us76 (point-mass)")->capture_default_str();
+  e->add_option("--heating", ea->s.heating, "chapman | sutton-graves (point-mass)")->capture_default_str();
+  e->add_option("--nose-radius-m", ea->s.nose_radius_m, "stagnation-point radius R_s, m (Gemini heat shield: 3.658)")
+      ->capture_default_str();
+  e->add_option("--emissivity", ea->s.emissivity, "heat-shield emissivity for T_ws (assumed)")->capture_default_str();
+  e->add_option("--bank-deg", ea->s.bank_deg, "constant bank angle, deg, 0 = lift up (point-mass)")
+      ->capture_default_str();
   e->add_option("--aero-table", ea->aero_table,
                 "point-mass: B and L/D at trim per Mach from an aero table (capsule aero table 1)");
-  e->add_option("--mass-kg", ea->mass_kg, "capsule mass with --aero-table, kg (Gemini: 2178)")->capture_default_str();
+  e->add_option("--mass-kg", ea->s.mass_kg, "capsule mass with --aero-table, kg (Gemini: 2178)")->capture_default_str();
   e->add_option("--csv", ea->csv, "write the time history as CSV");
   e->add_option("--plot", ea->plot, "draw altitude-velocity, altitude-time, q-time and heating-time panels (PNG)");
-  e->add_flag("--json", ea->json, "one JSON object on stdout");
-  e->callback([ea] { run_entry(*ea); });
+  add_json_flag(*e, ea->json);
 
 }
 

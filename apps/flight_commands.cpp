@@ -197,32 +197,29 @@ void run_atmosphere(const AtmosphereArgs& a) {
 }  // namespace
 
 void add_flight_commands(CLI::App& app) {
-  auto da = std::make_shared<DeorbitArgs>();
-  CLI::App* d = app.add_subcommand("deorbit", "deorbit by the Euler-Hill equations, checked against Kepler (TR-651 ch. 3)");
+  const auto [d, da] = add_command(
+      app, "deorbit", "deorbit by the Euler-Hill equations, checked against Kepler (TR-651 ch. 3)", run_deorbit);
   da->orbit.add_to(*d);
   d->add_option("--altitudes-km", da->altitudes_km, "altitudes for the Kepler times to altitude, km")->capture_default_str();
-  d->add_flag("--json", da->json, "one JSON object on stdout");
-  d->callback([da] { run_deorbit(*da); });
+  add_json_flag(*d, da->json);
 
-  auto ca = std::make_shared<CoastArgs>();
-  CLI::App* c = app.add_subcommand("coast", "the Kepler coast after the burn, air-relative speed, J2 and two burns (ch. 4)");
+  const auto [c, ca] = add_command(
+      app, "coast", "the Kepler coast after the burn, air-relative speed, J2 and two burns (ch. 4)", run_coast);
   ca->orbit.add_to(*c);
   c->add_option("--altitudes-km", ca->altitudes_km, "altitudes of the table rows, km (default: burn,120,110,100,90,80,0)");
   c->add_flag("--two-burn", ca->two_burn, "the retro impulse split in two burns (sec. 4.1b)");
   c->add_option("--impulse-Ns", ca->impulse_Ns, "total retro impulse, N s (two-burn)")->capture_default_str();
   c->add_option("--mass-kg", ca->mass_kg, "re-entry module mass, kg (two-burn)")->capture_default_str();
   c->add_option("--propellant-kg", ca->propellant_kg, "retro propellant, kg (two-burn)")->capture_default_str();
-  c->add_flag("--json", ca->json, "one JSON object on stdout");
-  c->callback([ca] { run_coast(*ca); });
+  add_json_flag(*c, ca->json);
 
   add_entry_command(app);  // between coast and atmosphere, as before
 
-  auto aa = std::make_shared<AtmosphereArgs>();
-  CLI::App* at = app.add_subcommand("atmosphere", "atmosphere models: U.S. Standard 1976 and the report's exponential");
+  const auto [at, aa] = add_command(
+      app, "atmosphere", "atmosphere models: U.S. Standard 1976 and the report's exponential", run_atmosphere);
   at->add_option("--model", aa->model, "us76 | exponential")->capture_default_str();
   at->add_option("--altitudes-km", aa->altitudes_km, "geometric altitudes, km")->capture_default_str();
-  at->add_flag("--json", aa->json, "one JSON object on stdout");
-  at->callback([aa] { run_atmosphere(*aa); });
+  add_json_flag(*at, aa->json);
 }
 
 }  // namespace capsule::cli

@@ -239,18 +239,15 @@ void add_mesh_commands(CLI::App& app) {
   CLI::App* mesh = app.add_subcommand("mesh", "generate, check, repair and convert meshes");
   mesh->require_subcommand(1);
 
-  auto gen = std::make_shared<GenerateArgs>();
-  CLI::App* g = mesh->add_subcommand("generate", "revolve a parametric shape into a mesh file");
+  const auto [g, gen] = add_command(*mesh, "generate", "revolve a parametric shape into a mesh file", run_generate);
   std::string shape_list;
   for (const auto& p : geometry::shape_presets()) shape_list += (shape_list.empty() ? "" : ", ") + p.name;
   g->add_option("shape", gen->shape, "shape preset: " + shape_list)->required();
   gen->shape_options.add_to(*g);
   g->add_option("-o,--output", gen->output, "output mesh (.stl, .ply, .obj, .glb)")->required();
-  g->add_flag("--json", gen->json, "one JSON object on stdout");
-  g->callback([gen] { run_generate(*gen); });
+  add_json_flag(*g, gen->json);
 
-  auto chk = std::make_shared<CheckArgs>();
-  CLI::App* c = mesh->add_subcommand("check", "check a mesh (CGAL) and compute its mass properties");
+  const auto [c, chk] = add_command(*mesh, "check", "check a mesh (CGAL) and compute its mass properties", run_check);
   c->add_option("file", chk->input, "mesh file (.stl, .obj, .ply, .off, .gltf, .glb)")->required();
   c->add_option("--units", chk->units, "unit of the file's coordinates: m, cm, mm, in, ft")->capture_default_str();
   auto* m = c->add_option("--mass", chk->mass_kg, "total mass, kg");
@@ -259,16 +256,13 @@ void add_mesh_commands(CLI::App& app) {
   c->add_flag("--shell", chk->shell, "thin-shell mass model instead of a uniform solid");
   c->add_flag("--repair", chk->repair, "orient outward, remove degenerate and duplicate faces; needs -o");
   c->add_option("-o,--output", chk->output, "repaired mesh (with --repair)");
-  c->add_flag("--json", chk->json, "one JSON object on stdout");
-  c->callback([chk] { run_check(*chk); });
+  add_json_flag(*c, chk->json);
 
-  auto conv = std::make_shared<ConvertArgs>();
-  CLI::App* v = mesh->add_subcommand("convert", "convert between mesh formats");
+  const auto [v, conv] = add_command(*mesh, "convert", "convert between mesh formats", run_convert);
   v->add_option("input", conv->input, "input mesh")->required();
   v->add_option("output", conv->output, "output mesh (.stl, .ply, .obj, .glb)")->required();
   v->add_option("--units", conv->units, "unit of the input's coordinates: m, cm, mm, in, ft")->capture_default_str();
-  v->add_flag("--json", conv->json, "one JSON object on stdout");
-  v->callback([conv] { run_convert(*conv); });
+  add_json_flag(*v, conv->json);
 
   auto shapes_json = std::make_shared<bool>(false);
   CLI::App* s = mesh->add_subcommand("shapes", "list the shape presets and their parameters");

@@ -26,71 +26,21 @@ constexpr double km = 1e3;
 
 using studies::number_or_null;
 
+// The flags: most are the scenario's own fields (studies::fly_pitch's names), read into it directly.
 struct PitchArgs {
-  std::string scenario = "gemini-xii";
-  std::string model = "linear";
-  std::string derivatives = "report";
-  std::optional<double> damping_bracket_given;  // the report's -2 unless given
-  double damping_bracket() const { return damping_bracket_given.value_or(-2.0); }
-  std::optional<double> cm_alpha, cl_alpha, cmq_sum, cmq_sum_2VD, alpha_trim_deg;
-  std::optional<double> diameter_m;
-  std::string control = "none";
-  double control_period_s = 0.01;
-  double moment_arm_m = 0.0, isp_s = 0.0;
-  double amplitude0_deg = 10.0;
+  studies::PitchScenario s;
   std::string tables;
-  std::string afterbody = "newtonian";
-  double ld = 0.19;
-  double roll_start_s = 170.0, roll_rate_deg_s = 15.0;
-  double ballistic_coefficient = 1.46045e-3;
-  double mass_kg = aero::GeminiCase::mass_kg;
-  std::optional<double> Iy;
-  double entry_altitude_km = 90.0, end_altitude_km = 15.0;
-  double inclination_deg = 30.0;
-  std::string atmosphere = "us76";
-  double output_interval_s = 0.02;
-  double max_time_s = 3600.0;
-  double fit_window_s = 80.0;
+  EntryAltitudes altitudes;
   std::string csv, plot;
   bool json = false;
 };
 
-// The scenario of the flags (studies::fly_pitch's fields are their names, the altitudes in km).
+// The scenario of the flags: the altitudes in km, no --tables the gemini preset built in process.
 studies::PitchScenario scenario_of(const PitchArgs& a) {
-  studies::PitchScenario s;
-  s.scenario = a.scenario;
-  s.model = a.model;
-  s.derivatives = a.derivatives;
-  s.damping_bracket = a.damping_bracket_given;
-  s.cm_alpha = a.cm_alpha;
-  s.cl_alpha = a.cl_alpha;
-  s.cmq_sum = a.cmq_sum;
-  s.cmq_sum_2VD = a.cmq_sum_2VD;
-  s.alpha_trim_deg = a.alpha_trim_deg;
-  s.diameter_m = a.diameter_m;
+  studies::PitchScenario s = a.s;
   s.diameter_source = "--diameter";
-  s.control = a.control;
-  s.control_period_s = a.control_period_s;
-  s.moment_arm_m = a.moment_arm_m;
-  s.isp_s = a.isp_s;
-  s.amplitude0_deg = a.amplitude0_deg;
   if (!a.tables.empty()) s.tables = a.tables;
-  s.afterbody = a.afterbody;
-  s.ld = a.ld;
-  s.roll_start_s = a.roll_start_s;
-  s.roll_rate_deg_s = a.roll_rate_deg_s;
-  s.ballistic_coefficient_m2_kg = a.ballistic_coefficient;
-  s.mass_kg = a.mass_kg;
-  s.Iy_kg_m2 = a.Iy;
-  s.entry_altitude_m = a.entry_altitude_km * km;
-  s.end_altitude_m = a.end_altitude_km * km;
-  s.entry_altitude_km_given = a.entry_altitude_km;
-  s.end_altitude_km_given = a.end_altitude_km;
-  s.inclination_deg = a.inclination_deg;
-  s.atmosphere = a.atmosphere;
-  s.options.output_interval_s = a.output_interval_s;
-  s.options.max_time_s = a.max_time_s;
-  s.fit_window_s = a.fit_window_s;
+  a.altitudes.set_on(s);
   s.value_text = [](double x) { return fmt::format("{}", x); };
   return s;
 }
@@ -100,7 +50,7 @@ studies::PitchScenario scenario_of(const PitchArgs& a) {
 [[noreturn]] void throw_as_flags(const studies::PitchInputError& e, const PitchArgs& a) {
   const std::string& f = e.field();
   if (f == "model") throw UsageError("--model: " + e.message());
-  if (f == "derivatives" && a.derivatives != "report" && a.derivatives != "computed")
+  if (f == "derivatives" && a.s.derivatives != "report" && a.s.derivatives != "computed")
     throw UsageError("--derivatives: " + e.message());
   if (f == "derivatives")
     throw UsageError("--damping-bracket, --cm-alpha, --cl-alpha, --cmq-plus-cmalphadot(-2VD) and --alpha-trim-deg set the "
@@ -109,7 +59,7 @@ studies::PitchScenario scenario_of(const PitchArgs& a) {
     throw UsageError("give one of --damping-bracket, --cmq-plus-cmalphadot and --cmq-plus-cmalphadot-2VD");
   if (f == "ld" && e.message().rfind("the capsule does not come down", 0) == 0)
     throw InputError(fmt::format("--ld: the capsule does not come down to {:g} km within --max-time-s {:g} s",
-                                 a.end_altitude_km, a.max_time_s));
+                                 a.altitudes.end_km, a.s.options.max_time_s));
   if (f == "ballistic_coefficient_m2_kg") throw InputError("--ballistic-coefficient: " + e.message());
   if (f == "diameter_m") throw InputError("--diameter: " + e.message());
   throw InputError(field_as_flag(f) + ": " + e.message());  // --scenario, --amplitude0-deg, --ld, ...
@@ -146,7 +96,7 @@ void run_pitch(const PitchArgs& a) {
   const nlohmann::json& j = flown.json;
   const nlohmann::json& amp = j.at("alpha_amplitude_deg");
 
-  const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.model,
+  const std::string title = fmt::format("Gemini XII pitch motion, {} model, {} derivatives, control {}", a.s.model,
                                         flown.tabulated ? "tabulated" : "report", to_string(control));
   if (!a.plot.empty()) studies::draw_pitch_figure(a.plot, run, an.envelope, an.slowly_varying, title);
   if (!a.csv.empty()) capsule::write_file_atomically(a.csv, pitch_history_csv(run));
@@ -155,8 +105,8 @@ void run_pitch(const PitchArgs& a) {
     return;
   }
   fmt::print("{}\n", title);
-  fmt::print("  from {:g} km to {:.1f} km in {:.1f} s; released {:g} deg off trim\n", a.entry_altitude_km,
-             run.final.altitude_m / km, run.final.time_s, a.amplitude0_deg);
+  fmt::print("  from {:g} km to {:.1f} km in {:.1f} s; released {:g} deg off trim\n", a.altitudes.entry_km,
+             run.final.altitude_m / km, run.final.time_s, a.s.amplitude0_deg);
   fmt::print("  max q {:.0f} Pa at {:.1f} s ({:.2f} km, M {:.2f}): omega_n {:.4f} rad/s, zeta {:.4g}\n",
              mq->dynamic_pressure_Pa, mq->time_s, mq->altitude_m / km, mq->mach, mq->omega_n_rad_s, mq->zeta);
   fmt::print("  amplitude (deg):");
@@ -177,56 +127,60 @@ void run_pitch(const PitchArgs& a) {
 }  // namespace
 
 void add_pitch_command(CLI::App& app) {
-  auto pa = std::make_shared<PitchArgs>();
-  CLI::App* p = app.add_subcommand("pitch", "the pitching motion along the entry, free and controlled (TR-651 sec. 6.3)");
+  const auto [p, pa] = add_command(
+      app, "pitch", "the pitching motion along the entry, free and controlled (TR-651 sec. 6.3)", run_pitch);
   add_threads_option(*p);
-  p->add_option("--scenario", pa->scenario, "gemini-xii")->capture_default_str();
-  p->add_option("--model", pa->model, "linear (6.7)-(6.9) about trim | nonlinear (point mass + (6.3), tables)")
+  p->add_option("--scenario", pa->s.scenario, "gemini-xii")->capture_default_str();
+  p->add_option("--model", pa->s.model, "linear (6.7)-(6.9) about trim | nonlinear (point mass + (6.3), tables)")
       ->capture_default_str();
-  p->add_option("--derivatives", pa->derivatives,
+  p->add_option("--derivatives", pa->s.derivatives,
                 "report (C_m_alpha -0.2, C_L_alpha -1.4, bracket -2; or as given) | computed (from the tables)")
       ->capture_default_str();
-  p->add_option("--damping-bracket", pa->damping_bracket_given,
+  p->add_option("--damping-bracket", pa->s.damping_bracket,
                 "the report's damping bracket (2 zeta omega_n = -(S q/(m V)) x bracket; report: -2)");
-  p->add_option("--cm-alpha", pa->cm_alpha, "linear model: C_m_alpha, per rad (report: -0.2)");
-  p->add_option("--cl-alpha", pa->cl_alpha, "linear model: C_L_alpha, per rad (report: -1.4)");
-  p->add_option("--cmq-plus-cmalphadot", pa->cmq_sum, "linear model: C_mq + C_malphadot, c/V (report's damping: -3.4)");
-  p->add_option("--cmq-plus-cmalphadot-2VD", pa->cmq_sum_2VD,
+  p->add_option("--cm-alpha", pa->s.cm_alpha, "linear model: C_m_alpha, per rad (report: -0.2)");
+  p->add_option("--cl-alpha", pa->s.cl_alpha, "linear model: C_L_alpha, per rad (report: -1.4)");
+  p->add_option("--cmq-plus-cmalphadot", pa->s.cmq_sum,
+                "linear model: C_mq + C_malphadot, c/V (report's damping: -3.4)");
+  p->add_option("--cmq-plus-cmalphadot-2VD", pa->s.cmq_sum_2VD,
                 "linear model: C_mq + C_malphadot in NASA's convention (rates q D/(2V), moments S D), with --diameter");
-  p->add_option("--diameter", pa->diameter_m,
+  p->add_option("--diameter", pa->s.diameter_m,
                 "D of NASA's rate convention, m (default: the damping table's, the in-process mesh's, else 2 c)");
-  p->add_option("--alpha-trim-deg", pa->alpha_trim_deg, "linear model: the trim the motion is about, deg (report: 13)");
-  p->add_option("--control", pa->control, "none | pd:K0:K1 (N m/rad, N m s/rad) | rate-deadband:DEG_S:TORQUE_NM")
+  p->add_option("--alpha-trim-deg", pa->s.alpha_trim_deg,
+                "linear model: the trim the motion is about, deg (report: 13)");
+  p->add_option("--control", pa->s.control, "none | pd:K0:K1 (N m/rad, N m s/rad) | rate-deadband:DEG_S:TORQUE_NM")
       ->capture_default_str();
-  p->add_option("--control-period-s", pa->control_period_s, "rate-deadband: the rate gyro's sampling period, s")
+  p->add_option("--control-period-s", pa->s.control_period_s, "rate-deadband: the rate gyro's sampling period, s")
       ->capture_default_str();
-  p->add_option("--moment-arm-m", pa->moment_arm_m, "thrusters' moment arm, m (with --isp-s: propellant mass)");
-  p->add_option("--isp-s", pa->isp_s, "thrusters' specific impulse, s");
-  p->add_option("--amplitude0-deg", pa->amplitude0_deg, "initial offset from trim at the entry, deg (flight: about 10)")
+  p->add_option("--moment-arm-m", pa->s.moment_arm_m, "thrusters' moment arm, m (with --isp-s: propellant mass)");
+  p->add_option("--isp-s", pa->s.isp_s, "thrusters' specific impulse, s");
+  p->add_option("--amplitude0-deg", pa->s.amplitude0_deg,
+                "initial offset from trim at the entry, deg (flight: about 10)")
       ->capture_default_str();
   p->add_option("--tables", pa->tables, "folder with aero_table.csv (capsule aero --table) and damping_table.csv "
                                         "(capsule derivs --damping-table); default: built from the gemini preset");
-  p->add_option("--afterbody", pa->afterbody, "afterbody model of the in-process damping table")->capture_default_str();
-  p->add_option("--ld", pa->ld, "vertical L/D of the lift-up phase (Gemini XII: 0.19)")->capture_default_str();
-  p->add_option("--roll-start-s", pa->roll_start_s, "the capsule starts rolling (mean L/D 0), s")->capture_default_str();
-  p->add_option("--roll-rate-deg-s", pa->roll_rate_deg_s, "roll rate, deg/s (0: hold 90 deg bank instead)")
+  p->add_option("--afterbody", pa->s.afterbody, "afterbody model of the in-process damping table")
       ->capture_default_str();
-  p->add_option("--ballistic-coefficient", pa->ballistic_coefficient, "B of the report's trajectory, m^2/kg")
+  p->add_option("--ld", pa->s.ld, "vertical L/D of the lift-up phase (Gemini XII: 0.19)")->capture_default_str();
+  p->add_option("--roll-start-s", pa->s.roll_start_s, "the capsule starts rolling (mean L/D 0), s")
       ->capture_default_str();
-  p->add_option("--mass-kg", pa->mass_kg, "mass, kg")->capture_default_str();
-  p->add_option("--Iy", pa->Iy, "pitch moment of inertia, kg m^2 (default m c^2 = 2845)");
-  p->add_option("--entry-altitude-km", pa->entry_altitude_km, "start (t = 0), km")->capture_default_str();
-  p->add_option("--end-altitude-km", pa->end_altitude_km, "end (drogue), km")->capture_default_str();
-  p->add_option("--inclination-deg", pa->inclination_deg, "orbit inclination, deg")->capture_default_str();
-  p->add_option("--atmosphere", pa->atmosphere, "us76 | exponential")->capture_default_str();
-  p->add_option("--output-interval-s", pa->output_interval_s, "history sampling, s")->capture_default_str();
-  p->add_option("--max-time-s", pa->max_time_s, "duration limit of the nonlinear run, s")->capture_default_str();
-  p->add_option("--fit-window-s", pa->fit_window_s, "omega_n fit after max q for (6.24), s (report: 280-360 s)")
+  p->add_option("--roll-rate-deg-s", pa->s.roll_rate_deg_s, "roll rate, deg/s (0: hold 90 deg bank instead)")
+      ->capture_default_str();
+  p->add_option("--ballistic-coefficient", pa->s.ballistic_coefficient_m2_kg, "B of the report's trajectory, m^2/kg")
+      ->capture_default_str();
+  p->add_option("--mass-kg", pa->s.mass_kg, "mass, kg")->capture_default_str();
+  p->add_option("--Iy", pa->s.Iy_kg_m2, "pitch moment of inertia, kg m^2 (default m c^2 = 2845)");
+  pa->altitudes.add_to(*p, "start (t = 0), km", "end (drogue), km");
+  p->add_option("--inclination-deg", pa->s.inclination_deg, "orbit inclination, deg")->capture_default_str();
+  p->add_option("--atmosphere", pa->s.atmosphere, "us76 | exponential")->capture_default_str();
+  p->add_option("--output-interval-s", pa->s.options.output_interval_s, "history sampling, s")->capture_default_str();
+  p->add_option("--max-time-s", pa->s.options.max_time_s, "duration limit of the nonlinear run, s")
+      ->capture_default_str();
+  p->add_option("--fit-window-s", pa->s.fit_window_s, "omega_n fit after max q for (6.24), s (report: 280-360 s)")
       ->capture_default_str();
   p->add_option("--csv", pa->csv, "write the time history as CSV");
   p->add_option("--plot", pa->plot, "draw alpha with its envelope, q and the thrusters (PNG)");
-  p->add_flag("--json", pa->json, "one JSON object on stdout");
-  p->callback([pa] { run_pitch(*pa); });
+  add_json_flag(*p, pa->json);
 }
 
 }  // namespace capsule::cli

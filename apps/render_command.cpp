@@ -165,9 +165,9 @@ void run_render(const RenderArgs& a) {
 }  // namespace
 
 void add_render_command(CLI::App& app) {
-  auto args = std::make_shared<RenderArgs>();
+  const auto [r, args] =
+      add_command(app, "render", "render a pressure map (Cp, wetted fraction or parts) to PNG", run_render);
   args->aero.reference_required = false;  // a picture of Cp needs no reference area or length
-  CLI::App* r = app.add_subcommand("render", "render a pressure map (Cp, wetted fraction or parts) to PNG");
   args->aero.add_to(*r);
   r->add_option("--alpha-deg", args->alpha_deg, "angle of attack, deg")->required();
   r->add_option("--beta-deg", args->beta_deg, "sideslip angle, deg")->capture_default_str();
@@ -190,8 +190,7 @@ void add_render_command(CLI::App& app) {
       ->capture_default_str();
   r->add_option("-o,--output", args->output, "output picture, .png")->required();
   r->add_option("--vtk", args->vtk, "also write the surface with per-cell Cp, wetted fraction, part, normal (.vtp or .vtk)");
-  r->add_flag("--json", args->json, "one JSON object on stdout");
-  r->callback([args] { run_render(*args); });
+  add_json_flag(*r, args->json);
 }
 
 }  // namespace capsule::cli

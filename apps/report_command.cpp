@@ -63,15 +63,15 @@ void run_report(const ReportArgs& a) {
 }  // namespace
 
 void add_report_command(CLI::App& app) {
-  auto ra = std::make_shared<ReportArgs>();
-  CLI::App* r = app.add_subcommand(
-      "report", "an HTML page (index.html) of a results folder: the case, pictures, coefficients, trim, derivatives, "
-                "trajectory, pitch motion and tunnel runs, each number with its unit and source");
+  const auto [r, ra] =
+      add_command(app, "report",
+                  "an HTML page (index.html) of a results folder: the case, pictures, coefficients, trim, derivatives, "
+                  "trajectory, pitch motion and tunnel runs, each number with its unit and source",
+                  run_report);
   r->add_option("RESULTS_DIR", ra->dir, "the folder the other commands wrote their JSON, CSV and PNG files into")->required();
   r->add_option("-o,--output", ra->output, "the page (default RESULTS_DIR/index.html); links stay relative to it");
   r->add_option("--title", ra->title, "the page's title (default: capsule results: FOLDER)");
-  r->add_flag("--json", ra->json, "one JSON object on stdout: index, sections, images, tables");
-  r->callback([ra] { run_report(*ra); });
+  add_json_flag(*r, ra->json, "one JSON object on stdout: index, sections, images, tables");
 }
 
 }  // namespace capsule::cli

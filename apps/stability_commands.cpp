@@ -201,9 +201,10 @@ void run_calibrate(const CalibrateArgs& a) {
 }  // namespace
 
 void add_stability_commands(CLI::App& app) {
-  auto da = std::make_shared<DerivsArgs>();
-  CLI::App* d = app.add_subcommand("derivs", "dynamic derivatives: the split-model experiment, Ericsson's time lag and the "
-                                             "forebody's rotational damping (TR-651 sec. 6.4)");
+  const auto [d, da] = add_command(app, "derivs",
+                                   "dynamic derivatives: the split-model experiment, Ericsson's time lag and the "
+                                   "forebody's rotational damping (TR-651 sec. 6.4)",
+                                   run_derivs);
   da->in.add_to(*d);
   d->add_option("--alpha0-deg", da->alpha0_deg, "angle of attack of the expansion, deg");
   d->add_flag("--at-trim", da->at_trim, "expand about the stable trim under the afterbody model");
@@ -225,17 +226,15 @@ void add_stability_commands(CLI::App& app) {
   d->add_option("--rho", da->rho, "flight condition: density, kg/m^3");
   d->add_option("--mass", da->mass, "flight condition: mass, kg");
   d->add_option("--Iy", da->Iy, "flight condition: pitch inertia about the CG, kg m^2");
-  d->add_flag("--json", da->json, "one JSON object on stdout");
-  d->callback([da] { run_derivs(*da); });
+  add_json_flag(*d, da->json);
 
-  auto ca = std::make_shared<CalibrateArgs>();
-  CLI::App* c = app.add_subcommand("calibrate", "fit the reattachment model to a trim angle (and |L/D|)");
+  const auto [c, ca] =
+      add_command(app, "calibrate", "fit the reattachment model to a trim angle (and |L/D|)", run_calibrate);
   ca->in.add_to(*c);
   c->add_option("--target-trim-deg", ca->target_trim_deg, "trim angle to reproduce, deg")->capture_default_str();
   c->add_option("--target-ld", ca->target_ld, "|L/D| at trim to reproduce (then the turn is fitted too)");
   c->add_option("--turn-deg", ca->turn_deg, "the shear layer's turn when --target-ld is not given, deg")->capture_default_str();
-  c->add_flag("--json", ca->json, "one JSON object on stdout");
-  c->callback([ca] { run_calibrate(*ca); });
+  add_json_flag(*c, ca->json);
 }
 
 }  // namespace capsule::cli

@@ -55,13 +55,7 @@ void run_tunnel(const TunnelArgs& a) {
   if (!(std::isfinite(a.scale) && a.scale > 0 && a.scale <= 1))
     throw InputError(fmt::format("--scale: the model scale F must lie in (0, 1], got {}", a.scale));
   if (!(a.runs >= 1 && a.runs <= 1000)) throw InputError("--runs: must lie in [1, 1000]");
-  wt::TestSectionSpec spec;
-  spec.mach = c.flow.mach;
-  spec.gamma = c.flow.gamma;
-  spec.q_Pa = a.q_Pa;
-  spec.T0_K = a.T0_K;
-  spec.T_K = a.T_K;
-  const wt::TestSection s = wt::test_section(spec);
+  const wt::TestSection s = wt::test_section(c.flow, a.q_Pa, a.T0_K, a.T_K);
 
   // The model at full scale (coefficients do not depend on scale); lengths scale at the edge.
   const geometry::Mesh mesh = a.in.mesh();
@@ -190,8 +184,8 @@ void run_tunnel(const TunnelArgs& a) {
 }  // namespace
 
 void add_tunnel_command(CLI::App& app) {
-  auto ta = std::make_shared<TunnelArgs>();
-  CLI::App* t = app.add_subcommand("tunnel", "the virtual wind tunnel: free- and forced-oscillation tests (TR-651 sec. 6.4)");
+  const auto [t, ta] = add_command(
+      app, "tunnel", "the virtual wind tunnel: free- and forced-oscillation tests (TR-651 sec. 6.4)", run_tunnel);
   t->add_option("method", ta->method, "free | forced")->required();
   ta->in.reference_required = true;
   ta->in.add_to(*t);
@@ -220,8 +214,7 @@ void add_tunnel_command(CLI::App& app) {
   t->add_option("--check-tables", ta->check_tables, "direct mode: compare the tables with the panel model at N random points");
   t->add_option("--csv", ta->csv, "write the wind-on record (t, theta, torque) as CSV");
   t->add_option("--plot", ta->plot, "theta(t) with the fitted envelope (free) or the steady torque and response (forced), PNG");
-  t->add_flag("--json", ta->json, "one JSON object on stdout");
-  t->callback([ta] { run_tunnel(*ta); });
+  add_json_flag(*t, ta->json);
 }
 
 }  // namespace capsule::cli

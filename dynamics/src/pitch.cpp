@@ -420,6 +420,17 @@ PitchRun integrate(const System& sys, const std::array<double, N>& x0, double t0
   return run;
 }
 
+// A sample of either model at time t: the capsule's place on its path, p, and the control torque M.
+PitchSample flight_sample(double t, const FlightPoint& p, double M) {
+  return {.time_s = t,
+          .altitude_m = p.altitude_m,
+          .speed_m_s = p.speed_m_s,
+          .dynamic_pressure_Pa = p.dynamic_pressure_Pa,
+          .density_kg_m3 = p.density_kg_m3,
+          .mach = p.mach,
+          .control_torque_Nm = M};
+}
+
 // The linear model: x = [Delta Gamma, theta, theta-dot, impulse, on-time].
 class LinearSystem {
  public:
@@ -442,13 +453,7 @@ class LinearSystem {
     const FlightPoint p = path_.at(t);
     const PitchDerivatives d = d_(p.mach);
     const PitchCoefficients k = pitch_coefficients(v_, d, p.dynamic_pressure_Pa, p.speed_m_s);
-    PitchSample s;
-    s.time_s = t;
-    s.altitude_m = p.altitude_m;
-    s.speed_m_s = p.speed_m_s;
-    s.dynamic_pressure_Pa = p.dynamic_pressure_Pa;
-    s.density_kg_m3 = p.density_kg_m3;
-    s.mach = p.mach;
+    PitchSample s = flight_sample(t, p, M);
     s.delta_alpha_rad = x[1] - x[0];
     s.alpha_trim_rad = d.alpha_trim_rad;
     s.alpha_rad = d.alpha_trim_rad + s.delta_alpha_rad;
@@ -456,7 +461,6 @@ class LinearSystem {
     s.pitch_rate_rad_s = x[2];
     s.omega_n_rad_s = natural_frequency_rad_s(v_, d, p.dynamic_pressure_Pa);
     s.zeta = damping_ratio(v_, d, p.dynamic_pressure_Pa, p.speed_m_s);
-    s.control_torque_Nm = M;
     return s;
   }
 
@@ -554,18 +558,11 @@ class NonlinearSystem {
 
   PitchSample sample(const X& x, double t, double M) const {
     const Point p = evaluate(x, t, nullptr);
-    PitchSample s;
-    s.time_s = t;
-    s.altitude_m = p.h;
-    s.speed_m_s = p.V;
+    PitchSample s = flight_sample(t, FlightPoint{p.h, p.V, p.q, p.rho, p.mach}, M);
     s.flight_path_rad = p.gamma;
-    s.dynamic_pressure_Pa = p.q;
-    s.density_kg_m3 = p.rho;
-    s.mach = p.mach;
     s.alpha_rad = x[4];
     s.alpha_dot_rad_s = x[5] - p.Gamma_p_dot;
     s.pitch_rate_rad_s = x[5];
-    s.control_torque_Nm = M;
     s.bank_rad = p.sigma;
     if (const auto d = tab_.derivatives(p.mach)) {
       PitchVehicle v = v_;

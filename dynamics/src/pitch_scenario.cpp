@@ -43,17 +43,9 @@ std::function<PitchDerivatives(double)> tabulated_derivatives(const PitchTables&
   if (rows->mach.empty()) throw InputError("tables", "the aerodynamic table has no stable trim at any Mach");
   return [rows](double mach) {
     const Bracket b = bracket(rows->mach, mach);  // clamped: held outside
-    const PitchDerivatives &p = rows->d[b.i0], &q = rows->d[b.i1];
-    if (b.w == 0.0) return p;
-    if (b.w == 1.0) return q;
-    PitchDerivatives d;
-    auto lerp = [w = b.w](double x, double y) { return x + w * (y - x); };
-    d.alpha_trim_rad = lerp(p.alpha_trim_rad, q.alpha_trim_rad);
-    d.Cm_alpha = lerp(p.Cm_alpha, q.Cm_alpha);
-    d.CL_alpha = lerp(p.CL_alpha, q.CL_alpha);
-    d.Cmq_cV = lerp(p.Cmq_cV, q.Cmq_cV);
-    d.Cmalphadot_cV = lerp(p.Cmalphadot_cV, q.Cmalphadot_cV);
-    return d;
+    return interpolate_rows(rows->d[b.i0], rows->d[b.i1], b.w, PitchDerivatives{}, &PitchDerivatives::alpha_trim_rad,
+                            &PitchDerivatives::Cm_alpha, &PitchDerivatives::CL_alpha, &PitchDerivatives::Cmq_cV,
+                            &PitchDerivatives::Cmalphadot_cV);
   };
 }
 

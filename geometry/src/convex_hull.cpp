@@ -214,16 +214,11 @@ ConvexHull::ConvexHull(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.vertices_B.empty()) throw InputError("convex hull: the mesh has no vertices");
   const std::size_t n = mesh.vertices_B.size();
   if (n > std::numeric_limits<std::uint32_t>::max()) throw InputError("convex hull: more than 2^32 vertices");
+  const Bounds b = finite_bounds(mesh, "convex hull");
+  const Eigen::Vector3d &lo = b.min_B, &hi = b.max_B;
   std::vector<Point> input;
   input.reserve(n);
-  Eigen::Vector3d lo = mesh.vertices_B.front(), hi = lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& p = mesh.vertices_B[i];
-    if (!p.allFinite()) throw InputError("convex hull: vertex " + std::to_string(i) + " has a non-finite coordinate");
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    input.emplace_back(p.x(), p.y(), p.z());
-  }
+  for (const Eigen::Vector3d& p : mesh.vertices_B) input.emplace_back(p.x(), p.y(), p.z());
   impl_->diagonal_m = (hi - lo).norm();
   Impl& h = *impl_;
   h.precision = coordinate_precision(mesh);

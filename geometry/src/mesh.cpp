@@ -47,6 +47,13 @@ Bounds bounds(const Mesh& mesh) {
   return b;
 }
 
+Bounds finite_bounds(const Mesh& mesh, const std::string& what) {
+  for (std::size_t i = 0; i < mesh.vertices_B.size(); ++i)
+    if (!mesh.vertices_B[i].allFinite())
+      throw InputError(what + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+  return bounds(mesh);
+}
+
 double max_diameter_normal_to_x_m(const Mesh& mesh) {
   if (mesh.vertices_B.empty()) throw InputError("mesh has no vertices: its diameter is undefined");
   double r2 = 0.0;

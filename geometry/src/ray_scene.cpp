@@ -112,14 +112,8 @@ RayScene::RayScene(const Mesh& mesh, const RaySceneOptions& options) : impl_(std
       if (i >= nv)
         throw InputError("ray scene: triangle " + std::to_string(f) + " refers to vertex " + std::to_string(i) +
                          " of " + std::to_string(nv));
-  Eigen::Vector3d lo = mesh.vertices_B.front(), hi = lo;
-  for (std::size_t i = 0; i < nv; ++i) {
-    const Eigen::Vector3d& p = mesh.vertices_B[i];
-    if (!p.allFinite()) throw InputError("ray scene: vertex " + std::to_string(i) + " has a non-finite coordinate");
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  impl_->scale_m = (hi - lo).norm();
+  const Bounds b = finite_bounds(mesh, "ray scene");
+  impl_->scale_m = (b.max_B - b.min_B).norm();
 
   Impl& s = *impl_;
   s.device = rtcNewDevice(nullptr);

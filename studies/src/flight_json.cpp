@@ -176,6 +176,18 @@ json entry_head(const EntryJsonInputs& in) {
   return j;
 }
 
+// The heating of both entry models: the peak heat flux (a ChapmanSample or EntrySample: where, and
+// the wall temperature there) and the heat load.
+template <class Sample>
+void put_heating(json& j, const Sample& max_heat_flux, double heat_load_J_m2) {
+  j["max_heat_flux_kcal_m2s"] = max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
+  j["max_heat_flux_W_m2"] = max_heat_flux.heat_flux_W_m2;
+  j["h_max_heat_flux_km"] = max_heat_flux.altitude_m / km;
+  j["total_heat_over_k2S_kcal"] = heat_load_J_m2 / kJoulePerKcal;
+  j["heat_load_J_m2"] = heat_load_J_m2;
+  j["max_wall_temperature_K"] = max_heat_flux.wall_temperature_K;
+}
+
 }  // namespace
 
 json entry_json(const EntryJsonInputs& in, const ChapmanResult& c, ChapmanForm form, const std::string& junction) {
@@ -197,12 +209,7 @@ json entry_json(const EntryJsonInputs& in, const ChapmanResult& c, ChapmanForm f
   j["w_bar"] = c.w_bar;
   j["max_decel_g"] = c.max_deceleration.deceleration_m_s2 / kStandardGravity_m_s2;
   j["h_max_decel_km"] = c.max_deceleration.altitude_m / km;
-  j["max_heat_flux_kcal_m2s"] = c.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-  j["max_heat_flux_W_m2"] = c.max_heat_flux.heat_flux_W_m2;
-  j["h_max_heat_flux_km"] = c.max_heat_flux.altitude_m / km;
-  j["total_heat_over_k2S_kcal"] = c.heat_load_J_m2 / kJoulePerKcal;
-  j["heat_load_J_m2"] = c.heat_load_J_m2;
-  j["max_wall_temperature_K"] = c.max_heat_flux.wall_temperature_K;
+  put_heating(j, c.max_heat_flux, c.heat_load_J_m2);
   return j;
 }
 
@@ -233,12 +240,7 @@ json entry_json(const EntryJsonInputs& in, const EntryResult& r, const ReportSeg
   j["max_decel_g"] = r.max_deceleration.drag_deceleration_m_s2 / kStandardGravity_m_s2;
   j["h_max_decel_km"] = r.max_deceleration.altitude_m / km;
   j["max_load_factor_g"] = r.max_deceleration.load_factor_g;
-  j["max_heat_flux_kcal_m2s"] = r.max_heat_flux.heat_flux_W_m2 / kJoulePerKcal;
-  j["max_heat_flux_W_m2"] = r.max_heat_flux.heat_flux_W_m2;
-  j["h_max_heat_flux_km"] = r.max_heat_flux.altitude_m / km;
-  j["total_heat_over_k2S_kcal"] = seg.heat_load_J_m2 / kJoulePerKcal;
-  j["heat_load_J_m2"] = seg.heat_load_J_m2;
-  j["max_wall_temperature_K"] = r.max_heat_flux.wall_temperature_K;
+  put_heating(j, r.max_heat_flux, seg.heat_load_J_m2);
   j["steps"] = r.steps;
   return j;
 }

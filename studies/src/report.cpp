@@ -644,6 +644,12 @@ class Page {
     body_ << "<section id=\"" << id << "\">\n<h2>" << heading << "</h2>\n";
   }
   void end_section() { body_ << "</section>\n"; }
+  // The summaries of `kind`; when there are any, their section (id `kind`) begun under `heading`.
+  std::vector<const Doc*> docs_section(const std::string& kind, const std::string& heading) {
+    std::vector<const Doc*> ds = docs(kind);
+    if (!ds.empty()) begin_section(kind, heading);
+    return ds;
+  }
 
   void table(const std::vector<std::string>& header_html, const std::vector<std::vector<std::string>>& rows,
              const std::string& caption_html = {}) {
@@ -672,6 +678,20 @@ class Page {
     body_ << "></a><figcaption>" << caption_html;
     if (!size) body_ << " <span class=\"warn\">(not a readable PNG)</span>";
     body_ << "</figcaption></figure>\n";
+  }
+  // The pictures `names` in a row of figures, each captioned by its link and `caption_html`.
+  void figures(const std::vector<std::string>& names, const std::string& caption_html = {}) {
+    body_ << "<div class=\"figs\">\n";
+    for (const std::string& n : names) figure(n, link(n) + caption_html);
+    body_ << "</div>\n";
+  }
+  // The pictures beside the summaries `ds` (their .png companions) in a row of figures, each
+  // captioned "PICTURE, the WHAT of SUMMARY".
+  void companion_figures(const std::vector<const Doc*>& ds, const std::string& what) {
+    body_ << "<div class=\"figs\">\n";
+    for (const Doc* d : ds)
+      if (const auto png = companion(*d, ".png")) figure(*png, link(*png) + ", the " + what + " of " + link(d->name));
+    body_ << "</div>\n";
   }
 
   // A table over several summaries: a source column, then one column per pointer (a dash
@@ -833,32 +853,30 @@ void Page::case_section() {
       }
     rows.push_back({quantity, shown, (v.is_number() || v.is_array()) ? unit_html(unit) : std::string(), group, {d.name}});
   };
-  for (const Doc* d : docs("trim")) {
-    add(*d, "body", "/body");
-    add(*d, "Mach number", "/mach");
-    add(*d, "reference area <i>S</i>", "/ref_area_m2");
-    add(*d, "reference length <i>c</i>", "/ref_length_m");
-    add(*d, "moment reference (CG) <i>x</i>, <i>y</i>, <i>z</i>", "/moment_reference_m");
-    add(*d, "ratio of specific heats", "/gamma");
-    add(*d, "Cp<sub>max</sub> law", "/cp_max_law");
-    add(*d, "shadowing", "/shadow");
-    add(*d, "leeward law", "/leeward");
-  }
-  for (const Doc* d : docs("derivs")) {
-    add(*d, "body", "/body");
-    add(*d, "Mach number", "/mach");
-    add(*d, "diameter <i>D</i>", "/D_m");
-    add(*d, "afterbody model", "/afterbody");
-  }
-  for (const Doc* d : docs("calibrate")) add(*d, "afterbody model", "/afterbody");
-  for (const Doc* d : docs("pitch")) {
-    add(*d, "scenario", "/scenario");
-    add(*d, "mass", "/vehicle/mass_kg");
-    add(*d, "pitch inertia <i>I<sub>y</sub></i>", "/vehicle/Iy_kg_m2");
-    add(*d, "reference area <i>S</i>", "/vehicle/ref_area_m2");
-    add(*d, "reference length <i>c</i>", "/vehicle/ref_length_m");
-  }
-  for (const Doc* d : docs("tunnel")) add(*d, "tunnel model scale", "/scale");
+  // Each summary of `kind`, each of `quantities` (the quantity's name and its pointer) in turn.
+  const auto add_all = [&](const std::string& kind, const std::vector<Column>& quantities) {
+    for (const Doc* d : docs(kind))
+      for (const Column& q : quantities) add(*d, q.header_html, q.pointer);
+  };
+  add_all("trim", {{"body", "/body"},
+                   {"Mach number", "/mach"},
+                   {"reference area <i>S</i>", "/ref_area_m2"},
+                   {"reference length <i>c</i>", "/ref_length_m"},
+                   {"moment reference (CG) <i>x</i>, <i>y</i>, <i>z</i>", "/moment_reference_m"},
+                   {"ratio of specific heats", "/gamma"},
+                   {"Cp<sub>max</sub> law", "/cp_max_law"},
+                   {"shadowing", "/shadow"},
+                   {"leeward law", "/leeward"}});
+  add_all(
+      "derivs",
+      {{"body", "/body"}, {"Mach number", "/mach"}, {"diameter <i>D</i>", "/D_m"}, {"afterbody model", "/afterbody"}});
+  add_all("calibrate", {{"afterbody model", "/afterbody"}});
+  add_all("pitch", {{"scenario", "/scenario"},
+                    {"mass", "/vehicle/mass_kg"},
+                    {"pitch inertia <i>I<sub>y</sub></i>", "/vehicle/Iy_kg_m2"},
+                    {"reference area <i>S</i>", "/vehicle/ref_area_m2"},
+                    {"reference length <i>c</i>", "/vehicle/ref_length_m"}});
+  add_all("tunnel", {{"tunnel model scale", "/scale"}});
   if (rows.empty()) return;
   begin_section("case", "The case");
   std::vector<std::vector<std::string>> cells;
@@ -892,9 +910,7 @@ void Page::geometry_section() {
   }
   if (pictures.empty() && meshes.empty()) return;
   begin_section("geometry", "Geometry");
-  body_ << "<div class=\"figs\">\n";
-  for (const std::string& n : pictures) figure(n, link(n));
-  body_ << "</div>\n";
+  figures(pictures);
   if (pictures.empty())
     body_ << "<p class=\"note\">No parts picture in this folder (<code>capsule render MESH --field parts --view side -o "
              "NAME_parts.png</code> draws one).</p>\n";
@@ -924,9 +940,7 @@ void Page::pressure_section() {
   }
   if (maps.empty()) return;
   begin_section("pressure", "Pressure maps");
-  body_ << "<div class=\"figs\">\n";
-  for (const std::string& n : maps) figure(n, link(n) + " (<code>capsule render</code>; title and colour bar in the picture)");
-  body_ << "</div>\n";
+  figures(maps, " (<code>capsule render</code>; title and colour bar in the picture)");
   end_section();
 }
 
@@ -1100,18 +1114,14 @@ void Page::trajectory_section() {
                {"<i>t</i><sub>90-15</sub>", "/t_90_15_min"},
                {"range 90-15 km", "/range_90_15_km"}},
               "the entries, one summary a row (the history of each in its CSV)", ".csv", "history");
-    body_ << "<div class=\"figs\">\n";
-    for (const Doc* d : entry)
-      if (const auto png = companion(*d, ".png")) figure(*png, link(*png) + ", the entry of " + link(d->name));
-    body_ << "</div>\n";
+    companion_figures(entry, "entry");
   }
   end_section();
 }
 
 void Page::pitch_section() {
-  const auto ds = docs("pitch");
+  const auto ds = docs_section("pitch", "Pitching motion along the entry");
   if (ds.empty()) return;
-  begin_section("pitch", "Pitching motion along the entry");
   std::vector<std::pair<double, std::string>> times;
   for (const Doc* d : ds)
     if (d->j.contains("alpha_amplitude_deg") && d->j["alpha_amplitude_deg"].is_object())
@@ -1137,17 +1147,13 @@ void Page::pitch_section() {
   doc_table(ds, cols, "the pitching motion, one summary a row", ".csv", "history");
   body_ << "<p class=\"note\">The amplitudes are the envelope of &alpha; about trim (<code>alpha_amplitude_deg</code>) "
            "at the times given, in s from the entry interface.</p>\n";
-  body_ << "<div class=\"figs\">\n";
-  for (const Doc* d : ds)
-    if (const auto png = companion(*d, ".png")) figure(*png, link(*png) + ", the motion of " + link(d->name));
-  body_ << "</div>\n";
+  companion_figures(ds, "motion");
   end_section();
 }
 
 void Page::tunnel_section() {
-  const auto ds = docs("tunnel");
+  const auto ds = docs_section("tunnel", "The virtual wind tunnel");
   if (ds.empty()) return;
-  begin_section("tunnel", "The virtual wind tunnel");
   doc_table(ds, {{"method", "/method"},
                  {"Mach", "/test_section/mach"},
                  {"<i>q</i>", "/test_section/q_Pa"},
@@ -1161,10 +1167,7 @@ void Page::tunnel_section() {
                  {"forcing frequency", "/frequency_hz"},
                  {"wind-on &omega;", "/omega_on_rad_s"}},
             "the tunnel runs, one summary a row", ".csv", "record");
-  body_ << "<div class=\"figs\">\n";
-  for (const Doc* d : ds)
-    if (const auto png = companion(*d, ".png")) figure(*png, link(*png) + ", the run of " + link(d->name));
-  body_ << "</div>\n";
+  companion_figures(ds, "run");
   end_section();
 }
 
@@ -1185,11 +1188,7 @@ void Page::subfolder_section(const ResultsFolder::Subfolder& sub) {
     else rest.push_back(n);
   }
   if (own_page) body_ << "<p>Its own page: " << link(sub.name + "/index.html") << ".</p>\n";
-  if (!pngs.empty()) {
-    body_ << "<div class=\"figs\">\n";
-    for (const std::string& n : pngs) figure(n, link(n));
-    body_ << "</div>\n";
-  }
+  if (!pngs.empty()) figures(pngs);
   csv_list(csvs);
   for (const std::string& n : jsons) {
     Doc d;
@@ -1229,11 +1228,7 @@ void Page::other_section() {
   }
   if (unknown.empty() && pngs.empty() && csvs.empty() && rest.empty()) return;
   begin_section("other", "Other files");
-  if (!pngs.empty()) {
-    body_ << "<div class=\"figs\">\n";
-    for (const std::string& n : pngs) figure(n, link(n));
-    body_ << "</div>\n";
-  }
+  if (!pngs.empty()) figures(pngs);
   csv_list(csvs);
   for (const Doc* d : unknown) key_value_table(*d, false, 0, source_html(*d));
   if (!rest.empty()) {

@@ -42,6 +42,16 @@ TestSection test_section(const TestSectionSpec& spec) {
   return s;
 }
 
+TestSection test_section(const aero::FlowCondition& flow, double q_Pa, double T0_K, const std::optional<double>& T_K) {
+  TestSectionSpec spec;
+  spec.mach = flow.mach;
+  spec.gamma = flow.gamma;
+  spec.q_Pa = q_Pa;
+  spec.T0_K = T0_K;
+  spec.T_K = T_K;
+  return test_section(spec);
+}
+
 std::ostream& operator<<(std::ostream& os, const TestSection& s) {
   return os << "TestSection{M " << s.mach << ", q " << s.q_Pa << " Pa, p " << s.p_Pa << " Pa, T " << s.T_K << " K, V "
             << s.V_m_s << " m/s, rho " << s.rho_kg_m3 << " kg/m^3, Re/m " << s.reynolds_per_m << "}";

@@ -70,6 +70,21 @@ Reference parse_reference_line(const std::string& line, const std::string& at_li
   return ref;
 }
 
+void TableComments::read(const std::string& line, std::string_view magic_line, const std::string& at_line) {
+  if (line.rfind(magic_line, 0) == 0) magic = true;
+  if (line.rfind("# ref_area_m2 = ", 0) == 0) {
+    ref = parse_reference_line(line, at_line);
+    have_ref = true;
+  }
+  if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
+}
+
+void TableComments::check_reference(const std::string& where) const {
+  if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
+      !ref.point_B.allFinite())
+    throw InputError(where + ": the reference area and length must be positive and the moment reference finite");
+}
+
 Eigen::Vector3d transfer_moment(const Eigen::Vector3d& M_o, const Eigen::Vector3d& F, const Eigen::Vector3d& o,
                                 const Eigen::Vector3d& p) {
   return M_o + (o - p).cross(F);

@@ -1,11 +1,13 @@
 #include "capsule/aero/flow.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/common/names.hpp"
 
 namespace capsule::aero {
 
@@ -77,12 +79,9 @@ FlowCondition with_cp_max_law(FlowCondition flow, std::string_view text) {
 std::string mach_text(double mach) { return std::isinf(mach) ? "inf" : rounded_text(mach); }
 
 std::string to_string(CpMaxLaw law) {
-  switch (law) {
-    case CpMaxLaw::newtonian: return "newtonian";
-    case CpMaxLaw::modified: return "modified";
-    case CpMaxLaw::given: return "given";
-  }
-  return "given";
+  static constexpr std::array<Named<CpMaxLaw>, 3> kNames{
+      {{CpMaxLaw::newtonian, "newtonian"}, {CpMaxLaw::modified, "modified"}, {CpMaxLaw::given, "given"}}};
+  return name_of(law, kNames, "given");
 }
 
 std::ostream& operator<<(std::ostream& os, const FlowCondition& f) {

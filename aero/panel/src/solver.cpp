@@ -30,21 +30,38 @@ namespace {
 constexpr int kLanes = 8;
 constexpr std::size_t kBlock = 512;
 
-struct LaneSums {
-  alignas(32) float px[kLanes]{}, py[kLanes]{}, pz[kLanes]{};
+// Per lane, the sums of a weight times the panels' normals n and times their r x n.
+struct LaneVectors {
+  alignas(32) float nx[kLanes]{}, ny[kLanes]{}, nz[kLanes]{};
   alignas(32) float mx[kLanes]{}, my[kLanes]{}, mz[kLanes]{};
-  alignas(32) float wx[kLanes]{}, wy[kLanes]{}, wz[kLanes]{};
-  alignas(32) float qx[kLanes]{}, qy[kLanes]{}, qz[kLanes]{};
+  // Lane j adds panel p weighted by w (n and r x n of P's columns).
+  void add(int j, float w, const float* n_x, const float* n_y, const float* n_z, const float* r_x, const float* r_y,
+           const float* r_z, std::size_t p) {
+    nx[j] += w * n_x[p];
+    ny[j] += w * n_y[p];
+    nz[j] += w * n_z[p];
+    mx[j] += w * r_x[p];
+    my[j] += w * r_y[p];
+    mz[j] += w * r_z[p];
+  }
+  // Lane j's sums into `vector` and `moment`.
+  void flush(int j, Eigen::Vector3d& vector, Eigen::Vector3d& moment) const {
+    vector += Eigen::Vector3d(nx[j], ny[j], nz[j]);
+    moment += Eigen::Vector3d(mx[j], my[j], mz[j]);
+  }
+};
+
+struct LaneSums {
+  LaneVectors pressure;  // weight A (v.n)^2
+  LaneVectors wetted;    // weight A
   alignas(32) float wa[kLanes]{};
   alignas(32) float nf[kLanes]{};
 };
 
 void flush(LaneSums& s, PartGeometry& g, double& facing) {
   for (int j = 0; j < kLanes; ++j) {
-    g.pressure_vector += Eigen::Vector3d(s.px[j], s.py[j], s.pz[j]);
-    g.pressure_moment += Eigen::Vector3d(s.mx[j], s.my[j], s.mz[j]);
-    g.wetted_vector += Eigen::Vector3d(s.wx[j], s.wy[j], s.wz[j]);
-    g.wetted_moment += Eigen::Vector3d(s.qx[j], s.qy[j], s.qz[j]);
+    s.pressure.flush(j, g.pressure_vector, g.pressure_moment);
+    s.wetted.flush(j, g.wetted_vector, g.wetted_moment);
     g.wetted_area_m2 += s.wa[j];
     facing += s.nf[j];
   }
@@ -66,18 +83,8 @@ void facing_pass(const Panels& P, std::size_t begin, std::size_t end, float vx, 
       const float f = sn > 0.0f ? 1.0f : 0.0f;
       const float a0 = A[p] * f;
       const float a2 = a0 * sn * sn;
-      s.px[j] += a2 * nx[p];
-      s.py[j] += a2 * ny[p];
-      s.pz[j] += a2 * nz[p];
-      s.mx[j] += a2 * rx[p];
-      s.my[j] += a2 * ry[p];
-      s.mz[j] += a2 * rz[p];
-      s.wx[j] += a0 * nx[p];
-      s.wy[j] += a0 * ny[p];
-      s.wz[j] += a0 * nz[p];
-      s.qx[j] += a0 * rx[p];
-      s.qy[j] += a0 * ry[p];
-      s.qz[j] += a0 * rz[p];
+      s.pressure.add(j, a2, nx, ny, nz, rx, ry, rz, p);
+      s.wetted.add(j, a0, nx, ny, nz, rx, ry, rz, p);
       s.wa[j] += a0;
       s.nf[j] += f;
     }

@@ -19,9 +19,23 @@ void set_message(char* message, std::size_t size, const char* text) {
   std::snprintf(message, size, "%s", text);
 }
 
+// An entry point's body run so that no exception crosses the C boundary: its result, or 1 with the
+// exception's text in `message` (`unknown` for one that is no std::exception).
+template <class Body>
+int guarded(char* message, std::size_t message_size, const char* unknown, const Body& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    set_message(message, message_size, e.what());
+  } catch (...) {
+    set_message(message, message_size, unknown);
+  }
+  return 1;
+}
+
 int encode_png(const std::uint8_t* bgr, int width, int height, capsule_png_sink sink, void* context, char* message,
                std::size_t message_size) {
-  try {
+  return guarded(message, message_size, "unknown error in the PNG encoder", [&] {
     if (bgr == nullptr || width <= 0 || height <= 0 || sink == nullptr) {
       set_message(message, message_size, "no picture to encode");
       return 1;
@@ -38,17 +52,12 @@ int encode_png(const std::uint8_t* bgr, int width, int height, capsule_png_sink 
       return 1;
     }
     return 0;
-  } catch (const std::exception& e) {
-    set_message(message, message_size, e.what());
-  } catch (...) {
-    set_message(message, message_size, "unknown error in the PNG encoder");
-  }
-  return 1;
+  });
 }
 
 int decode_bgr(const std::uint8_t* data, std::size_t size, capsule_png_alloc alloc, void* context, char* message,
                std::size_t message_size) {
-  try {
+  return guarded(message, message_size, "unknown error in the image decoder", [&] {
     if (data == nullptr || size == 0 || alloc == nullptr) {
       set_message(message, message_size, "empty file");
       return 1;
@@ -75,12 +84,7 @@ int decode_bgr(const std::uint8_t* data, std::size_t size, capsule_png_alloc all
     const std::size_t row = static_cast<std::size_t>(m.cols) * 3;
     for (int y = 0; y < m.rows; ++y) std::memcpy(out + static_cast<std::size_t>(y) * row, m.ptr<std::uint8_t>(y), row);
     return 0;
-  } catch (const std::exception& e) {
-    set_message(message, message_size, e.what());
-  } catch (...) {
-    set_message(message, message_size, "unknown error in the image decoder");
-  }
-  return 1;
+  });
 }
 
 const capsule_png_codec kCodec = {CAPSULE_PNG_CODEC_ABI, &encode_png, &decode_bgr};

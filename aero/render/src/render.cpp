@@ -20,6 +20,7 @@
 #include "capsule/common/atomic_file.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/common/input_file.hpp"
+#include "capsule/common/names.hpp"
 #include "capsule/geometry/ray_scene.hpp"
 #include "capsule/geometry/transform.hpp"
 #include "png_codec.hpp"
@@ -108,50 +109,46 @@ cv::Scalar scalar(const Bgr& c) { return cv::Scalar(c[0], c[1], c[2]); }
 
 // ---- names ---------------------------------------------------------------------------
 
+namespace {
+
+// Each value's names, in any case; the first is the one printed.
+constexpr std::array<Named<RenderView>, 4> kViewNames{
+    {{RenderView::freestream, "freestream"}, {RenderView::freestream, "free-stream"}, {RenderView::side, "side"},
+     {RenderView::oblique, "oblique"}}};
+constexpr std::array<Named<Projection>, 3> kProjectionNames{
+    {{Projection::orthographic, "orthographic"}, {Projection::orthographic, "ortho"},
+     {Projection::perspective, "perspective"}}};
+constexpr std::array<Named<RenderField>, 5> kFieldNames{
+    {{RenderField::cp, "cp"}, {RenderField::wetted_fraction, "wetted-fraction"},
+     {RenderField::wetted_fraction, "wetted_fraction"}, {RenderField::parts, "parts"}, {RenderField::parts, "part"}}};
+constexpr std::array<Named<ColorMap>, 2> kColorMapNames{{{ColorMap::turbo, "turbo"}, {ColorMap::viridis, "viridis"}}};
+
+// The value `text` names (in any case); InputError of `field` for another text, with the choices.
+template <class E, std::size_t N>
+E parse_name(std::string_view text, const std::array<Named<E>, N>& names, std::string_view field,
+             const std::string& what, const std::string& choices) {
+  if (const std::optional<E> v = value_named(lower(text), names)) return *v;
+  throw InputError(field, "unknown " + what + " '" + std::string(text) + "' (use " + choices + ")");
+}
+
+}  // namespace
+
 RenderView parse_render_view(std::string_view text) {
-  const std::string t = lower(text);
-  if (t == "freestream" || t == "free-stream") return RenderView::freestream;
-  if (t == "side") return RenderView::side;
-  if (t == "oblique") return RenderView::oblique;
-  throw InputError("view", "unknown view '" + std::string(text) + "' (use freestream, side or oblique)");
+  return parse_name(text, kViewNames, "view", "view", "freestream, side or oblique");
 }
 Projection parse_projection(std::string_view text) {
-  const std::string t = lower(text);
-  if (t == "ortho" || t == "orthographic") return Projection::orthographic;
-  if (t == "perspective") return Projection::perspective;
-  throw InputError("projection", "unknown projection '" + std::string(text) + "' (use ortho or perspective)");
+  return parse_name(text, kProjectionNames, "projection", "projection", "ortho or perspective");
 }
 RenderField parse_render_field(std::string_view text) {
-  const std::string t = lower(text);
-  if (t == "cp") return RenderField::cp;
-  if (t == "wetted-fraction" || t == "wetted_fraction") return RenderField::wetted_fraction;
-  if (t == "parts" || t == "part") return RenderField::parts;
-  throw InputError("field", "unknown field '" + std::string(text) + "' (use cp, wetted-fraction or parts)");
+  return parse_name(text, kFieldNames, "field", "field", "cp, wetted-fraction or parts");
 }
 ColorMap parse_colormap(std::string_view text) {
-  const std::string t = lower(text);
-  if (t == "turbo") return ColorMap::turbo;
-  if (t == "viridis") return ColorMap::viridis;
-  throw InputError("colormap", "unknown colour map '" + std::string(text) + "' (use turbo or viridis)");
+  return parse_name(text, kColorMapNames, "colormap", "colour map", "turbo or viridis");
 }
-std::string to_string(RenderView v) {
-  switch (v) {
-    case RenderView::freestream: return "freestream";
-    case RenderView::side: return "side";
-    case RenderView::oblique: return "oblique";
-  }
-  return "?";
-}
-std::string to_string(Projection p) { return p == Projection::orthographic ? "orthographic" : "perspective"; }
-std::string to_string(RenderField f) {
-  switch (f) {
-    case RenderField::cp: return "cp";
-    case RenderField::wetted_fraction: return "wetted-fraction";
-    case RenderField::parts: return "parts";
-  }
-  return "?";
-}
-std::string to_string(ColorMap c) { return c == ColorMap::turbo ? "turbo" : "viridis"; }
+std::string to_string(RenderView v) { return name_of(v, kViewNames, "?"); }
+std::string to_string(Projection p) { return name_of(p, kProjectionNames, "perspective"); }
+std::string to_string(RenderField f) { return name_of(f, kFieldNames, "?"); }
+std::string to_string(ColorMap c) { return name_of(c, kColorMapNames, "viridis"); }
 
 // ---- camera --------------------------------------------------------------------------
 

@@ -118,10 +118,16 @@ CellArrays by_triangle(const geometry::Mesh& mesh, const Panels& panels, std::sp
   return c;
 }
 
+// An empty text with room for a file of `mesh` in ASCII (about 160 characters a cell, 60 a point).
+std::string text_with_room_for(const geometry::Mesh& mesh) {
+  std::string s;
+  s.reserve(mesh.num_triangles() * 160 + mesh.num_vertices() * 60 + 4096);
+  return s;
+}
+
 std::string xml_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkCaseInfo& info) {
   const std::size_t nf = mesh.num_triangles(), nv = mesh.num_vertices();
-  std::string s;
-  s.reserve(nf * 160 + nv * 60 + 4096);
+  std::string s = text_with_room_for(mesh);
   s += "<?xml version=\"1.0\"?>\n";
   s += "<!-- capsule surface results";
   if (!info.title.empty()) s += ": " + comment_safe(info.title);
@@ -171,8 +177,7 @@ std::string xml_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkC
 
 std::string legacy_text(const geometry::Mesh& mesh, const CellArrays& c, const VtkCaseInfo& info) {
   const std::size_t nf = mesh.num_triangles(), nv = mesh.num_vertices();
-  std::string s;
-  s.reserve(nf * 160 + nv * 60 + 4096);
+  std::string s = text_with_room_for(mesh);
   s += "# vtk DataFile Version 3.0\n";
   // The header: one line of at most 256 characters.
   std::string header = "capsule surface; part: " + part_list();

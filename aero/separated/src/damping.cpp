@@ -135,20 +135,11 @@ DampingRow DampingTable::at(double mach, bool* clamped) const {
   if (!std::isfinite(mach)) throw InputError("damping table lookup at a non-finite Mach number (" + number_text(mach) + ")");
   const Bracket k = bracket(mach_, mach);
   if (clamped) *clamped = k.clamped;
-  const DampingRow& a = rows_[k.i0];
-  const DampingRow& b = rows_[k.i1];
   // At or beyond an end the end row itself, bit for bit.
-  if (k.w == 0.0) return a;
-  if (k.w == 1.0) return b;
-  auto lerp = [w = k.w](double x0, double x1) { return x0 + w * (x1 - x0); };
   DampingRow r;
   r.mach = mach;
-  r.alpha_trim_rad = lerp(a.alpha_trim_rad, b.alpha_trim_rad);
-  r.CL_alpha = lerp(a.CL_alpha, b.CL_alpha);
-  r.Cm_alpha = lerp(a.Cm_alpha, b.Cm_alpha);
-  r.Cmq_cV = lerp(a.Cmq_cV, b.Cmq_cV);
-  r.Cmalphadot_cV = lerp(a.Cmalphadot_cV, b.Cmalphadot_cV);
-  return r;
+  return interpolate_rows(rows_[k.i0], rows_[k.i1], k.w, r, &DampingRow::alpha_trim_rad, &DampingRow::CL_alpha,
+                          &DampingRow::Cm_alpha, &DampingRow::Cmq_cV, &DampingRow::Cmalphadot_cV);
 }
 
 void DampingTable::write(const std::filesystem::path& path) const {
@@ -184,19 +175,15 @@ void DampingTable::write(const std::filesystem::path& path) const {
 DampingTable DampingTable::read(const std::filesystem::path& path) {
   std::istringstream in(read_input_file(path, "damping table", kMaxTableFileBytes));
   const std::string where = "damping table '" + path.string() + "'";
-  Reference ref;
-  std::string afterbody, description, diameter_source;
+  TableComments head;
+  std::string afterbody, diameter_source;
   std::optional<double> diameter;
-  bool magic = false, have_ref = false, have_header = false;
+  bool have_header = false;
   std::vector<DampingRow> rows;
   for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
     if (line[0] == '#') {
-      if (line.rfind(kDampingTableMagic, 0) == 0) magic = true;
-      if (line.rfind("# ref_area_m2 = ", 0) == 0) {
-        ref = parse_reference_line(line, at_line);
-        have_ref = true;
-      }
+      head.read(line, kDampingTableMagic, at_line);
       if (line.rfind("# afterbody = ", 0) == 0) afterbody = line.substr(14);
       if (line.rfind("# diameter_m = ", 0) == 0) {
         const std::string rest = line.substr(15);
@@ -206,11 +193,10 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
         diameter = D;
         if (open != std::string::npos && rest.back() == ')') diameter_source = rest.substr(open + 2, rest.size() - open - 3);
       }
-      if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
       return;
     }
     if (!have_header) {
-      if (!magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line before the data)");
+      if (!head.magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line before the data)");
       if (line != kHeader) throw InputError(at_line + ": unexpected header row (expected '" + kHeader + "')");
       have_header = true;
       return;
@@ -230,15 +216,13 @@ DampingTable DampingTable::read(const std::filesystem::path& path) {
       throw InputError(at_line + ": Cmq_plus_Cmalphadot_cV " + f[6] + " is not Cmq_cV + Cmalphadot_cV");
     rows.push_back(r);
   });
-  if (!magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line)");
-  if (!have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
-  if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
-      !ref.point_B.allFinite())
-    throw InputError(where + ": the reference area and length must be positive and the moment reference finite");
+  if (!head.magic) throw InputError(where + ": not a capsule damping table (no '" + std::string(kDampingTableMagic) + "' line)");
+  if (!head.have_ref) throw InputError(where + ": no reference line ('# ref_area_m2 = S, ref_length_m = c, moment_ref_m = x y z')");
+  head.check_reference(where);
   if (!have_header) throw InputError(where + ": no header row ('" + kHeader + "')");
   if (rows.empty()) throw InputError(where + ": no data rows");
-  DampingTable t(std::move(rows), ref, afterbody);
-  t.description = description;
+  DampingTable t(std::move(rows), head.ref, afterbody);
+  t.description = head.description;
   t.diameter_m = diameter;
   t.diameter_source = diameter_source;
   return t;

@@ -64,6 +64,29 @@ std::array<Load, kNumParts> part_loads(const Panels& P, const ShadowMask& mask, 
   return out;
 }
 
+// The result of the parts' loads over q, `sums` (a part without panels has none): the parts'
+// coefficients and their total, and the wetted share of the area by the panels' wetted fractions
+// `w` (float or double).
+template <class Fractions>
+AeroResult result_of_part_loads(const Panels& P, const std::array<Load, kNumParts>& sums, const Fractions& w,
+                                const AeroCase& c, const Attitude& at, double cpm) {
+  AeroResult r;
+  r.attitude = at;
+  r.mach = c.flow.mach;
+  r.cp_max = cpm;
+  for (std::size_t k = 0; k < kNumParts; ++k) {
+    if (P.part_begin[k + 1] == P.part_begin[k]) continue;
+    r.parts[k] = make_coefficients(sums[k].F, sums[k].M, at, c.ref);
+    r.F_over_q_B += sums[k].F;
+    r.M_nose_over_q_B += sums[k].M;
+  }
+  r.total = make_coefficients(r.F_over_q_B, r.M_nose_over_q_B, at, c.ref);
+  double wetted = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) wetted += double(w[i]) * P.area_m2[i];
+  r.wetted_fraction = P.total_area_m2 > 0.0 ? wetted / P.total_area_m2 : 0.0;
+  return r;
+}
+
 void validate(const AeroCase& c) {
   c.flow.validate();
   c.ref.validate();
@@ -195,23 +218,7 @@ AeroResult evaluate_pitching(const NewtonianSolver& solver, const ShadowMask& ma
     return l;
   };
   const std::array<Load, kNumParts> sums = part_loads(P, mask, load);
-
-  AeroResult r;
-  r.attitude = at;
-  r.mach = c.flow.mach;
-  r.cp_max = cpm;
-  for (std::size_t k = 0; k < kNumParts; ++k) {
-    if (P.part_begin[k + 1] == P.part_begin[k]) continue;
-    r.parts[k] = make_coefficients(sums[k].F, sums[k].M, at, c.ref);
-    r.F_over_q_B += sums[k].F;
-    r.M_nose_over_q_B += sums[k].M;
-  }
-  r.total = make_coefficients(r.F_over_q_B, r.M_nose_over_q_B, at, c.ref);
-  const std::vector<float> w = mask.wetted_fraction(P);
-  double wetted = 0.0;
-  for (std::size_t i = 0; i < P.size(); ++i) wetted += double(w[i]) * P.area_m2[i];
-  r.wetted_fraction = P.total_area_m2 > 0.0 ? wetted / P.total_area_m2 : 0.0;
-  return r;
+  return result_of_part_loads(P, sums, mask.wetted_fraction(P), c, at, cpm);
 }
 
 AeroResult evaluate_pitching_moving_shadow(const NewtonianSolver& solver, const AeroCase& c, const Attitude& at,
@@ -361,28 +368,18 @@ AeroResult evaluate_pitching_moving_shadow(const NewtonianSolver& solver, const 
     }
     return l;
   };
-  AeroResult r;
-  r.attitude = at;
-  r.mach = c.flow.mach;
-  r.cp_max = cpm;
+  std::array<Load, kNumParts> sums;
   for (std::size_t k = 0; k < kNumParts; ++k) {
     if (P.part_begin[k + 1] == P.part_begin[k]) continue;
-    const Load sum = tbb::parallel_deterministic_reduce(
+    sums[k] = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<std::size_t>(P.part_begin[k], P.part_begin[k + 1], kGrain), Load{},
         [&](const tbb::blocked_range<std::size_t>& range, Load acc) {
           for (std::size_t i = range.begin(); i != range.end(); ++i) acc += load(i);
           return acc;
         },
         [](Load a, const Load& b) { return a += b; });
-    r.parts[k] = make_coefficients(sum.F, sum.M, at, c.ref);
-    r.F_over_q_B += sum.F;
-    r.M_nose_over_q_B += sum.M;
   }
-  r.total = make_coefficients(r.F_over_q_B, r.M_nose_over_q_B, at, c.ref);
-  double wetted = 0.0;
-  for (std::size_t i = 0; i < P.size(); ++i) wetted += w[i] * P.area_m2[i];
-  r.wetted_fraction = P.total_area_m2 > 0.0 ? wetted / P.total_area_m2 : 0.0;
-  return r;
+  return result_of_part_loads(P, sums, w, c, at, cpm);
 }
 
 AeroResult evaluate_pitching_moving_shadow(const NewtonianSolver& solver, const AeroCase& c, const Attitude& at,

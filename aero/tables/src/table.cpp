@@ -137,9 +137,7 @@ void AeroTable::write(const std::filesystem::path& path) const {
 AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   std::istringstream in(read_input_file(path, "aero table", kMaxTableFileBytes));
   const std::string where = "aero table '" + path.string() + "'";
-  Reference ref;
-  bool magic = false, have_ref = false;
-  std::string description;
+  TableComments head;
   std::vector<std::string> header;
   struct Row {
     double m, a, b;
@@ -150,12 +148,7 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   for_each_csv_line(in, [&](int lineno, const std::string& line) {
     const std::string at_line = where + " line " + std::to_string(lineno);
     if (line[0] == '#') {
-      if (line.rfind(kAeroTableMagic, 0) == 0) magic = true;
-      if (line.rfind("# ref_area_m2 = ", 0) == 0) {
-        ref = parse_reference_line(line, at_line);
-        have_ref = true;
-      }
-      if (line.rfind("# description = ", 0) == 0) description = line.substr(16);
+      head.read(line, kAeroTableMagic, at_line);
       return;
     }
     if (header.empty()) {
@@ -178,11 +171,9 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
     for (std::size_t j = 0; j < kNumCoefs; ++j) r.v[j] = parse_csv_number(f[4 + j], at_line);
     rows.push_back(r);
   });
-  if (!magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
-  if (!have_ref) throw InputError(where + ": no reference line");
-  if (!(ref.area_m2 > 0.0) || !(ref.length_m > 0.0) || !std::isfinite(ref.area_m2) || !std::isfinite(ref.length_m) ||
-      !ref.point_B.allFinite())
-    throw InputError(where + ": the reference area and length must be positive and the moment reference finite");
+  if (!head.magic) throw InputError(where + ": not a capsule aero table (no '# capsule aero table 1' line)");
+  if (!head.have_ref) throw InputError(where + ": no reference line");
+  head.check_reference(where);
   if (rows.empty()) throw InputError(where + ": no data rows");
   std::vector<double> M, A, B;
   std::array<bool, kNumParts> parts{};
@@ -200,8 +191,8 @@ AeroTable AeroTable::read_csv(const std::filesystem::path& path) {
   uniq(M);
   uniq(A);
   uniq(B);
-  AeroTable t(M, A, B, ref, parts);
-  t.description = description;
+  AeroTable t(M, A, B, head.ref, parts);
+  t.description = head.description;
   std::vector<char> seen(M.size() * A.size() * B.size() * kSlots, 0);
   for (const Row& r : rows) {
     const std::size_t im = find_index(M, r.m), ia = find_index(A, r.a), ib = find_index(B, r.b);

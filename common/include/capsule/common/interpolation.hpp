@@ -52,4 +52,14 @@ inline Bracket bracket(const std::vector<double>& axis, double x, bool extrapola
   return b;
 }
 
+/// Two rows of a table interpolated at the weight w of the second (Bracket::w): `base` with each
+/// of the fields `fields` set to a + w (b - a); at w = 0 or 1 the end row itself, bit for bit.
+template <class Row, class... Fields>
+Row interpolate_rows(const Row& a, const Row& b, double w, Row base, Fields Row::*... fields) {
+  if (w == 0.0) return a;
+  if (w == 1.0) return b;
+  ((base.*fields = a.*fields + w * (b.*fields - a.*fields)), ...);
+  return base;
+}
+
 }  // namespace capsule

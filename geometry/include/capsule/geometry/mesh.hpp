@@ -56,6 +56,9 @@ struct Bounds {
 };
 /// Throws capsule::InputError for a mesh without vertices.
 Bounds bounds(const Mesh& mesh);
+/// bounds() of a mesh whose vertices must all be finite: capsule::InputError "WHAT: vertex I has a
+/// non-finite coordinate" at the first that is not (`what` names the consumer).
+Bounds finite_bounds(const Mesh& mesh, const std::string& what);
 
 /// The body's maximum diameter normal to x_B, metres: twice the largest distance of a vertex from
 /// the x_B axis (the symmetry axis of a capsule stored in body axes; for an axisymmetric mesh the

@@ -5,6 +5,8 @@
 #include <optional>
 #include <ostream>
 
+#include "capsule/aero/flow.hpp"
+
 namespace capsule::windtunnel {
 
 struct TestSectionSpec {
@@ -32,5 +34,9 @@ std::ostream& operator<<(std::ostream& os, const TestSection& s);
 /// T = T0 / (1 + (gamma-1)/2 M^2), a = sqrt(gamma R T), V = M a, p = q / (gamma M^2 / 2),
 /// rho = p / (R T), Re/m = rho V / mu.
 TestSection test_section(const TestSectionSpec& spec);
+/// The test section running `flow`'s Mach number and gamma at dynamic pressure `q_Pa` and the
+/// stagnation temperature `T0_K` (or the static temperature `T_K`, when given), in air: the tunnel
+/// of a run of the program and of the Python module (TestSectionSpec's checks).
+TestSection test_section(const aero::FlowCondition& flow, double q_Pa, double T0_K, const std::optional<double>& T_K);
 
 }  // namespace capsule::windtunnel

@@ -53,6 +53,22 @@ struct Reference {
 /// not checked here (Reference::validate).
 Reference parse_reference_line(const std::string& line, const std::string& at_line);
 
+/// The comment lines ('#') both table files (aero and damping tables) have: the magic line that
+/// names the kind of table, the reference line and "# description = ...". The other comment lines
+/// are each table's own.
+struct TableComments {
+  bool magic = false;     ///< the magic line was read
+  bool have_ref = false;  ///< the reference line was read, into `ref`
+  Reference ref;
+  std::string description;
+
+  /// Takes in the comment line `line` (at `at_line`, for the errors) when it is one of these.
+  void read(const std::string& line, std::string_view magic_line, const std::string& at_line);
+  /// Throws capsule::InputError "<where>: the reference area and length must be positive and the
+  /// moment reference finite" unless they are.
+  void check_reference(const std::string& where) const;
+};
+
 struct Coefficients {
   Eigen::Vector3d CF_B = Eigen::Vector3d::Zero();  ///< F/(qS), body axes
   Eigen::Vector3d CM_B = Eigen::Vector3d::Zero();  ///< M_ref/(qSc), body axes
