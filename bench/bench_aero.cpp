@@ -122,23 +122,19 @@ void BM_GeminiAlphaSweep(benchmark::State& state) {
   state.counters["panels"] = double(solver.panels().size());
 }
 
+// The panel sizes and thread counts every shape's attitude benchmark runs at.
+void panel_attitude_args(benchmark::internal::Benchmark* b) {
+  b->ArgsProduct({{10'000, 50'000, 200'000, 1'000'000}, {1, 2}})
+      ->ArgNames({"panels", "threads"})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+}
+
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PanelAttitudes, sphere, std::string("sphere"))
-    ->ArgsProduct({{10'000, 50'000, 200'000, 1'000'000}, {1, 2}})
-    ->ArgNames({"panels", "threads"})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_PanelAttitudes, gemini, std::string("gemini"))
-    ->ArgsProduct({{10'000, 50'000, 200'000, 1'000'000}, {1, 2}})
-    ->ArgNames({"panels", "threads"})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_PanelAttitudes, gemini_stepped, std::string("gemini-stepped"))
-    ->ArgsProduct({{10'000, 50'000, 200'000, 1'000'000}, {1, 2}})
-    ->ArgNames({"panels", "threads"})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_PanelAttitudes, sphere, std::string("sphere"))->Apply(panel_attitude_args);
+BENCHMARK_CAPTURE(BM_PanelAttitudes, gemini, std::string("gemini"))->Apply(panel_attitude_args);
+BENCHMARK_CAPTURE(BM_PanelAttitudes, gemini_stepped, std::string("gemini-stepped"))->Apply(panel_attitude_args);
 BENCHMARK_CAPTURE(BM_RawOcclusionRays, gemini_stepped, std::string("gemini-stepped"))
     ->Arg(10'000)->Arg(50'000)->Arg(200'000)->Arg(1'000'000)->ArgName("panels")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ShadowPass, gemini_stepped, std::string("gemini-stepped"))

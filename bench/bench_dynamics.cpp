@@ -7,26 +7,18 @@
 #include "capsule/dynamics/chapman.hpp"
 #include "capsule/dynamics/orbit.hpp"
 #include "capsule/dynamics/point_mass.hpp"
+#include "../tests/support/gemini_entry.hpp"
 
 using capsule::kDeg;
 using namespace capsule::dynamics;
 
 namespace {
 
-ChapmanInput gemini_chapman(ChapmanForm form, double ld) {
-  ChapmanInput in;
-  in.form = form;
-  in.lift_to_drag = ld;
-  in.u_bar_i = form == ChapmanForm::original ? 1.0020 : 0.9500;
-  in.gamma_i_rad = (form == ChapmanForm::original ? -1.3821 : -1.4578) * kDeg;
-  in.upper_arc = arc_through_entry_point(90e3, in.u_bar_i, in.gamma_i_rad, form, in.inclination_rad);
-  return in;
-}
-
 // Chapman from 90 km to 15 km, L/D 0.19 (Gemini), the report's constants, relative tolerance 1e-10,
 // history every 0.002 in u-bar (about 500 samples), with the Kepler junction.
 void BM_Chapman(benchmark::State& state) {
-  const ChapmanInput in = gemini_chapman(state.range(0) ? ChapmanForm::rotating : ChapmanForm::original, 0.19);
+  const ChapmanForm form = state.range(0) ? ChapmanForm::rotating : ChapmanForm::original;
+  const ChapmanInput in = capsule::test::report_chapman_input(0.19, form);
   for (auto _ : state) benchmark::DoNotOptimize(solve_chapman(in));
   state.SetLabel(state.range(0) ? "chapman-rotating 90->15 km" : "chapman 90->15 km");
 }

@@ -12,6 +12,7 @@
 #include "capsule/dynamics/atmosphere.hpp"
 #include "capsule/dynamics/pitch.hpp"
 #include "capsule/geometry/shapes.hpp"
+#include "../tests/support/gemini_entry.hpp"
 
 using capsule::kDeg;
 using namespace capsule;
@@ -71,12 +72,7 @@ BENCHMARK(BM_PitchNonlinearGeminiXII)->DenseRange(0, 3)->Unit(benchmark::kMillis
 
 // The linear model along a precomputed path (the report's derivatives), rate deadband 4 deg/s.
 void BM_PitchLinearGeminiXII(benchmark::State& state) {
-  const StandardAtmosphere1976 atm;
-  EntryOptions entry;
-  entry.atmosphere = &atm;
-  const BankProgram bank;
-  const ConstantAerodynamics aero(1.46045e-3, 0.19);
-  const FlightPath path = FlightPath::from_entry(entry_trajectory(gemini_xii_entry_state(), aero, bank, entry));
+  const FlightPath path = capsule::test::gemini_xii_constant_path(StandardAtmosphere1976{});
   const PitchVehicle v;
   const PitchDerivatives d = report_gemini_derivatives(v);
   const auto derivs = [d](double) { return d; };

@@ -252,18 +252,10 @@ void bind_aero(py::module_& m) {
                                "Writes the documented CSV (a temporary file, then renamed into place).")
       .def_property_readonly(
           "mach", [](const aero::AeroTable& t) { return adopt(std::vector<double>(t.mach())); }, "The Mach axis.")
-      .def_property_readonly("alpha_deg",
-                             [](const aero::AeroTable& t) {
-                               std::vector<double> v;
-                               for (double x : t.alpha_rad()) v.push_back(x / kDeg);
-                               return adopt(std::move(v));
-                             }, "The alpha axis, deg.")
-      .def_property_readonly("beta_deg",
-                             [](const aero::AeroTable& t) {
-                               std::vector<double> v;
-                               for (double x : t.beta_rad()) v.push_back(x / kDeg);
-                               return adopt(std::move(v));
-                             }, "The beta axis, deg.")
+      .def_property_readonly(
+          "alpha_deg", [](const aero::AeroTable& t) { return adopt_degrees(t.alpha_rad()); }, "The alpha axis, deg.")
+      .def_property_readonly(
+          "beta_deg", [](const aero::AeroTable& t) { return adopt_degrees(t.beta_rad()); }, "The beta axis, deg.")
       .def_property_readonly(
           "ref_area_m2", [](const aero::AeroTable& t) { return t.reference().area_m2; }, "Reference area S, m^2.")
       .def_property_readonly(
@@ -356,16 +348,12 @@ leeward ("zero", "vacuum" or "base:CP").)doc")
           "triangle of each panel.")
       .def(
           "coefficients",
-          [](const Solver& s, py::handle alpha_deg, py::handle beta_deg, py::handle mach, py::handle cg_m,
-             std::optional<double> ref_area_m2, std::optional<double> ref_length_m, std::optional<std::string> case_name,
-             std::optional<double> gamma, std::optional<std::string> cp_max, std::string leeward) {
+          [](const Solver& s, py::handle alpha_deg, py::handle beta_deg, py::handle mach, CAPSULE_REFERENCE_PARAMS) {
             return coefficients(s, alpha_deg, beta_deg, mach, cg_m,
                                 case_args(case_name, std::nullopt, gamma, cp_max, ref_area_m2, ref_length_m, leeward));
           },
           py::arg("alpha_deg"), py::arg("beta_deg") = 0.0, py::kw_only(), py::arg("mach") = py::none(),
-          py::arg("cg_m") = py::none(), py::arg("ref_area_m2") = py::none(), py::arg("ref_length_m") = py::none(),
-          py::arg("case") = py::none(), py::arg("gamma") = py::none(), py::arg("cp_max") = py::none(),
-          py::arg("leeward") = "zero",
+          CAPSULE_REFERENCE_ARGS,
           R"doc(Coefficients over arrays of attitudes, Mach numbers and CGs, in one call.
 
 alpha_deg and beta_deg (degrees) broadcast together to the attitudes' shape S; mach may be a
@@ -380,15 +368,12 @@ says null), delta_cp_deg, mach, alpha_deg, beta_deg, cp_max, wetted_fraction; an
 axis of 3; r.parts[name] holds the same coefficients per part.)doc")
       .def(
           "panel_cp",
-          [](const Solver& s, double alpha_deg, double beta_deg, std::optional<double> mach,
-             std::optional<std::string> case_name, std::optional<double> gamma, std::optional<std::string> cp_max,
-             std::string leeward) {
+          [](const Solver& s, double alpha_deg, double beta_deg, std::optional<double> mach, CAPSULE_LAW_PARAMS) {
             return panel_cp(s, alpha_deg, beta_deg,
                             case_args(case_name, mach, gamma, cp_max, std::nullopt, std::nullopt, leeward));
           },
           py::arg("alpha_deg"), py::arg("beta_deg") = 0.0, py::kw_only(), py::arg("mach") = py::none(),
-          py::arg("case") = py::none(), py::arg("gamma") = py::none(), py::arg("cp_max") = py::none(),
-          py::arg("leeward") = "zero",
+          CAPSULE_LAW_ARGS,
           "Per-triangle pressure coefficient and wetted fraction at one attitude, in the mesh's triangle order: "
           "{'cp': (m,), 'wetted_fraction': (m,), 'cp_max': float} (the pressure map of `capsule render`).")
       .def(
@@ -424,9 +409,7 @@ axis of 3; r.parts[name] holds the same coefficients per part.)doc")
           "Cm_alpha_error_per_rad, as `capsule aero --derivatives`.")
       .def(
           "table",
-          [](const Solver& s, py::handle mach, py::handle alpha_deg, py::handle beta_deg, py::handle cg_m,
-             std::optional<double> ref_area_m2, std::optional<double> ref_length_m, std::optional<std::string> case_name,
-             std::optional<double> gamma, std::optional<std::string> cp_max, std::string leeward) {
+          [](const Solver& s, py::handle mach, py::handle alpha_deg, py::handle beta_deg, CAPSULE_REFERENCE_PARAMS) {
             std::vector<double> machs = ascending(as_vector(mach, "mach"), "mach");
             CaseArgs args = case_args(case_name, machs.front(), gamma, cp_max, ref_area_m2, ref_length_m, leeward);
             aero::AeroCase c = make_aero_case(args, true);
@@ -445,9 +428,7 @@ axis of 3; r.parts[name] holds the same coefficients per part.)doc")
             py::gil_scoped_release release;
             return aero::build_table(*s.solver, machs, al, be, c);
           },
-          py::arg("mach"), py::arg("alpha_deg"), py::arg("beta_deg") = 0.0, py::kw_only(), py::arg("cg_m") = py::none(),
-          py::arg("ref_area_m2") = py::none(), py::arg("ref_length_m") = py::none(), py::arg("case") = py::none(),
-          py::arg("gamma") = py::none(), py::arg("cp_max") = py::none(), py::arg("leeward") = "zero",
+          py::arg("mach"), py::arg("alpha_deg"), py::arg("beta_deg") = 0.0, py::kw_only(), CAPSULE_REFERENCE_ARGS,
           "The aerodynamic table over the given Mach numbers (finite, > 1), alphas and betas (degrees; sorted, "
           "duplicates dropped): an AeroTable, as `capsule aero --table` writes it.")
       .def("__repr__", [](const Solver& s) {

@@ -24,6 +24,13 @@ std::string shape_text(const py::array& a) {
 }
 }  // namespace
 
+py::array_t<double> adopt_degrees(std::span<const double> rad) {
+  std::vector<double> v;
+  v.reserve(rad.size());
+  for (double x : rad) v.push_back(x / kDeg);
+  return adopt(std::move(v));
+}
+
 py::array_t<double> adopt_vec3(std::vector<Eigen::Vector3d>&& v) {
   static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Eigen::Vector3d is three packed doubles");
   auto* heap = new std::vector<Eigen::Vector3d>(std::move(v));

@@ -42,6 +42,9 @@ py::array_t<T> adopt(std::vector<T>&& v, std::vector<py::ssize_t> shape = {}) {
   return py::array_t<T>(shape, heap->data(), owner);
 }
 
+/// A numpy array of the angles `rad` in degrees (a copy).
+py::array_t<double> adopt_degrees(std::span<const double> rad);
+
 /// A numpy (n, 3) array that takes over `v` (Eigen::Vector3d is three packed doubles).
 py::array_t<double> adopt_vec3(std::vector<Eigen::Vector3d>&& v);
 

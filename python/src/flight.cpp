@@ -225,6 +225,23 @@ py::object coast(const OrbitKw& a, py::handle altitudes_m) {
   return d;
 }
 
+// Defines `name` (deorbit, coast): the mission orbit and the burn as keywords (OrbitKw's, in its
+// order), then altitudes_m (default `altitudes_default`), given to `query`.
+template <typename Default>
+void def_orbit_query(py::module_& f, const char* name, py::object (*query)(const OrbitKw&, py::handle),
+                     Default altitudes_default, const char* doc) {
+  f.def(
+      name,
+      [query](std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
+              std::optional<double> phi, double inclination, py::handle altitudes_m) {
+        return query(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), altitudes_m);
+      },
+      py::kw_only(), py::arg("apogee_altitude_m") = py::none(), py::arg("perigee_altitude_m") = py::none(),
+      py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
+      py::arg("phi_deg") = py::none(), py::arg("inclination_deg") = 30.0, py::arg("altitudes_m") = altitudes_default,
+      doc);
+}
+
 py::object two_burn_of(const OrbitKw& a, double impulse_Ns, double mass_kg, double propellant_kg) {
   TwoBurnInput in;
   if (a.apogee_altitude_m || a.perigee_altitude_m)
@@ -359,29 +376,14 @@ altitudes and keeps its shape.)doc")
   f.def("sutherland_viscosity_Pa_s", &sutherland_viscosity_Pa_s, py::arg("temperature_K"),
         "Sutherland's law of the standard: 1.458e-6 T^1.5 / (T + 110.4), Pa s.");
 
-  f.def(
-      "deorbit",
-      [](std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
-         std::optional<double> phi, double inclination, py::handle altitudes_m) {
-        return deorbit(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), altitudes_m);
-      },
-      py::kw_only(), py::arg("apogee_altitude_m") = py::none(), py::arg("perigee_altitude_m") = py::none(),
-      py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
-      py::arg("phi_deg") = py::none(), py::arg("inclination_deg") = 30.0,
-      py::arg("altitudes_m") = std::vector<double>{120e3, 90e3},
+  def_orbit_query(
+      f, "deorbit", &deorbit, std::vector<double>{120e3, 90e3},
       "The Euler-Hill deorbit checked against Kepler (TR-651 ch. 3): a dict with the keys of `capsule deorbit --json` "
       "(orbit, dv_mps, k_nH_over_dV, dv_min_mps, phi_opt_deg, phi_limit_deg, phi_deg, reaches_ground, nT_rad, T_min, "
       "yT_km, range_km, ..., kepler with t_to_altitude_min keyed by km). The mission orbit: Gemini XII unless "
       "apogee_altitude_m and perigee_altitude_m, or orbit_altitude_m (circular), are given; phi_deg defaults to phi*.");
-  f.def(
-      "coast",
-      [](std::optional<double> apogee, std::optional<double> perigee, std::optional<double> altitude, double dv,
-         std::optional<double> phi, double inclination, py::handle altitudes_m) {
-        return coast(orbit_kw(apogee, perigee, altitude, dv, phi, inclination), altitudes_m);
-      },
-      py::kw_only(), py::arg("apogee_altitude_m") = py::none(), py::arg("perigee_altitude_m") = py::none(),
-      py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
-      py::arg("phi_deg") = py::none(), py::arg("inclination_deg") = 30.0, py::arg("altitudes_m") = py::none(),
+  def_orbit_query(
+      f, "coast", &coast, py::none(),
       "The Kepler coast after the burn (TR-651 sec. 4.1), as `capsule coast --json`: {'phi_deg', 'e', 'rows', "
       "'j2_correction'}; rows maps H_km, V_kmps, Vc_kmps, w_kmps, V_over_Vc, Vrel_kmps, Vrel_over_Vc, gamma_deg, "
       "gamma_rel_deg, Hdot_mps, t_min, range_km to arrays over altitudes_m (default: the burn, 120, 110, 100, 90, "

@@ -43,15 +43,8 @@ using nlohmann::json;
 
 // ---- the case keywords -------------------------------------------------------------------
 
-// The case keywords every query takes, as in aero.cpp: C++ parameters, their pybind11 names, the call.
-#define CAPSULE_CASE_PARAMS                                                                                     \
-  std::optional<double> mach, py::handle cg_m, std::optional<double> ref_area_m2,                              \
-      std::optional<double> ref_length_m, std::optional<std::string> case_name, std::optional<double> gamma, \
-      std::optional<std::string> cp_max, std::string leeward
-#define CAPSULE_CASE_ARGS                                                                                        \
-  py::arg("mach") = py::none(), py::arg("cg_m") = py::none(), py::arg("ref_area_m2") = py::none(),             \
-      py::arg("ref_length_m") = py::none(), py::arg("case") = py::none(), py::arg("gamma") = py::none(),      \
-      py::arg("cp_max") = py::none(), py::arg("leeward") = "zero"
+// The case keywords every query takes (aero_case.hpp's CAPSULE_CASE_PARAMS, CAPSULE_CASE_ARGS)
+// and the call that makes the case of them.
 #define CAPSULE_CASE_CALL case_of(mach, cg_m, ref_area_m2, ref_length_m, case_name, gamma, cp_max, leeward)
 
 aero::AeroCase case_of(std::optional<double> mach, py::handle cg_m, std::optional<double> area,
@@ -257,13 +250,7 @@ TunnelRun run_tunnel(const Body& b, const TunnelKw& a, aero::AeroCase c) {
   if (!(std::isfinite(a.scale) && a.scale > 0 && a.scale <= 1))
     throw InputError("scale", "the model scale F must lie in (0, 1], got " + number_text(a.scale));
   if (!(a.runs >= 1 && a.runs <= 1000)) throw InputError("runs", "must lie in [1, 1000], got " + std::to_string(a.runs));
-  wt::TestSectionSpec spec;
-  spec.mach = c.flow.mach;
-  spec.gamma = c.flow.gamma;
-  spec.q_Pa = a.q_Pa;
-  spec.T0_K = a.T0_K;
-  spec.T_K = a.T_K;
-  const wt::TestSection s = wt::test_section(spec);
+  const wt::TestSection s = wt::test_section(c.flow, a.q_Pa, a.T0_K, a.T_K);
   const aero::AfterbodyModel model = afterbody_of(a.afterbody);
   if (a.alpha_deg && !(std::isfinite(*a.alpha_deg) && std::abs(*a.alpha_deg) < 60))
     throw InputError("alpha_deg", "must lie in (-60, 60), got " + number_text(*a.alpha_deg));
@@ -481,18 +468,12 @@ subset); "table:FILE" (C_S and x_S from a CSV). str() gives the model's text, as
 
 From SplitBody.split_table. CS, xS_m and Cm are (nS, nN) arrays; write(path) writes the CSV of
 `capsule derivs --split-table` (the table afterbody model's 2-D format).)doc")
-      .def_property_readonly("alpha_S_deg",
-                             [](const aero::SplitTable& t) {
-                               std::vector<double> v;
-                               for (double x : t.alpha_S_rad) v.push_back(x / kDeg);
-                               return adopt(std::move(v));
-                             }, "The shear layer's separation-side angle axis alpha_S, deg.")
-      .def_property_readonly("alpha_N_deg",
-                             [](const aero::SplitTable& t) {
-                               std::vector<double> v;
-                               for (double x : t.alpha_N_rad) v.push_back(x / kDeg);
-                               return adopt(std::move(v));
-                             }, "The nose-side (heat shield) angle axis alpha_N, deg.")
+      .def_property_readonly(
+          "alpha_S_deg", [](const aero::SplitTable& t) { return adopt_degrees(t.alpha_S_rad); },
+          "The shear layer's separation-side angle axis alpha_S, deg.")
+      .def_property_readonly(
+          "alpha_N_deg", [](const aero::SplitTable& t) { return adopt_degrees(t.alpha_N_rad); },
+          "The nose-side (heat shield) angle axis alpha_N, deg.")
       .def_property_readonly("CS",
                              [](const aero::SplitTable& t) {
                                return adopt(std::vector<double>(t.CS), {static_cast<py::ssize_t>(t.alpha_S_rad.size()),
@@ -588,14 +569,9 @@ record's start.)doc")
       .def_property_readonly("summary", [](const TunnelRun& r) { return r.summary; }, "The run's summary: the dict of `capsule tunnel --json`.")
       .def_property_readonly("method", [](const TunnelRun& r) { return r.method; }, "\"free\" or \"forced\".")
       .def_property_readonly("t_s", [](const TunnelRun& r) { return record_times(r.theta); }, "Sample times, s.")
-      .def_property_readonly("theta_deg",
-                             [](const TunnelRun& r) {
-                               std::vector<double> v;
-                               v.reserve(r.theta.values.size());
-                               for (double x : r.theta.values) v.push_back(x / kDeg);
-                               return adopt(std::move(v));
-                             },
-                             "The model's pitch from the spring's neutral attitude, deg.")
+      .def_property_readonly(
+          "theta_deg", [](const TunnelRun& r) { return adopt_degrees(r.theta.values); },
+          "The model's pitch from the spring's neutral attitude, deg.")
       .def_property_readonly("torque_Nm",
                              [](const TunnelRun& r) -> py::object {
                                if (!r.torque) return py::none();
@@ -751,7 +727,8 @@ stability at that flight condition ('stability').)doc")
               r = aero::rate_derivatives(b.body->solver(), aero::Attitude{alpha_deg * kDeg, beta_deg * kDeg}, c);
             }
             const double cref = c.ref.length_m;
-            auto one = [&](const aero::RateCoefficients& x) {
+            // D a copy of D_m: clang 14 captures no structured binding.
+            auto one = [&, D = D_m](const aero::RateCoefficients& x) {
               py::dict d;
               d["Cm_q_cV"] = x.Cm_q;
               d["CN_q_cV"] = x.CN_q;
@@ -760,9 +737,9 @@ stability at that flight condition ('stability').)doc")
               d["CD_q_cV"] = x.CD_q;
               d["CF_B_q_cV"] = to_numpy(x.CF_B_q);
               d["CM_B_q_cV"] = to_numpy(x.CM_B_q);
-              d["Cm_q_2VD"] = aero::cmq_2VD_from_cV(x.Cm_q, cref, D_m);
-              d["CN_q_2VD"] = aero::force_rate_2VD_from_cV(x.CN_q, cref, D_m);
-              d["CL_q_2VD"] = aero::force_rate_2VD_from_cV(x.CL_q, cref, D_m);
+              d["Cm_q_2VD"] = aero::cmq_2VD_from_cV(x.Cm_q, cref, D);
+              d["CN_q_2VD"] = aero::force_rate_2VD_from_cV(x.CN_q, cref, D);
+              d["CL_q_2VD"] = aero::force_rate_2VD_from_cV(x.CL_q, cref, D);
               return d;
             };
             py::dict d = one(r);
@@ -801,9 +778,7 @@ stability at that flight condition ('stability').)doc")
       .def(
           "damping_table",
           [](const Body& b, py::handle mach_list, py::handle afterbody, double vbar_ratio, double step_deg,
-             std::optional<double> diameter_m, py::handle cg_m, std::optional<double> ref_area_m2,
-             std::optional<double> ref_length_m, std::optional<std::string> case_name, std::optional<double> gamma,
-             std::optional<std::string> cp_max, std::string leeward) {
+             std::optional<double> diameter_m, CAPSULE_REFERENCE_PARAMS) {
             std::vector<double> machs = as_vector(mach_list, "mach");
             if (machs.empty()) throw InputError("mach", "no Mach number given (an empty array)");
             for (double x : machs)
@@ -832,9 +807,7 @@ stability at that flight condition ('stability').)doc")
           },
           py::arg("mach"), py::kw_only(), py::arg("afterbody") = "newtonian", py::arg("vbar_ratio") = 1.0,
           py::arg("step_deg") = aero::kDefaultSplitStepRad / kDeg, py::arg("diameter_m") = py::none(),
-          py::arg("cg_m") = py::none(), py::arg("ref_area_m2") = py::none(), py::arg("ref_length_m") = py::none(),
-          py::arg("case") = py::none(), py::arg("gamma") = py::none(), py::arg("cp_max") = py::none(),
-          py::arg("leeward") = "zero",
+          CAPSULE_REFERENCE_ARGS,
           "The damping table over Mach numbers (finite, > 1; sorted, duplicates dropped): per Mach the stable trim under "
           "the model and the derivatives there, as `capsule derivs --damping-table --table-mach` writes it.")
       .def(
@@ -906,13 +879,10 @@ the flags. Returns a TunnelRun: its summary and the first run's wind-on time his
   area.def(
       "test_section",
       [](double mach, double q_Pa, double gamma, double T0_K, std::optional<double> T_K) {
-        wt::TestSectionSpec spec;
-        spec.mach = mach;
-        spec.gamma = gamma;
-        spec.q_Pa = q_Pa;
-        spec.T0_K = T0_K;
-        spec.T_K = T_K;
-        const wt::TestSection s = wt::test_section(spec);
+        aero::FlowCondition flow;
+        flow.mach = mach;
+        flow.gamma = gamma;
+        const wt::TestSection s = wt::test_section(flow, q_Pa, T0_K, T_K);
         py::dict d;
         d["mach"] = s.mach;
         d["gamma"] = s.gamma;

@@ -165,6 +165,32 @@ struct PyWhatIf {
 
 double nan_unless(bool ok, double x) { return ok ? x : std::nan(""); }
 
+// A column of whatif.csv that is one member of T, in the library's units over `unit` (deg, km).
+template <typename T>
+struct Column {
+  const char* key;
+  double T::*member;
+  double unit = 1.0;
+};
+using studies::EntryOutcome;
+using studies::WhatIfPoint;
+// In whatif.csv's order (Cmq_plus_Cmalphadot_cV, a sum, follows them).
+constexpr Column<WhatIfPoint> kPointColumns[] = {
+    {"alpha_trim_deg", &WhatIfPoint::alpha_trim_rad, kDeg}, {"CL", &WhatIfPoint::CL}, {"CD", &WhatIfPoint::CD},
+    {"L_over_D", &WhatIfPoint::L_over_D}, {"Cm_alpha_per_rad", &WhatIfPoint::Cm_alpha},
+    {"CL_alpha_per_rad", &WhatIfPoint::CL_alpha}, {"Cm_alpha_error_per_rad", &WhatIfPoint::Cm_alpha_error},
+    {"x_cp_minus_cg_m", &WhatIfPoint::x_cp_minus_cg_m}, {"Cmq_cV", &WhatIfPoint::Cmq_cV},
+    {"Cmalphadot_cV", &WhatIfPoint::Cmalphadot_cV}};
+// The entry's columns, NaN at a point without the entry.
+constexpr Column<EntryOutcome> kEntryColumns[] = {
+    {"ballistic_coefficient_m2_kg", &EntryOutcome::ballistic_coefficient_m2_kg},
+    {"lift_up_L_over_D", &EntryOutcome::lift_up_L_over_D}, {"max_deceleration_g", &EntryOutcome::max_deceleration_g},
+    {"max_load_factor_g", &EntryOutcome::max_load_factor_g},
+    {"t_max_deceleration_s", &EntryOutcome::t_max_deceleration_s}, {"max_q_Pa", &EntryOutcome::max_q_Pa},
+    {"t_max_q_s", &EntryOutcome::t_max_q_s}, {"altitude_max_q_km", &EntryOutcome::altitude_max_q_m, km},
+    {"max_heat_flux_W_m2", &EntryOutcome::max_heat_flux_W_m2}, {"heat_load_J_m2", &EntryOutcome::heat_load_J_m2},
+    {"entry_duration_s", &EntryOutcome::duration_s}, {"range_earth_km", &EntryOutcome::range_earth_m, km}};
+
 py::object points_results(const studies::WhatIfResult& r, const studies::WhatIfCase& c) {
   using studies::SweepAxis;
   const std::size_t n = r.points.size();
@@ -201,37 +227,13 @@ py::object points_results(const studies::WhatIfResult& r, const studies::WhatIfC
   }
   flag("trimmed", [](const P& p) { return p.trimmed; });
   flag("stable", [](const P& p) { return p.stable; });
-  col("alpha_trim_deg", [](const P& p) { return p.alpha_trim_rad / kDeg; });
-  col("CL", [](const P& p) { return p.CL; });
-  col("CD", [](const P& p) { return p.CD; });
-  col("L_over_D", [](const P& p) { return p.L_over_D; });
-  col("Cm_alpha_per_rad", [](const P& p) { return p.Cm_alpha; });
-  col("CL_alpha_per_rad", [](const P& p) { return p.CL_alpha; });
-  col("Cm_alpha_error_per_rad", [](const P& p) { return p.Cm_alpha_error; });
-  col("x_cp_minus_cg_m", [](const P& p) { return p.x_cp_minus_cg_m; });
-  col("Cmq_cV", [](const P& p) { return p.Cmq_cV; });
-  col("Cmalphadot_cV", [](const P& p) { return p.Cmalphadot_cV; });
+  for (const Column<P>& column : kPointColumns)
+    col(column.key, [&](const P& p) { return p.*column.member / column.unit; });
   col("Cmq_plus_Cmalphadot_cV", [](const P& p) { return p.Cmq_plus_Cmalphadot_cV(); });
   if (c.entry.enabled) {
     flag("entry_reached_end", [](const P& p) { return p.entry && p.entry->reached_end; });
-    auto e = [&](const char* key, double (*f)(const studies::EntryOutcome&)) {
-      std::vector<double> v;
-      for (const auto& p : r.points) v.push_back(p.entry ? f(*p.entry) : std::nan(""));
-      d[key] = adopt(std::move(v));
-    };
-    using E = studies::EntryOutcome;
-    e("ballistic_coefficient_m2_kg", [](const E& x) { return x.ballistic_coefficient_m2_kg; });
-    e("lift_up_L_over_D", [](const E& x) { return x.lift_up_L_over_D; });
-    e("max_deceleration_g", [](const E& x) { return x.max_deceleration_g; });
-    e("max_load_factor_g", [](const E& x) { return x.max_load_factor_g; });
-    e("t_max_deceleration_s", [](const E& x) { return x.t_max_deceleration_s; });
-    e("max_q_Pa", [](const E& x) { return x.max_q_Pa; });
-    e("t_max_q_s", [](const E& x) { return x.t_max_q_s; });
-    e("altitude_max_q_km", [](const E& x) { return x.altitude_max_q_m / km; });
-    e("max_heat_flux_W_m2", [](const E& x) { return x.max_heat_flux_W_m2; });
-    e("heat_load_J_m2", [](const E& x) { return x.heat_load_J_m2; });
-    e("entry_duration_s", [](const E& x) { return x.duration_s; });
-    e("range_earth_km", [](const E& x) { return x.range_earth_m / km; });
+    for (const Column<EntryOutcome>& column : kEntryColumns)
+      col(column.key, [&](const P& p) { return p.entry ? (*p.entry).*column.member / column.unit : std::nan(""); });
   }
   return results_object(d, py::dict(), "what-if points", {static_cast<py::ssize_t>(n)});
 }

@@ -176,12 +176,7 @@ TEST_CASE("damping: a manufactured afterbody's lag derivatives come back in clos
   constexpr double kRimTol = 1e-5;
   const SplitBody& body = gemini_split();
   const AeroCase c = gemini();
-  test_reference::LinearAfterbody lin;
-  lin.alpha0_rad = 14 * kDeg;
-  lin.CS0 = 0.05;
-  lin.a = 0.2;
-  lin.b = 0.4;  // a strong dependence on the front panel: a large lag term
-  lin.xS_m = -2.5;
+  const test_reference::LinearAfterbody lin = test_reference::gemini_linear_afterbody();
   const AfterbodyModel model = lin.model(0.0, 30 * kDeg);
   for (double vbar : {1.0, 0.8}) {
     DampingOptions o;

@@ -10,15 +10,19 @@
 using namespace capsule;
 using namespace capsule::aero;
 
+namespace {
+
+// The split-model afterbody both (6.30)-(6.31) tests use: C_S,aS = 0.30 and C_S,aN = 0.20 per
+// rad, xi_S = -1.2 (aft of the CG), xi_N = 0.85; the front panel's own slopes and V_bar as given.
+EricssonInput split_afterbody(double alpha0_rad, double CLbar_alpha, double Cmbar_alpha, double vbar_ratio) {
+  return {.dCS_dalphaS = 0.30, .dCS_dalphaN = 0.20, .xi_S = -1.2, .xi_N = 0.85, .alpha0_rad = alpha0_rad,
+          .CLbar_alpha = CLbar_alpha, .Cmbar_alpha = Cmbar_alpha, .vbar_ratio = vbar_ratio};
+}
+
+}  // namespace
+
 TEST_CASE("ericsson: the relations (6.30)-(6.31)", "[ericsson]") {
-  EricssonInput in;
-  in.dCS_dalphaS = 0.30;
-  in.dCS_dalphaN = 0.20;
-  in.xi_S = -1.2;
-  in.xi_N = 0.85;
-  in.alpha0_rad = 0.25;
-  in.CLbar_alpha = -1.5;
-  in.Cmbar_alpha = -0.15;
+  EricssonInput in = split_afterbody(0.25, -1.5, -0.15, 1.0);
   const EricssonDerivatives d = ericsson(in);
   // Written out by hand from (6.30)-(6.31) with V_bar = V: exact to rounding.
   CHECK(d.CS_alpha == Approx(0.50).epsilon(1e-15));
@@ -57,12 +61,7 @@ TEST_CASE("ericsson: the relations (6.30)-(6.31)", "[ericsson]") {
 TEST_CASE("ericsson: the lag applied to a coefficient is (6.31) for a fixed arm", "[ericsson]") {
   // lagged() with X = xi_S C_S (X,aS = xi_S C_S,aS, X,aN = xi_S C_S,aN) must give (6.31)'s C_m
   // terms; and by hand: X_q = -(xi_S X,aS + xi_N X,aN), X_alphadot = -(xi_N - xi_S)/(V_bar/V) X,aN.
-  EricssonInput in;
-  in.dCS_dalphaS = 0.30;
-  in.dCS_dalphaN = 0.20;
-  in.xi_S = -1.2;
-  in.xi_N = 0.85;
-  in.vbar_ratio = 0.8;
+  const EricssonInput in = split_afterbody(0.0, 0.0, 0.0, 0.8);
   const EricssonDerivatives e = ericsson(in);
   const LaggedCoefficient m = lagged(in.xi_S * in.dCS_dalphaS, in.xi_S * in.dCS_dalphaN, in.xi_S, in.xi_N, 0.8);
   CHECK(m.alpha == Approx(-1.2 * 0.5).epsilon(1e-15));

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "capsule/common/angles.hpp"
 #include "capsule/aero/coefficients.hpp"
@@ -43,6 +46,29 @@ constexpr double kOrderLo = 1.7, kOrderHi = 2.3;
 // forces miss the centre of curvature by O(h^2): a moment bound of the size of the
 // faceting error at n azimuthal segments, (pi/n)^2, with a factor 0.2 measured margin.
 double faceting_moment_tol(int n) { return 0.2 * std::pow(kPi / n, 2); }
+
+// The errors in C_A and C_N of preset `shape`'s heat shield at alpha_deg, at n = 32, 64, 128
+// azimuthal segments (h, h/2, h/4): `error(n, heat_shield)` gives the pair at one n (and checks
+// what holds there).
+template <typename Error>
+std::pair<std::vector<double>, std::vector<double>> heat_shield_errors(const std::string& shape, double alpha_deg,
+                                                                       const Reference& ref, Error error) {
+  std::vector<double> eA, eN;
+  for (int n : {32, 64, 128}) {
+    const auto mesh = geometry::generate_shape(shape, {}, geometry::Resolution{n, 0.0});
+    const AeroResult r = solve(mesh, {alpha_deg * kDeg, 0.0}, ref);
+    const std::pair<double, double> e = error(n, part(r, geometry::Part::heat_shield));
+    eA.push_back(e.first);
+    eN.push_back(e.second);
+  }
+  return {eA, eN};
+}
+
+// The errors at h/2 and h/4 fall at second order.
+void check_second_order(const std::vector<double>& e) {
+  CHECK(order(e[1], e[2]) > kOrderLo);
+  CHECK(order(e[1], e[2]) < kOrderHi);
+}
 
 }  // namespace
 
@@ -94,26 +120,17 @@ TEST_CASE("newtonian: spherical cap C_A, C_N and zero moment about its centre", 
   const double Rn = 3.658, a_base = 1.143, th = std::asin(a_base / Rn);
   const Reference ref{kPi * a_base * a_base, a_base, Eigen::Vector3d(-Rn, 0, 0)};
   for (double a : {0.0, 13.0, 40.0, 70.0}) {  // all within 90 - 18.2 deg: the cap stays wetted
-    std::vector<double> eA, eN;
-    for (int n : {32, 64, 128}) {
-      const auto mesh = geometry::generate_shape("spherical-cap", {}, geometry::Resolution{n, 0.0});
-      const AeroResult r = solve(mesh, {a * kDeg, 0.0}, ref);
-      const Coefficients& cap = part(r, geometry::Part::heat_shield);
-      const auto exact = reference::spherical_cap(2.0, th, a * kDeg);
+    const auto exact = reference::spherical_cap(2.0, th, a * kDeg);
+    const auto [eA, eN] = heat_shield_errors("spherical-cap", a, ref, [&](int n, const Coefficients& cap) {
       CAPTURE(a, n, cap, exact.CA, exact.CN);
-      eA.push_back(std::abs(cap.CA - exact.CA));
-      eN.push_back(std::abs(cap.CN - exact.CN));
       CHECK(std::abs(cap.Cm) < faceting_moment_tol(n));  // the resultant passes through the centre of curvature
-    }
+      return std::pair{std::abs(cap.CA - exact.CA), std::abs(cap.CN - exact.CN)};
+    });
     CAPTURE(a, eA[0], eA[1], eA[2], eN[0], eN[1], eN[2]);
     CHECK(eA[2] < 2e-3);
     CHECK(eN[2] < 2e-3);
-    CHECK(order(eA[1], eA[2]) > kOrderLo);
-    CHECK(order(eA[1], eA[2]) < kOrderHi);
-    if (a > 0) {
-      CHECK(order(eN[1], eN[2]) > kOrderLo);
-      CHECK(order(eN[1], eN[2]) < kOrderHi);
-    }
+    check_second_order(eA);
+    if (a > 0) check_second_order(eN);
   }
 }
 
@@ -121,24 +138,18 @@ TEST_CASE("newtonian: sharp cone below and above its half-angle (partly leeward)
   const double d = 15 * kDeg, L = 1.0, Rb = L * std::tan(d);
   const Reference ref{kPi * Rb * Rb, L, Eigen::Vector3d::Zero()};
   for (double a : {0.0, 8.0, 25.0, 40.0}) {
-    std::vector<double> eA, eN;
-    for (int n : {32, 64, 128}) {
-      const auto mesh = geometry::generate_shape("cone", {}, geometry::Resolution{n, 0.0});
-      const AeroResult r = solve(mesh, {a * kDeg, 0.0}, ref);
-      const Coefficients& cone = part(r, geometry::Part::heat_shield);
-      const auto exact = reference::sharp_cone(2.0, d, a * kDeg);
+    const auto exact = reference::sharp_cone(2.0, d, a * kDeg);
+    const auto [eA, eN] = heat_shield_errors("cone", a, ref, [&](int n, const Coefficients& cone) {
       CAPTURE(a, n, cone, exact.CA, exact.CN);
-      eA.push_back(std::abs(cone.CA - exact.CA) / exact.CA);
-      eN.push_back(a > 0 ? std::abs(cone.CN - exact.CN) / exact.CN : 0.0);
       if (a > 0 && a <= 15 && n == 128) {
         // Fully wetted: the centre of pressure is at 2L/(3 cos^2 d) from the apex.
         CHECK(cone.x_cp_m == Approx(-reference::sharp_cone_x_cp_from_apex(L, d)).epsilon(1e-3));
       }
-    }
+      return std::pair{std::abs(cone.CA - exact.CA) / exact.CA, a > 0 ? std::abs(cone.CN - exact.CN) / exact.CN : 0.0};
+    });
     CAPTURE(a, eA[0], eA[1], eA[2], eN[0], eN[1], eN[2]);
     CHECK(eA[2] < 2e-3);
-    CHECK(order(eA[1], eA[2]) > kOrderLo);
-    CHECK(order(eA[1], eA[2]) < kOrderHi);
+    check_second_order(eA);
     if (a > 0) {
       CHECK(eN[2] < 3e-3);
       // Above the half-angle the wetted-azimuth edge cuts panels: convergence is at least

@@ -427,6 +427,16 @@ TEST_CASE("render: VTK surface files carry per-cell Cp, wetted fraction, part an
     for (double x; in >> x;) out.push_back(x);
     return out;
   };
+  // The file's Cp between `marker` and `end`: one per triangle, each the solver's value exactly
+  // (shortest round-trip text reads back exactly).
+  auto check_cp = [&](const std::string& text, const std::string& marker, const std::string& end) {
+    const auto cps = numbers_after(text, marker, end);
+    REQUIRE(cps.size() == nf);
+    for (std::size_t t = 0; t < nf; ++t) {
+      CAPTURE(t);
+      CHECK(cps[t] == cp_by_triangle[t]);
+    }
+  };
 
   SECTION("XML PolyData (.vtp)") {
     const fs::path f = scratch_dir() / "gemini.vtp";
@@ -436,13 +446,7 @@ TEST_CASE("render: VTK surface files carry per-cell Cp, wetted fraction, part an
     CHECK(s.find("NumberOfPoints=\"" + std::to_string(mesh.num_vertices()) + "\"") != std::string::npos);
     CHECK(s.find("Name=\"part_names\"") != std::string::npos);
     CHECK(s.find("heat_shield") != std::string::npos);
-    const auto cps = numbers_after(s, "Name=\"Cp\" format=\"ascii\">", "</DataArray>");
-    REQUIRE(cps.size() == nf);
-    // Shortest round-trip text: the values read back exactly.
-    for (std::size_t t = 0; t < nf; ++t) {
-      CAPTURE(t);
-      CHECK(cps[t] == cp_by_triangle[t]);
-    }
+    check_cp(s, "Name=\"Cp\" format=\"ascii\">", "</DataArray>");
     CHECK(numbers_after(s, "Name=\"wetted_fraction\" format=\"ascii\">", "</DataArray>").size() == nf);
     CHECK(numbers_after(s, "Name=\"part\" format=\"ascii\">", "</DataArray>").size() == nf);
     CHECK(numbers_after(s, "Name=\"normal\" NumberOfComponents=\"3\" format=\"ascii\">", "</DataArray>").size() ==
@@ -456,12 +460,7 @@ TEST_CASE("render: VTK surface files carry per-cell Cp, wetted fraction, part an
     CHECK(s.find("heat_shield") != std::string::npos);
     CHECK(s.find("POLYGONS " + std::to_string(nf) + " " + std::to_string(4 * nf)) != std::string::npos);
     CHECK(s.find("CELL_DATA " + std::to_string(nf)) != std::string::npos);
-    const auto cps = numbers_after(s, "SCALARS Cp double 1\nLOOKUP_TABLE default\n", "SCALARS");
-    REQUIRE(cps.size() == nf);
-    for (std::size_t t = 0; t < nf; ++t) {
-      CAPTURE(t);
-      CHECK(cps[t] == cp_by_triangle[t]);
-    }
+    check_cp(s, "SCALARS Cp double 1\nLOOKUP_TABLE default\n", "SCALARS");
     CHECK(numbers_after(s, "SCALARS part int 1\nLOOKUP_TABLE default\n", "NORMALS").size() == nf);
     CHECK(numbers_after(s, "NORMALS normal double\n", "").size() == 3 * nf);
   }

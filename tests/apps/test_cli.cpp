@@ -36,11 +36,10 @@ using capsule::test::Run;
 using capsule::test::slurp;
 
 // This file's scratch folder (tests/support/run_program.hpp: removed when the test ends).
-const fs::path& scratch_dir() { return capsule::test::scratch_dir("cli"); }
+constexpr capsule::test::ScratchFiles kScratch{"cli"};
+const fs::path& scratch_dir() { return kScratch.dir(); }
+fs::path write_file(const std::string& name, const std::string& bytes) { return kScratch.write(name, bytes); }
 Run run(const std::string& args) { return capsule::test::run_capsule(args); }
-fs::path write_file(const std::string& name, const std::string& bytes) {
-  return capsule::test::write_file(scratch_dir() / name, bytes);
-}
 
 // Each command exits 3 with one line on stderr that names the flag or file.
 void expect_invalid_input(const std::vector<std::pair<std::string, std::string>>& cases) {
@@ -683,12 +682,7 @@ TEST_CASE("cli: a manufactured afterbody's closed-form damping from derivs and t
   // alpha_N at a fixed x_S. The program's paths must give the hand-derived afterbody terms plus
   // the heat shield's closed-form plunge damping (identity 1), within its faceting error.
   namespace tr = capsule::test_reference;
-  tr::LinearAfterbody lin;
-  lin.alpha0_rad = 14 * kCliDeg;
-  lin.CS0 = 0.05;
-  lin.a = 0.2;
-  lin.b = 0.4;
-  lin.xS_m = -2.5;
+  const tr::LinearAfterbody lin = tr::gemini_linear_afterbody();
   const fs::path file = write_file("linear_afterbody.csv", lin.csv(0.0, 30.0));
   const std::string body = "--shape gemini --case gemini --mach 6 --afterbody table:" + file.string() + " ";
   capsule::aero::Reference ref;

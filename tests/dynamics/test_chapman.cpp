@@ -11,6 +11,7 @@
 #include "capsule/common/angles.hpp"
 #include "capsule/dynamics/chapman.hpp"
 #include "capsule/common/error.hpp"
+#include "../support/gemini_entry.hpp"
 
 using capsule::kDeg;
 using namespace capsule::dynamics;
@@ -20,15 +21,7 @@ constexpr double km = 1e3;
 constexpr double kKcal = kJoulePerKcal;
 
 // The report's initial values at H_i = 90 km (sec. 5.2, from Table 4.1).
-ChapmanInput report_input(double ld, ChapmanForm form) {
-  ChapmanInput in;
-  in.lift_to_drag = ld;
-  in.form = form;
-  in.u_bar_i = form == ChapmanForm::original ? 1.0020 : 0.9500;
-  in.gamma_i_rad = (form == ChapmanForm::original ? -1.3821 : -1.4578) * kDeg;
-  in.upper_arc = arc_through_entry_point(90 * km, in.u_bar_i, in.gamma_i_rad, form, 30 * kDeg);
-  return in;
-}
+using capsule::test::report_chapman_input;
 }  // namespace
 
 TEST_CASE("chapman: the numerical forms of (5.16')-(5.24')", "[chapman]") {
@@ -67,7 +60,7 @@ TEST_CASE("chapman: Table 5.1, H_i = 90 km, both L/D", "[chapman][table51]") {
                       {0.0, 27624, 27628.0, 41.093, 41.083, 81.296, 81.298, 5.1416, 5.2191, 1577.4, 1626.9}};
   for (const Row& r : rows) {
     CAPTURE(r.ld);
-    const ChapmanResult c = solve_chapman(report_input(r.ld, ChapmanForm::original));
+    const ChapmanResult c = solve_chapman(report_chapman_input(r.ld, ChapmanForm::original));
     // The issue's tolerances against the printed values.
     CHECK(c.max_q.dynamic_pressure_Pa == Approx(r.q_printed).epsilon(2e-3));
     CHECK(c.max_q.altitude_m / km == Approx(r.Hq_printed).epsilon(0).margin(0.1));
@@ -100,7 +93,7 @@ TEST_CASE("chapman: the junction rules (5.27)-(5.29)", "[chapman]") {
   // exact r-tilde = 0.2 point lies at 83.26 and 83.07 km for L/D 0.19 and 0.
   for (auto [ld, Hm] : {std::pair{0.19, 83.26}, std::pair{0.0, 83.07}}) {
     CAPTURE(ld);
-    ChapmanInput in = report_input(ld, ChapmanForm::original);
+    ChapmanInput in = report_chapman_input(ld, ChapmanForm::original);
     CHECK(solve_chapman(in).r_tilde_at_junction == Approx(0.15).epsilon(0).margin(0.01));
     in.junction = JunctionRule::r_tilde;
     const ChapmanResult c = solve_chapman(in);
@@ -110,12 +103,12 @@ TEST_CASE("chapman: the junction rules (5.27)-(5.29)", "[chapman]") {
 }
 
 TEST_CASE("chapman: the rotating form (5.30)-(5.32) and the conclusions of ch. 7", "[chapman][rotating]") {
-  ChapmanInput in = report_input(0.19, ChapmanForm::rotating);
+  ChapmanInput in = report_chapman_input(0.19, ChapmanForm::rotating);
   const ChapmanResult mod19 = solve_chapman(in);
   CHECK(mod19.w_bar == Approx(0.051790).epsilon(0).margin(5e-7));
-  const ChapmanResult mod0 = solve_chapman(report_input(0.0, ChapmanForm::rotating));
-  const ChapmanResult org19 = solve_chapman(report_input(0.19, ChapmanForm::original));
-  const ChapmanResult org0 = solve_chapman(report_input(0.0, ChapmanForm::original));
+  const ChapmanResult mod0 = solve_chapman(report_chapman_input(0.0, ChapmanForm::rotating));
+  const ChapmanResult org19 = solve_chapman(report_chapman_input(0.19, ChapmanForm::original));
+  const ChapmanResult org0 = solve_chapman(report_chapman_input(0.0, ChapmanForm::original));
   // Inertial minus Earth-relative range is the ground's motion r_E omega cos(i) t: "about 200 km
   // for L/D 0.19 (recomputed 200.3) and 120 km for L/D 0 (127.1)". 1 km: the recomputation's t is not given.
   const double wg = kReportEarth.radius_m * kReportEarth.omega_rad_s * std::cos(30 * kDeg);
@@ -154,7 +147,7 @@ TEST_CASE("chapman: the first-order system agrees with Chapman's second-order fo
   namespace odeint = boost::numeric::odeint;
   for (double ld : {0.19, 0.0}) {
     CAPTURE(ld);
-    const ChapmanInput in = report_input(ld, ChapmanForm::original);
+    const ChapmanInput in = report_chapman_input(ld, ChapmanForm::original);
     const ChapmanResult c = solve_chapman(in);
     const double sbr = in.constants.sqrt_beta_r();
     using S = std::array<double, 2>;
@@ -203,7 +196,7 @@ TEST_CASE("chapman: the default initial values from the coast", "[chapman]") {
 }
 
 TEST_CASE("chapman: bad input", "[chapman]") {
-  ChapmanInput in = report_input(0.19, ChapmanForm::original);
+  ChapmanInput in = report_chapman_input(0.19, ChapmanForm::original);
   auto with = [&](auto f) {
     ChapmanInput c = in;
     f(c);
@@ -249,7 +242,7 @@ TEST_CASE("chapman: the maxima are the highest peaks of an oscillating lifting s
   // is every 0.002 in u-bar; the refined maximum lies between samples, so it can only be higher).
   for (double ld : {0.25, 0.3}) {
     CAPTURE(ld);
-    const ChapmanResult c = solve_chapman(report_input(ld, ChapmanForm::original));
+    const ChapmanResult c = solve_chapman(report_chapman_input(ld, ChapmanForm::original));
     double q = 0, a = 0, h = 0;
     for (const ChapmanSample& s : c.history) {
       q = std::max(q, s.dynamic_pressure_Pa);

@@ -17,6 +17,7 @@
 #include "capsule/dynamics/pitch_analysis.hpp"
 #include "capsule/common/error.hpp"
 #include "../input_error_flag.hpp"
+#include "../support/gemini_entry.hpp"
 
 using capsule::kDeg;
 using namespace capsule::dynamics;
@@ -342,6 +343,18 @@ struct Synthetic {
   }
 };
 
+// The synthetic capsule's tables flown by the default vehicle from the Gemini XII entry state
+// through an atmosphere of type Atm.
+template <typename Atm>
+struct SyntheticEntry {
+  Synthetic s;
+  PitchTables tables{s.statics, s.damping};
+  PitchVehicle v;
+  Atm atm;
+  EntryOptions entry = capsule::test::entry_options(atm);
+  PlanarState s0 = gemini_xii_entry_state();
+};
+
 }  // namespace
 
 TEST_CASE("pitch: the tables' local derivatives are the synthetic capsule's", "[pitch][tables]") {
@@ -371,24 +384,18 @@ TEST_CASE("pitch: the tables' local derivatives are the synthetic capsule's", "[
 }
 
 TEST_CASE("pitch: linear and nonlinear models agree at small amplitude", "[pitch][nonlinear]") {
-  const Synthetic s;
-  const PitchTables tables(s.statics, s.damping);
-  const PitchVehicle v;
-  const ExponentialAtmosphere atm;
-  EntryOptions entry;
-  entry.atmosphere = &atm;
-  const PlanarState s0 = gemini_xii_entry_state();
+  const SyntheticEntry<ExponentialAtmosphere> f;
   BankProgram bank;
   bank.roll_start_s = 1e9;  // lift up to the end
   const double A = 0.5 * kDeg;
   PitchOptions o;
   o.output_interval_s = 0.01;
-  const PitchRun nl = simulate_nonlinear_pitch(s0, v, tables, bank, A, ControlLaw{}, entry, o);
-  const TabulatedAerodynamics trimmed = trimmed_aerodynamics(trimmed_rows(s.statics, v.mass_kg));
-  const EntryResult path = entry_trajectory(s0, trimmed, bank, entry);
-  const auto d = tables.derivatives(10.0);
+  const PitchRun nl = simulate_nonlinear_pitch(f.s0, f.v, f.tables, bank, A, ControlLaw{}, f.entry, o);
+  const TabulatedAerodynamics trimmed = trimmed_aerodynamics(trimmed_rows(f.s.statics, f.v.mass_kg));
+  const EntryResult path = entry_trajectory(f.s0, trimmed, bank, f.entry);
+  const auto d = f.tables.derivatives(10.0);
   REQUIRE(d);
-  const PitchRun lin = simulate_linear_pitch(FlightPath::from_entry(path), v, constant(*d), A, ControlLaw{}, o);
+  const PitchRun lin = simulate_linear_pitch(FlightPath::from_entry(path), f.v, constant(*d), A, ControlLaw{}, o);
   REQUIRE(nl.reached_end);
   // Lift up throughout (no roll: the roll makes the gravity turn a forcing at the roll frequency
   // that the linear model, which drops g cos(Gamma) Delta Gamma / V, does not have).
@@ -418,17 +425,12 @@ TEST_CASE("pitch: linear and nonlinear models agree at small amplitude", "[pitch
 TEST_CASE("pitch: the nonlinear model's trajectory at trim is the point mass's", "[pitch][nonlinear]") {
   // Released at trim, the capsule stays there to within the trim's slow drift: the trajectory
   // is then simulate_entry's with the trimmed aerodynamics (a second, independent integration).
-  const Synthetic s;
-  const PitchTables tables(s.statics, s.damping);
-  const PitchVehicle v;
-  const StandardAtmosphere1976 atm;
-  EntryOptions entry;
-  entry.atmosphere = &atm;
-  const PlanarState s0 = gemini_xii_entry_state();
+  const SyntheticEntry<StandardAtmosphere1976> f;
   BankProgram bank;
   bank.sigma0_rad = 30 * kDeg;
-  const PitchRun nl = simulate_nonlinear_pitch(s0, v, tables, bank, 0.0, ControlLaw{}, entry);
-  const EntryResult pm = entry_trajectory(s0, trimmed_aerodynamics(trimmed_rows(s.statics, v.mass_kg)), bank, entry);
+  const PitchRun nl = simulate_nonlinear_pitch(f.s0, f.v, f.tables, bank, 0.0, ControlLaw{}, f.entry);
+  const EntryResult pm =
+      entry_trajectory(f.s0, trimmed_aerodynamics(trimmed_rows(f.s.statics, f.v.mass_kg)), bank, f.entry);
   // The alpha lag behind the turning flight path is Gamma_p-dot / omega_n^2-scale, 1e-4 rad at
   // most here: C_L changes by 1e-4 relative; the tolerance 2e-4 holds it with margin.
   CHECK(nl.final.time_s == Approx(pm.final.time_s).epsilon(2e-4));
@@ -440,12 +442,7 @@ TEST_CASE("pitch: the nonlinear model's trajectory at trim is the point mass's",
 
 TEST_CASE("pitch: Gemini XII with the rate deadband, a smaller deadband costs more impulse", "[pitch][control]") {
   const PitchVehicle v;
-  const ExponentialAtmosphere atm;
-  EntryOptions entry;
-  entry.atmosphere = &atm;
-  const BankProgram bank;
-  const ConstantAerodynamics aero(1.46045e-3, 0.19);
-  const FlightPath path = FlightPath::from_entry(entry_trajectory(gemini_xii_entry_state(), aero, bank, entry));
+  const FlightPath path = capsule::test::gemini_xii_constant_path(ExponentialAtmosphere{});
   const PitchDerivatives d = report_gemini_derivatives(v);
   PitchRun runs[2];
   const double deadband_deg[2] = {4.0, 0.5};

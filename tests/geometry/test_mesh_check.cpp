@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "capsule/common/error.hpp"
+#include "expected_check.hpp"
 #include "simple_meshes.hpp"
 
 namespace {
@@ -21,6 +22,8 @@ using capsule::geometry::Part;
 using capsule::geometry::repair_mesh;
 using capsule::geometry::RepairReport;
 using capsule::geometry::Triangle;
+using capsule::test::check_expected;
+using capsule::test::require_clean_solid;
 
 // Signed volume of a few thousand unit-size tetrahedra: round-off ~ n * eps ~ 1e-13.
 constexpr double kVolumeRelTol = 1e-12;
@@ -125,28 +128,20 @@ std::array<std::uint32_t, 3> sorted(Triangle t) {
   return t;
 }
 
+// repair_mesh's mesh and its report.
+struct Repaired {
+  Mesh mesh;
+  RepairReport report;
+};
+Repaired repair(const Mesh& m) {
+  Repaired r;
+  r.mesh = repair_mesh(m, &r.report);
+  return r;
+}
+
 bool contains_note(const RepairReport& report, const std::string& word) {
   return std::any_of(report.notes.begin(), report.notes.end(),
                      [&](const std::string& n) { return n.find(word) != std::string::npos; });
-}
-
-void require_clean_solid(const MeshCheck& c) {
-  CHECK(c.array_error.empty());
-  CHECK(c.boundary_edges == 0);
-  CHECK(c.non_manifold_edges == 0);
-  CHECK(c.non_manifold_vertices == 0);
-  CHECK(c.inconsistent_edges == 0);
-  CHECK(c.degenerate_faces == 0);
-  CHECK(c.duplicate_faces == 0);
-  CHECK(c.self_intersections_checked);
-  CHECK(c.self_intersections == 0);
-  CHECK(c.connected_components == 1);
-  CHECK(c.inward_components == 0);
-  CHECK(c.closed());
-  CHECK(c.manifold());
-  CHECK(c.consistently_oriented());
-  CHECK(c.outward_oriented());
-  CHECK(c.valid_solid());
 }
 
 }  // namespace
@@ -158,8 +153,7 @@ TEST_CASE("mesh_check: clean closed meshes are valid solids with their exact vol
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
     require_clean_solid(check);
-    CHECK(check.triangles == 12);
-    CHECK(check.vertices == 8);
+    check_expected(check, {.triangles = 12, .vertices = 8});
     CHECK(check.signed_volume_m3 == Approx(a * b * c).epsilon(kVolumeRelTol));
   }
   SECTION("tetrahedron") {
@@ -187,14 +181,9 @@ TEST_CASE("mesh_check: clean closed meshes are valid solids with their exact vol
 TEST_CASE("mesh_check: an empty mesh has all counts zero and is not a valid solid") {
   const MeshCheck check = check_mesh(Mesh{});
   CAPTURE(check);
-  CHECK(check.triangles == 0);
-  CHECK(check.vertices == 0);
-  CHECK(check.boundary_edges == 0);
-  CHECK(check.self_intersections == 0);
-  CHECK(check.connected_components == 0);
+  check_expected(check, {.triangles = 0, .vertices = 0, .boundary_edges = 0, .self_intersections = 0,
+                         .connected_components = 0, .outward_oriented = false, .valid_solid = false});
   CHECK(check.signed_volume_m3 == 0.0);
-  CHECK_FALSE(check.outward_oriented());
-  CHECK_FALSE(check.valid_solid());
 }
 
 TEST_CASE("mesh_check: unusable arrays are reported, not thrown") {
@@ -205,9 +194,7 @@ TEST_CASE("mesh_check: unusable arrays are reported, not thrown") {
   MeshCheck check;
   REQUIRE_NOTHROW(check = check_mesh(m));
   CAPTURE(check);
-  CHECK_FALSE(check.array_error.empty());
-  CHECK_FALSE(check.closed());
-  CHECK_FALSE(check.valid_solid());
+  check_expected(check, {.usable_arrays = false, .closed = false, .valid_solid = false});
   CHECK_THROWS_AS(repair_mesh(m), capsule::InputError);
 }
 
@@ -218,13 +205,8 @@ TEST_CASE("mesh_check: a missing triangle is a hole of three boundary edges") {
   CAPTURE(sphere, f);
   const MeshCheck check = check_mesh(without_triangle(closed, f));
   CAPTURE(check);
-  CHECK(check.boundary_edges == 3);
-  CHECK_FALSE(check.closed());
-  CHECK(check.manifold());
-  CHECK(check.consistently_oriented());
-  CHECK(check.self_intersections == 0);
-  CHECK_FALSE(check.outward_oriented());
-  CHECK_FALSE(check.valid_solid());
+  check_expected(check, {.boundary_edges = 3, .self_intersections = 0, .closed = false, .manifold = true,
+                         .consistently_oriented = true, .outward_oriented = false, .valid_solid = false});
 }
 
 TEST_CASE("mesh_check: a flipped face gives three inconsistent edges") {
@@ -235,36 +217,25 @@ TEST_CASE("mesh_check: a flipped face gives three inconsistent edges") {
   m.triangles[f] = flipped(m.triangles[f]);
   const MeshCheck check = check_mesh(m);
   CAPTURE(check);
-  CHECK(check.inconsistent_edges == 3);
-  CHECK(check.closed());
-  CHECK(check.manifold());
-  CHECK(check.self_intersections == 0);
-  CHECK_FALSE(check.consistently_oriented());
-  CHECK_FALSE(check.outward_oriented());
-  CHECK_FALSE(check.valid_solid());
+  check_expected(check, {.inconsistent_edges = 3, .self_intersections = 0, .closed = true, .manifold = true,
+                         .consistently_oriented = false, .outward_oriented = false, .valid_solid = false});
 }
 
 TEST_CASE("mesh_check: an inverted mesh is consistent but not outward") {
   const Mesh box = capsule::test::box(2.0, 1.0, 0.5);
   const MeshCheck check = check_mesh(inverted(box));
   CAPTURE(check);
-  CHECK(check.closed());
-  CHECK(check.manifold());
-  CHECK(check.consistently_oriented());
-  CHECK(check.inward_components == 1);
+  check_expected(check, {.inward_components = 1, .closed = true, .manifold = true, .consistently_oriented = true,
+                         .outward_oriented = false, .valid_solid = false});
   CHECK(check.signed_volume_m3 == Approx(-1.0).epsilon(kVolumeRelTol));
-  CHECK_FALSE(check.outward_oriented());
-  CHECK_FALSE(check.valid_solid());
 
   SECTION("a small inverted box beside a large outward one: total volume positive, one component inward") {
     Mesh two = capsule::test::box(3.0, 3.0, 3.0);
     capsule::geometry::append(two, inverted(capsule::test::box(1.0, 1.0, 1.0, Eigen::Vector3d(5, 0, 0))));
     const MeshCheck two_check = check_mesh(two);
     CAPTURE(two_check);
-    CHECK(two_check.connected_components == 2);
+    check_expected(two_check, {.connected_components = 2, .inward_components = 1, .outward_oriented = false});
     CHECK(two_check.signed_volume_m3 == Approx(26.0).epsilon(kVolumeRelTol));
-    CHECK(two_check.inward_components == 1);
-    CHECK_FALSE(two_check.outward_oriented());
   }
 }
 
@@ -275,11 +246,8 @@ TEST_CASE("mesh_check: a duplicated face is counted once, in either winding") {
   add_triangle(m, reversed ? flipped(m.triangles[3]) : m.triangles[3]);
   const MeshCheck check = check_mesh(m);
   CAPTURE(check);
-  CHECK(check.duplicate_faces == 1);
-  CHECK(check.non_manifold_edges == 3);
-  CHECK(check.degenerate_faces == 0);
-  CHECK(check.self_intersections == 0);
-  CHECK_FALSE(check.valid_solid());
+  check_expected(check, {.non_manifold_edges = 3, .degenerate_faces = 0, .duplicate_faces = 1, .self_intersections = 0,
+                         .valid_solid = false});
 }
 
 TEST_CASE("mesh_check: non-manifold edges and vertices") {
@@ -289,41 +257,27 @@ TEST_CASE("mesh_check: non-manifold edges and vertices") {
     add_triangle(m, {0, 1, tip});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.non_manifold_edges == 1);
-    CHECK(check.boundary_edges == 2);
-    CHECK(check.non_manifold_vertices == 0);
-    CHECK(check.self_intersections == 0);
-    CHECK_FALSE(check.manifold());
-    CHECK_FALSE(check.valid_solid());
+    check_expected(check, {.boundary_edges = 2, .non_manifold_edges = 1, .non_manifold_vertices = 0,
+                           .self_intersections = 0, .manifold = false, .valid_solid = false});
   }
   SECTION("two boxes sharing an edge") {
     // Box B = [1,2] x [1,2] x [0,1]; its corners 0 = (1,1,0) and 4 = (1,1,1) are A's 3 and 7.
     const Mesh m = welded(capsule::test::box(), capsule::test::box(1, 1, 1, Eigen::Vector3d(1, 1, 0)), {{0, 3}, {4, 7}});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.non_manifold_edges == 1);
-    CHECK(check.non_manifold_vertices == 0);
-    CHECK(check.boundary_edges == 0);
-    CHECK(check.inconsistent_edges == 0);
-    CHECK(check.self_intersections_checked);
-    CHECK(check.self_intersections == 0);
-    CHECK(check.connected_components == 2);
+    check_expected(check, {.boundary_edges = 0, .non_manifold_edges = 1, .non_manifold_vertices = 0,
+                           .inconsistent_edges = 0, .self_intersections = 0, .connected_components = 2,
+                           .self_intersections_checked = true, .manifold = false, .valid_solid = false});
     CHECK(check.signed_volume_m3 == Approx(2.0).epsilon(kVolumeRelTol));
-    CHECK_FALSE(check.manifold());
-    CHECK_FALSE(check.valid_solid());
   }
   SECTION("two boxes sharing a corner") {
     // Box B = [1,2]^3; its corner 0 = (1,1,1) is A's 7.
     const Mesh m = welded(capsule::test::box(), capsule::test::box(1, 1, 1, Eigen::Vector3d(1, 1, 1)), {{0, 7}});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.non_manifold_vertices == 1);
-    CHECK(check.non_manifold_edges == 0);
-    CHECK(check.boundary_edges == 0);
-    CHECK(check.self_intersections == 0);
-    CHECK(check.connected_components == 2);
-    CHECK_FALSE(check.manifold());
-    CHECK_FALSE(check.valid_solid());
+    check_expected(check, {.boundary_edges = 0, .non_manifold_edges = 0, .non_manifold_vertices = 1,
+                           .self_intersections = 0, .connected_components = 2, .manifold = false,
+                           .valid_solid = false});
   }
 }
 
@@ -333,21 +287,16 @@ TEST_CASE("mesh_check: degenerate triangles") {
     add_triangle(m, {2, 2, 6});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.degenerate_faces == 1);
-    CHECK(check.boundary_edges == 0);
-    CHECK(check.non_manifold_edges == 0);
-    CHECK(check.duplicate_faces == 0);
-    CHECK_FALSE(check.valid_solid());
+    check_expected(check, {.boundary_edges = 0, .non_manifold_edges = 0, .degenerate_faces = 1, .duplicate_faces = 0,
+                           .valid_solid = false});
   }
   SECTION("collinear corners, hung on a box edge") {
     const std::uint32_t mid = add_vertex(m, Eigen::Vector3d(0.5, 0, 0));
     add_triangle(m, {0, 1, mid});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.degenerate_faces == 1);
-    CHECK(check.non_manifold_edges == 1);
-    CHECK(check.boundary_edges == 2);
-    CHECK(check.self_intersections == 0);
+    check_expected(check, {.boundary_edges = 2, .non_manifold_edges = 1, .degenerate_faces = 1,
+                           .self_intersections = 0});
   }
   SECTION("two coincident corners") {
     const std::uint32_t twin = add_vertex(m, m.vertices_B[5]);
@@ -359,15 +308,11 @@ TEST_CASE("mesh_check: degenerate triangles") {
   SECTION("a zero-area triangle sealing a T-junction") {
     const MeshCheck check = check_mesh(box_with_sealing_sliver());
     CAPTURE(check);
-    CHECK(check.degenerate_faces == 1);
-    CHECK(check.closed());
-    CHECK(check.manifold());
-    CHECK(check.consistently_oriented());
-    CHECK(check.outward_oriented());
+    check_expected(check, {.degenerate_faces = 1, .closed = true, .manifold = true, .consistently_oriented = true,
+                           .outward_oriented = true});
     // With the sliver left out of the test, the T-junction vertex m touches triangle
     // (0,1,5) inside its edge 0-1: both triangles at m, (0,3,m) and (m,3,1), meet it there.
-    CHECK(check.self_intersections == 2);
-    CHECK_FALSE(check.valid_solid());
+    check_expected(check, {.self_intersections = 2, .valid_solid = false});
   }
 }
 
@@ -377,23 +322,17 @@ TEST_CASE("mesh_check: self-intersections are found") {
     capsule::geometry::append(m, capsule::test::box(1, 1, 1, Eigen::Vector3d(0.5, 0.5, 0.5)));
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.self_intersections_checked);
+    check_expected(check, {.connected_components = 2, .self_intersections_checked = true, .closed = true,
+                           .manifold = true, .consistently_oriented = true, .valid_solid = false});
     CHECK(check.self_intersections > 0);
-    CHECK(check.closed());
-    CHECK(check.manifold());
-    CHECK(check.consistently_oriented());
-    CHECK(check.connected_components == 2);
-    CHECK_FALSE(check.valid_solid());
   }
   SECTION("a vertex pushed through the opposite side of a sphere") {
     Mesh m = icosphere(2);
     m.vertices_B[0] = -1.5 * m.vertices_B[0];
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
+    check_expected(check, {.closed = true, .manifold = true, .valid_solid = false});
     CHECK(check.self_intersections > 0);
-    CHECK(check.closed());
-    CHECK(check.manifold());
-    CHECK_FALSE(check.valid_solid());
   }
   SECTION("two neighbours folded onto each other in one plane (CGAL's rule)") {
     Mesh m;
@@ -402,8 +341,7 @@ TEST_CASE("mesh_check: self-intersections are found") {
     add_triangle(m, {1, 0, 3});
     const MeshCheck check = check_mesh(m);
     CAPTURE(check);
-    CHECK(check.self_intersections == 1);
-    CHECK(check.inconsistent_edges == 0);
+    check_expected(check, {.inconsistent_edges = 0, .self_intersections = 1});
   }
   SECTION("neighbours across a non-manifold edge, folded onto each other") {
     // A fin lying in the box's bottom face z = 0, on the edge 0-1: it overlaps the bottom
@@ -425,8 +363,7 @@ TEST_CASE("mesh_check: repair flips a wrongly wound face back") {
   CAPTURE(sphere, f);
   Mesh m = original;
   m.triangles[f] = flipped(m.triangles[f]);
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.reoriented_faces == 1);
   CHECK(report.orientation_fixed_outward);
@@ -442,8 +379,7 @@ TEST_CASE("mesh_check: repair flips a wrongly wound face back") {
 TEST_CASE("mesh_check: repair turns an inverted mesh outward") {
   SECTION("one box") {
     const Mesh original = capsule::test::box(1.0, 2.0, 3.0);
-    RepairReport report;
-    const Mesh repaired = repair_mesh(inverted(original), &report);
+    const auto [repaired, report] = repair(inverted(original));
     CAPTURE(report);
     CHECK(report.reoriented_faces == 12);
     CHECK(report.orientation_fixed_outward);
@@ -453,14 +389,12 @@ TEST_CASE("mesh_check: repair turns an inverted mesh outward") {
   SECTION("a sphere and an inverted box beside it") {
     Mesh m = icosphere(1);
     capsule::geometry::append(m, inverted(capsule::test::box(1, 1, 1, Eigen::Vector3d(3, 0, 0))));
-    RepairReport report;
-    const Mesh repaired = repair_mesh(m, &report);
+    const auto [repaired, report] = repair(m);
     CAPTURE(report);
     CHECK(report.reoriented_faces == 12);
     const MeshCheck check = check_mesh(repaired);
     CAPTURE(check);
-    CHECK(check.inward_components == 0);
-    CHECK(check.outward_oriented());
+    check_expected(check, {.inward_components = 0, .outward_oriented = true});
   }
 }
 
@@ -474,11 +408,9 @@ TEST_CASE("mesh_check: repair removes degenerate and duplicate faces") {
   add_triangle(m, {0, 1, mid});
   const MeshCheck before = check_mesh(m);
   CAPTURE(before);
-  CHECK(before.degenerate_faces == 2);
-  CHECK(before.duplicate_faces == 2);
+  check_expected(before, {.degenerate_faces = 2, .duplicate_faces = 2});
 
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.removed_degenerate_faces == 2);
   CHECK(report.removed_duplicate_faces == 2);
@@ -492,8 +424,7 @@ TEST_CASE("mesh_check: repair removes degenerate and duplicate faces") {
 
 TEST_CASE("mesh_check: repair keeps a degenerate face that seals the surface") {
   const Mesh m = box_with_sealing_sliver();
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.removed_degenerate_faces == 0);
   CHECK(report.kept_degenerate_faces == 1);
@@ -515,8 +446,7 @@ TEST_CASE("mesh_check: repair keeps part tags with their triangles") {
   m.triangles.insert(m.triangles.begin() + 5, Triangle{1, 1, 2});
   m.parts.insert(m.parts.begin() + 5, Part::shoulder);
 
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.reoriented_faces == 3);
   CHECK(report.removed_duplicate_faces == 1);
@@ -539,8 +469,7 @@ TEST_CASE("mesh_check: repair leaves a hole open and says so") {
   const bool with_flip = GENERATE(false, true);
   CAPTURE(with_flip);
   if (with_flip) m.triangles[20] = flipped(m.triangles[20]);
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.reoriented_faces == (with_flip ? 1u : 0u));
   CHECK_FALSE(report.orientation_fixed_outward);
@@ -548,8 +477,7 @@ TEST_CASE("mesh_check: repair leaves a hole open and says so") {
   CHECK(repaired.num_triangles() == m.num_triangles());
   const MeshCheck check = check_mesh(repaired);
   CAPTURE(check);
-  CHECK(check.boundary_edges == 3);
-  CHECK(check.consistently_oriented());
+  check_expected(check, {.boundary_edges = 3, .consistently_oriented = true});
   CHECK(check.signed_volume_m3 > 0.0);
 }
 
@@ -558,8 +486,7 @@ TEST_CASE("mesh_check: repair names non-manifold edges and self-intersections it
   capsule::geometry::append(m, capsule::test::box(1, 1, 1, Eigen::Vector3d(0.5, 0.5, 0.5)));
   const std::uint32_t tip = add_vertex(m, Eigen::Vector3d(0.5, -1.0, -1.0));
   add_triangle(m, {0, 1, tip});
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(repaired.triangles == m.triangles);
   CHECK(contains_note(report, "non-manifold edges"));
@@ -569,8 +496,7 @@ TEST_CASE("mesh_check: repair names non-manifold edges and self-intersections it
 
 TEST_CASE("mesh_check: repair of a clean mesh changes nothing") {
   const Mesh m = icosphere(3);
-  RepairReport report;
-  const Mesh repaired = repair_mesh(m, &report);
+  const auto [repaired, report] = repair(m);
   CAPTURE(report);
   CHECK(report.removed_degenerate_faces == 0);
   CHECK(report.removed_duplicate_faces == 0);
@@ -618,8 +544,7 @@ TEST_CASE("mesh_check: random triangle soups are reported and repaired without t
     CHECK(repaired.num_triangles() + report.removed_degenerate_faces + report.removed_duplicate_faces == 30);
     CHECK(repaired.parts.size() == repaired.num_triangles());
     const MeshCheck after = check_mesh(repaired);
-    CHECK(after.duplicate_faces == 0);
-    CHECK(after.degenerate_faces == report.kept_degenerate_faces);
+    check_expected(after, {.degenerate_faces = report.kept_degenerate_faces, .duplicate_faces = 0});
   }
 }
 

@@ -489,6 +489,9 @@ TEST_CASE("mesh_io: bad input throws InputError naming the file and the fault") 
   std::fill(zero_count_stl.begin() + 80, zero_count_stl.end(), '\0');
   const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                              "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  // How the OBJ and OFF files that go wrong further on begin: the OBJ's three vertices of one
+  // triangle; the OFF keyword, the counts (3 vertices, 1 face) and the first vertex.
+  const std::string obj_triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n", off_one_face = "OFF\n3 1 0\n0 0 0\n";
 
   struct Case {
     std::string name;      // file name, extension included
@@ -513,20 +516,20 @@ TEST_CASE("mesh_io: bad input throws InputError naming the file and the fault") 
       {"no_triangles.stl", text("solid empty\nendsolid empty\n"), "no triangles"},
       {"zero_count_binary.stl", zero_count_stl, "no triangles"},
       {"uppercase.stl", text("solid x\nFACET NORMAL 0 0 1\n"), "unexpected 'FACET' in an ASCII STL"},
-      {"only_vertices.obj", text("v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "no triangles"},
-      {"only_lines.obj", text("v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\np 1\n"), "no triangles"},
+      {"only_vertices.obj", text(obj_triangle), "no triangles"},
+      {"only_lines.obj", text(obj_triangle + "l 1 2 3\np 1\n"), "no triangles"},
       {"non_numeric.obj", text("v 0 0 0\nv 1 zz 0\nv 0 1 0\nf 1 2 3\n"), "line 2: non-numeric value 'zz'"},
       {"nan.obj", text("v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n"), "line 2: non-finite"},
       {"short_vertex.obj", text("v 0 0\nf 1 1 1\n"), "expected 'v x y z'"},
-      {"short_face.obj", text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n"), "line 5: a face needs at least 3"},
-      {"bad_index.obj", text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), "cannot be read"},
+      {"short_face.obj", text(obj_triangle + "f 1 2 3\nf 1 2\n"), "line 5: a face needs at least 3"},
+      {"bad_index.obj", text(obj_triangle + "f 1 2 7\n"), "cannot be read"},
       {"garbage.obj", garbage, ""},
-      {"non_numeric.off", text("OFF\n3 1 0\n0 0 0\n1 q 0\n0 1 0\n3 0 1 2\n"), "line 4: non-numeric value 'q'"},
-      {"inf.off", text("OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n"), "line 4: non-finite"},
-      {"truncated.off", text("OFF\n3 1 0\n0 0 0\n1 0 0\n"), "truncated"},
+      {"non_numeric.off", text(off_one_face + "1 q 0\n0 1 0\n3 0 1 2\n"), "line 4: non-numeric value 'q'"},
+      {"inf.off", text(off_one_face + "1 inf 0\n0 1 0\n3 0 1 2\n"), "line 4: non-finite"},
+      {"truncated.off", text(off_one_face + "1 0 0\n"), "truncated"},
       {"missing_face.off", text("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated"},
-      {"bad_index.off", text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n"), "line 6: vertex index 5 out of range"},
-      {"short_face.off", text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0\n"), "face has 0 vertices"},
+      {"bad_index.off", text(off_one_face + "1 0 0\n0 1 0\n3 0 1 5\n"), "line 6: vertex index 5 out of range"},
+      {"short_face.off", text(off_one_face + "1 0 0\n0 1 0\n0\n"), "face has 0 vertices"},
       {"no_faces.off", text("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), "no triangles"},
       {"not_off.off", text("PLY\n3 1 0\n"), "expected the 'OFF' keyword"},
       {"garbage.off", garbage, ""},

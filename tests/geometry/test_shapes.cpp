@@ -255,6 +255,7 @@ TEST_CASE("shapes: a growing shoulder radius shrinks the cap and keeps the diame
 }
 
 #include "capsule/geometry/mesh_check.hpp"
+#include "expected_check.hpp"
 
 TEST_CASE("shapes: every preset is a valid solid at the default resolution (CGAL checks)", "[shapes][check]") {
   for (const auto& name : preset_names()) {
@@ -263,15 +264,7 @@ TEST_CASE("shapes: every preset is a valid solid at the default resolution (CGAL
       const Mesh mesh = generate_shape(name, v);
       const MeshCheck c = check_mesh(mesh);
       CAPTURE(name, c);
-      CHECK(c.closed());
-      CHECK(c.manifold());
-      CHECK(c.outward_oriented());
-      CHECK(c.self_intersections == 0);
-      CHECK(c.self_intersections_checked);
-      CHECK(c.degenerate_faces == 0);
-      CHECK(c.duplicate_faces == 0);
-      CHECK(c.connected_components == 1);
-      CHECK(c.valid_solid());
+      capsule::test::require_clean_solid(c);
     }
   }
 }

@@ -103,6 +103,12 @@ struct LinearAfterbody {
   }
 };
 
+/// The afterbody the identity-2 tests share: trim at 14 deg, C_S0 = 0.05, a = 0.2 and b = 0.4 per
+/// rad (a strong dependence on the front panel: a large lag term), x_S = -2.5 m (aft of the CG).
+inline LinearAfterbody gemini_linear_afterbody() {
+  return {.alpha0_rad = 14 * kDeg, .CS0 = 0.05, .a = 0.2, .b = 0.4, .xS_m = -2.5};
+}
+
 /// Identity 2's derivatives at alpha0 for a reference (CG ref.point_B, length c), the front panel's
 /// edge at x_N and V_bar / V.
 struct LinearAfterbodyDerivatives {

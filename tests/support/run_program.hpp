@@ -62,6 +62,15 @@ std::string slurp(const fs::path& p);
 /// Writes `bytes` to `p` (binary) and returns `p`.
 fs::path write_file(const fs::path& p, std::string_view bytes);
 
+/// One test file's scratch files: its folder scratch_dir(tag) and the files it writes there.
+struct ScratchFiles {
+  std::string_view tag;
+
+  const fs::path& dir() const { return scratch_dir(tag); }
+  /// Writes `bytes` to the file `name` of the folder and returns its path.
+  fs::path write(const fs::path& name, std::string_view bytes) const { return write_file(dir() / name, bytes); }
+};
+
 /// `s` single-quoted for sh.
 std::string sh_quote(std::string_view s);
 

@@ -240,12 +240,7 @@ TEST_CASE("tunnel: a manufactured afterbody's closed-form lag derivatives come b
   aero::AeroCase c = aero::case_preset("gemini");
   c.flow.mach = 6;
   const aero::SplitBody body(geometry::generate_shape("gemini"));
-  test_reference::LinearAfterbody lin;
-  lin.alpha0_rad = 14 * kDeg;
-  lin.CS0 = 0.05;
-  lin.a = 0.2;
-  lin.b = 0.4;
-  lin.xS_m = -2.5;
+  const test_reference::LinearAfterbody lin = test_reference::gemini_linear_afterbody();
   const aero::AfterbodyModel afterbody = lin.model(0.0, 30 * kDeg);
   const TestSection s = section();
   const SeparatedFlowTables t = separated_flow_tables(body, c, afterbody, lin.alpha0_rad, 4 * kDeg, 0.5 * kDeg);
