@@ -47,10 +47,13 @@ std::string command_name(const std::vector<std::string>& path) {
 }
 
 /// The option a setting's field names: its flag (--field with '-' for '_'), else the positional
-/// argument of that name. The body's mesh file is the positional MESH of the aerodynamic
+/// argument of that name (the vehicle's mass_kg: --mass-kg or --mass). The body's mesh file is the positional MESH of the aerodynamic
 /// commands, FILE of `mesh check` and INPUT of `mesh convert`.
 CLI::Option* option_of(CLI::App& cmd, const std::string& field) {
   if (CLI::Option* o = cmd.get_option_no_throw(field_as_flag(field))) return o;
+  // The vehicle's mass is --mass-kg of the flight commands, --mass of derivs and mesh check.
+  if (field == "mass_kg")
+    if (CLI::Option* o = cmd.get_option_no_throw("--mass")) return o;
   std::vector<std::string> names = {field};
   if (field == "mesh") names = {"mesh", "file", "input"};
   for (const auto& name : names)

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include <fmt/core.h>
@@ -45,62 +45,22 @@ std::string command_line(const DatabaseArgs& a) {
   return s;
 }
 
-/// The job's field "output" is the folder of -o.
-template <class F>
-auto with_output_flag(F&& f) {
-  try {
-    return f();
-  } catch (const InputError& e) {
-    if (e.field() == "output") throw InputError("-o: " + e.message());
-    throw;
-  }
-}
-
-/// A bar on stderr when it is a terminal: tasks done, rate, time left.
-class Progress {
- public:
-  explicit Progress() : on_(isatty(2) != 0) {}
-  void operator()(std::size_t done, std::size_t total) {
-    if (!start_done_) start_done_ = done - 1;
-    if (!on_) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const double rate = static_cast<double>(done - *start_done_) / std::max(s, 1e-9);
-    const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-    const int width = 30, fill = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
-    fmt::print(stderr, "\r[{}{}] {}/{} chunks, {:.1f}/s, {:.0f} s left ", std::string(fill, '#'),
-               std::string(width - fill, ' '), done, total, rate, left);
-    if (done == total) fmt::print(stderr, "\n");
-  }
-
- private:
-  bool on_;
-  std::optional<std::size_t> start_done_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
-
 void run_database(const DatabaseArgs& a) {
   studies::DatabaseRequest rq;
-  if (!a.shard.empty()) {
-    // The message as the program has always given it: "--shard: expected ...", no field.
-    studies::Shard sh;
-    try {
-      sh = studies::parse_shard(a.shard, "--shard", "3/8, or ${SLURM_ARRAY_TASK_ID}/8");
-    } catch (const InputError& e) {
-      throw InputError(std::string(e.what()));
-    }
-    rq.shard_index = sh.index;
-    rq.shard_count = sh.count;
-  }
-  if (a.max_chunks && *a.max_chunks < 1) throw InputError(fmt::format("--max-chunks: must be at least 1, got {}", *a.max_chunks));
+  const studies::JobFlags flags = studies::parse_job_flags(a.shard, a.max_chunks);
+  rq.shard_index = flags.shard.index;
+  rq.shard_count = flags.shard.count;
   rq.case_file = a.case_file;
   rq.out_dir = a.out_dir;
   rq.resume = a.resume;
   rq.max_chunks = a.max_chunks;
   rq.command = command_line(a);
   rq.threads = active_threads();
-  rq.progress = Progress();
+  // A bar on stderr when it is a terminal: tasks done, rate, time left.
+  auto bar = std::make_shared<studies::TerminalProgress>("chunks");
+  rq.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
   rq.warning = [](const std::string& w) { fmt::print(stderr, "warning: {}\n", w); };
-  const studies::DatabaseRun r = with_output_flag([&] { return studies::run_database(rq); });
+  const studies::DatabaseRun r = studies::with_output_flag([&] { return studies::run_database(rq); });
   if (isatty(2) && r.computed < r.pending) fmt::print(stderr, "\n");
   if (a.json) {
     print_json(r.summary);
@@ -119,7 +79,7 @@ void run_database(const DatabaseArgs& a) {
 void run_merge(const MergeArgs& a) {
   if (a.dirs.empty()) throw UsageError("merge: give the shard folders");
   if (a.out_dir.empty()) throw UsageError("merge: give the output folder with -o");
-  const studies::MergeRun r = with_output_flag([&] { return studies::merge_databases({a.dirs, a.out_dir, active_threads()}); });
+  const studies::MergeRun r = studies::with_output_flag([&] { return studies::merge_databases({a.dirs, a.out_dir, active_threads()}); });
   if (a.json) {
     print_json(r.summary);
     return;

@@ -1,13 +1,14 @@
-// capsule whatif CASE.toml [-o DIR] [--json]: shape and CG what-if sweeps and the deorbit's dV and
+// capsule whatif CASE.toml [-o DIR] [--json] [--no-plots] [--resume] [--shard I/N] [--max-chunks K]
+// | capsule whatif merge -o DIR SHARD_DIR...: shape and CG what-if sweeps and the deorbit's dV and
 // phi variations (issue 8; docs/whatif.md has the case file's schema). The job
-// (capsule/studies/whatif_job.hpp) reads the case, computes and writes the CSV, the JSON and the
-// figures; this file reads the flags, shows the progress and prints the summary.
-#include <unistd.h>
+// (capsule/studies/whatif_job.hpp, on the job engine of capsule/studies/job.hpp) reads the case,
+// computes its chunks and writes the CSV, the JSON and the figures; this file reads the flags,
+// shows the progress and prints the summary.
 
-#include <chrono>
 #include <cmath>
 #include <fstream>
-#include <mutex>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,16 @@ struct WhatIfArgs {
   std::string out_dir;
   bool json = false;
   bool no_plots = false;
+  bool resume = false;
+  std::string shard;
+  std::optional<long long> max_chunks;
+};
+
+struct WhatIfMergeArgs {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+  bool json = false;
+  bool no_plots = false;
 };
 
 /// The command line as the process got it (Linux /proc), for the JSON's provenance.
@@ -46,39 +57,32 @@ std::vector<std::string> command_line() {
 }
 
 
-class Progress {
- public:
-  Progress() : tty_(isatty(STDERR_FILENO) == 1) {}
-  void operator()(std::size_t done, std::size_t total) {
-    if (!tty_) return;
-    const std::lock_guard<std::mutex> lock(m_);
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
-    last_ = now;
-    const double s = std::chrono::duration<double>(now - start_).count();
-    const double left = done > 0 ? s * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
-    fmt::print(stderr, "\rwhatif: {}/{} points, {:.1f} s, about {:.0f} s left   ", done, total, s, left);
-    if (done == total) fmt::print(stderr, "\r{:70}\r", "");
-    std::fflush(stderr);
-  }
-
- private:
-  bool tty_;
-  std::mutex m_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
-};
-
-
 void run_whatif_command(const WhatIfArgs& a) {
-  studies::WhatIfRequest rq{a.case_file, a.out_dir, !a.no_plots, command_line(), active_threads(), {}};
-  auto progress = std::make_shared<Progress>();
+  studies::WhatIfRequest rq;
+  rq.case_file = a.case_file;
+  rq.out_dir = a.out_dir;
+  rq.plots = !a.no_plots;
+  rq.command = command_line();
+  rq.threads = active_threads();
+  auto progress = std::make_shared<studies::TerminalProgress>("points");
   rq.progress = [progress](std::size_t d, std::size_t t) { (*progress)(d, t); };
-  studies::WhatIfRun run;
-  try {
-    run = studies::run_whatif_job(rq);
-  } catch (const InputError& e) {
-    if (e.field() == "output") throw InputError("-o: " + e.message());
-    throw;
+  const studies::JobFlags flags = studies::parse_job_flags(a.shard, a.max_chunks);
+  rq.shard = flags.shard;
+  rq.resume = a.resume;
+  rq.max_chunks = a.max_chunks;
+  const studies::WhatIfRun run = studies::with_output_flag([&] { return studies::run_whatif_job(rq); });
+  if (!run.complete) {
+    if (a.json) {
+      print_json(run.summary);
+      return;
+    }
+    fmt::print("{} ({}): computed {} chunks now, {} of {} done{}\n", run.title, a.case_file, run.tasks_computed, run.tasks_done,
+               run.tasks_total, rq.shard.count > 1 ? fmt::format(" (shard {}/{})", rq.shard.index, rq.shard.count) : "");
+    if (rq.shard.count > 1)
+      fmt::print("  this shard's chunks are in {}/chunks; join the shards with `capsule whatif merge`\n", run.dir.string());
+    else
+      fmt::print("  incomplete: run again with --resume to continue\n");
+    return;
   }
   const studies::Case& pc = run.c;
   const fs::path case_path(a.case_file);
@@ -89,7 +93,10 @@ void run_whatif_command(const WhatIfArgs& a) {
   const double elapsed = run.elapsed_s;
   const fs::path& dir = run.dir;
   if (a.json) {
-    print_json(j);
+    nlohmann::json out = j;  // whatif.json and the job's state
+    for (const auto& [k, v] : run.summary.items())
+      if (k != "files") out[k] = v;
+    print_json(out);
     return;
   }
   fmt::print("{} ({})\n", title, case_path.string());
@@ -140,6 +147,22 @@ void run_whatif_command(const WhatIfArgs& a) {
   fmt::print("  wrote {} into {} in {:.2f} s\n", fmt::format("{}", fmt::join(run.outputs, ", ")), dir.string(), elapsed);
 }
 
+void run_whatif_merge(const WhatIfMergeArgs& a) {
+  if (a.dirs.empty()) throw UsageError("whatif merge: give the shard folders");
+  if (a.out_dir.empty()) throw UsageError("whatif merge: give the output folder with -o");
+  const studies::WhatIfMerge r =
+      studies::with_output_flag([&] { return studies::merge_whatif({a.dirs, a.out_dir, !a.no_plots, active_threads()}); });
+  if (a.json) {
+    nlohmann::json out = r.json;
+    for (const auto& [k, v] : r.summary.items())
+      if (k != "files") out[k] = v;
+    print_json(out);
+    return;
+  }
+  fmt::print("{}: merged {} folders into {}/ ({} tasks, {} copied): {}\n", r.title, a.dirs.size(), a.out_dir, r.tasks, r.copied,
+             fmt::format("{}", fmt::join(r.outputs, ", ")));
+}
+
 }  // namespace
 
 
@@ -148,11 +171,25 @@ void add_whatif_command(CLI::App& app) {
   CLI::App* w = app.add_subcommand("whatif", "what-if sweeps over shape parameters and CG, and the deorbit's dV and phi "
                                              "(TOML case file; docs/whatif.md)");
   add_threads_option(*w);
-  w->add_option("case", wa->case_file, "the case file (TOML)")->required();
+  w->add_option("case", wa->case_file, "the case file (TOML)");
   w->add_option("-o,--output", wa->out_dir, "output folder (default: the case file's name, in the current folder)");
   w->add_flag("--json", wa->json, "one JSON object on stdout (the whatif.json written)");
   w->add_flag("--no-plots", wa->no_plots, "write the tables and the JSON only");
-  w->callback([wa] { run_whatif_command(*wa); });
+  w->add_flag("--resume", wa->resume, "continue an interrupted run in the output folder");
+  w->add_option("--shard", wa->shard, "compute only shard I of N (0 <= I < N): chunks k with k mod N = I");
+  w->add_option("--max-chunks", wa->max_chunks, "stop after computing this many chunks (resume later)");
+  auto ma = std::make_shared<WhatIfMergeArgs>();
+  CLI::App* mg = w->add_subcommand("merge", "join the shard folders of one what-if case");
+  mg->add_option("dirs", ma->dirs, "the shard folders")->required();
+  mg->add_option("-o,--output", ma->out_dir, "the merged what-if's folder")->required();
+  mg->add_flag("--json", ma->json, "one JSON object on stdout (the whatif.json written)");
+  mg->add_flag("--no-plots", ma->no_plots, "write the tables and the JSON only");
+  mg->callback([ma] { run_whatif_merge(*ma); });
+  w->callback([w, wa] {
+    if (w->got_subcommand("merge")) return;
+    if (wa->case_file.empty()) throw UsageError("whatif: give the case file (or `whatif merge`)");
+    run_whatif_command(*wa);
+  });
 }
 
 }  // namespace capsule::cli

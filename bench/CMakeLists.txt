@@ -19,3 +19,8 @@ target_link_libraries(bench_tunnel PRIVATE capsule::windtunnel benchmark::benchm
 
 add_executable(bench_pitch bench_pitch.cpp)
 target_link_libraries(bench_pitch PRIVATE capsule::dynamics benchmark::benchmark benchmark::benchmark_main capsule_warnings)
+
+# The what-if campaign's cost per point (examples/gemini_campaign.toml read as `capsule whatif` reads it).
+add_executable(bench_whatif bench_whatif.cpp)
+target_link_libraries(bench_whatif PRIVATE capsule::studies benchmark::benchmark benchmark::benchmark_main capsule_warnings)
+target_compile_definitions(bench_whatif PRIVATE CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

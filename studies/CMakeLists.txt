@@ -4,6 +4,7 @@ capsule_library(capsule_studies ALIAS studies INCLUDE ${CMAKE_CURRENT_SOURCE_DIR
   SOURCES
   src/case.cpp
   src/database_job.cpp
+  src/job.cpp
   src/json.cpp
   src/flight_json.cpp
   src/entry.cpp

@@ -60,8 +60,8 @@ capsule_test(test_windtunnel LIBS capsule::windtunnel SOURCES
   windtunnel/test_signal_fit.cpp windtunnel/test_tunnel.cpp)
 
 capsule_test(test_studies RUNS_PROGRAM LIBS capsule::studies SOURCES
-  studies/test_case.cpp studies/test_whatif.cpp studies/test_report.cpp
-  studies/test_output_kinds.cpp studies/test_plot.cpp)
+  studies/test_case.cpp studies/test_case_vehicle.cpp studies/test_whatif.cpp studies/test_whatif_pitch.cpp studies/test_report.cpp
+  studies/test_output_kinds.cpp studies/test_plot.cpp studies/test_whatif_job.cpp)
 target_compile_definitions(test_studies PRIVATE CAPSULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # examples/minimal.cpp, run on the committed Gemini mesh and checked against the report.

@@ -29,6 +29,39 @@ geometry::Mesh build_mesh(const Body& body) {
 
 std::string body_name(const Body& body) { return body.shape.empty() ? body.mesh_file.string() : body.shape; }
 
+double Vehicle::pitch_inertia_kg_m2(double ref_length_m) const {
+  return Iy_kg_m2 ? *Iy_kg_m2 : mass_kg * ref_length_m * ref_length_m;
+}
+
+void Vehicle::validate() const {
+  if (!(std::isfinite(mass_kg) && mass_kg > 0)) throw InputError("vehicle.mass_kg", fmt::format("must be positive, got {}", mass_kg));
+  if (Iy_kg_m2 && !(std::isfinite(*Iy_kg_m2) && *Iy_kg_m2 > 0))
+    throw InputError("vehicle.Iy_kg_m2", fmt::format("must be positive, got {}", *Iy_kg_m2));
+}
+
+Mission::Mission()
+    : orbit(dynamics::orbit_from_apsides(aero::GeminiCase::apogee_height_m, aero::GeminiCase::perigee_height_m)) {}
+
+void Mission::validate() const {
+  // One set of checks, the deorbit study's, about the mission's own fields.
+  try {
+    deorbit_study(*this).validate();
+  } catch (const InputError& e) {
+    const std::string& f = e.field();
+    throw InputError(f.starts_with("deorbit.") ? "mission." + f.substr(8) : f, e.message());
+  }
+}
+
+DeorbitStudy deorbit_study(const Mission& m) {
+  DeorbitStudy d;
+  d.orbit = m.orbit;
+  d.dv_m_s = {m.dv_m_s};
+  d.phi_rad = {m.phi_rad};
+  d.interface_altitude_m = m.interface_altitude_m;
+  d.inclination_rad = m.inclination_rad;
+  return d;
+}
+
 std::string case_key(std::string_view field) {
   static const std::map<std::string, std::string, std::less<>> keys = {
       {"case", "case"},           {"mach", "flow.mach"},       {"alpha_deg", "flow.alpha_deg"},
@@ -482,6 +515,88 @@ void read_flow_and_laws(const Reader& R, const toml::table& root, CaseJob job, C
   if (on_damping) c.damping = R.boolean(*damping, "enabled", "[damping]");
 }
 
+/// The orbit of `t`'s keys apogee_km and perigee_km, or altitude_km ([mission] or [deorbit]);
+/// empty when it gives none.
+std::optional<dynamics::ReferenceOrbit> read_orbit(const Reader& R, const toml::table& t, const std::string& section) {
+  const auto ha = R.number(t, "apogee_km", section), hp = R.number(t, "perigee_km", section);
+  const auto h = R.number(t, "altitude_km", section);
+  if (h && (ha || hp)) R.fail(t.source(), section + ": give either altitude_km or apogee_km and perigee_km, not both");
+  if (ha.has_value() != hp.has_value()) R.fail(t.source(), section + ": apogee_km and perigee_km go together");
+  try {
+    if (h) return dynamics::circular_orbit(*h * km);
+    if (ha) return dynamics::orbit_from_apsides(*ha * km, *hp * km);
+  } catch (const InputError& e) {
+    R.fail(t.source(), section + ": " + e.what());
+  }
+  return std::nullopt;
+}
+
+/// One item of phi_deg: "optimal" (phi* of each dV: empty) or angles in degrees, |phi| < 90;
+/// each with the text it is reported as.
+void read_phi_item(const Reader& R, const toml::node& n, const std::string& what, std::vector<std::optional<double>>& phi_rad,
+                   std::vector<std::string>& text) {
+  if (n.is_string()) {
+    const std::string s = n.as_string()->get();
+    if (s != "optimal") R.fail(n.source(), what + ": a string item must be \"optimal\" (phi* of each dV), got '" + s + "'");
+    phi_rad.push_back(std::nullopt);
+    text.push_back("optimal");
+    return;
+  }
+  for (double x : R.range(n, what)) {
+    if (!(std::abs(x) < 90)) R.fail(n.source(), fmt::format("{}: {:g} is not within (-90, 90)", what, x));
+    phi_rad.push_back(x * kDeg);
+    text.push_back(fmt::format("{:g}", x));
+  }
+}
+
+/// A value's node in `t` for a library error about the field "SECTION.KEY", else the table.
+const toml::source_region& field_source(const toml::table& t, const InputError& e) {
+  const std::string& f = e.field();
+  const toml::node* n = f.find('.') == std::string::npos ? nullptr : t.get(f.substr(f.find('.') + 1));
+  return n ? n->source() : t.source();
+}
+
+void read_vehicle(const Reader& R, const toml::table& t, Case& c) {
+  R.check_keys(t, "[vehicle]", {"mass_kg", "Iy_kg_m2"});
+  if (auto v = R.number(t, "mass_kg", "[vehicle]")) {
+    c.vehicle.mass_kg = *v;
+    c.given.mass = true;
+  }
+  if (auto v = R.number(t, "Iy_kg_m2", "[vehicle]")) {
+    c.vehicle.Iy_kg_m2 = *v;
+    c.given.inertia = true;
+  }
+  try {
+    c.vehicle.validate();
+  } catch (const InputError& e) {
+    R.fail(field_source(t, e), whatif_message(e));
+  }
+}
+
+void read_mission(const Reader& R, const toml::table& t, Case& c) {
+  R.check_keys(t, "[mission]", {"apogee_km", "perigee_km", "altitude_km", "dv_mps", "phi_deg", "interface_altitude_km",
+                                "inclination_deg"});
+  Mission& m = c.mission;
+  if (auto o = read_orbit(R, t, "[mission]")) m.orbit = *o;
+  if (auto v = R.number(t, "dv_mps", "[mission]")) m.dv_m_s = *v;
+  if (const toml::node* n = t.get("phi_deg")) {
+    if (n->is_array()) R.fail(n->source(), "[mission] phi_deg: one angle or \"optimal\" (vary it in [deorbit])");
+    std::vector<std::optional<double>> phi;
+    std::vector<std::string> text;
+    read_phi_item(R, *n, "[mission] phi_deg", phi, text);
+    if (phi.size() != 1) R.fail(n->source(), "[mission] phi_deg: one angle or \"optimal\" (vary it in [deorbit])");
+    m.phi_rad = phi.front();
+  }
+  if (auto v = R.number(t, "interface_altitude_km", "[mission]")) m.interface_altitude_m = *v * km;
+  if (auto v = R.number(t, "inclination_deg", "[mission]")) m.inclination_rad = *v * kDeg;
+  try {
+    m.validate();
+  } catch (const InputError& e) {
+    R.fail(field_source(t, e), whatif_message(e));
+  }
+  c.given.mission = true;
+}
+
 // ---- the database's own section --------------------------------------------------------------
 
 void read_outputs(const Reader& R, const toml::table& outs, DatabaseOutputs& o) {
@@ -553,11 +668,15 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
     EntryStudy& e = c.entry;
     e.enabled = R.boolean(*t, "enabled", "[entry]").value_or(true);
     if (auto v = R.number(*t, "mass_kg", "[entry]")) {
+      if (cs.given.mass)
+        R.fail(t->get("mass_kg")->source(), "[entry] mass_kg: the vehicle's mass is given in [vehicle] mass_kg too (give it once)");
       if (!(*v > 0)) R.fail(t->get("mass_kg")->source(), "[entry] mass_kg: must be positive");
-      e.mass_kg = *v;
-    } else if (e.enabled && cs.preset != "gemini") {
+      cs.vehicle.mass_kg = *v;
+      cs.given.mass = true;
+    } else if (e.enabled && cs.preset != "gemini" && !cs.given.mass) {
       R.fail(t->source(), fmt::format("[entry] mass_kg: required (the gemini case's default is {:g} kg)", aero::GeminiCase::mass_kg));
     }
+    e.mass_kg = cs.vehicle.mass_kg;
     if (auto v = R.number(*t, "altitude_km", "[entry]")) e.entry_altitude_m = *v * km;
     if (auto v = R.number(*t, "end_altitude_km", "[entry]")) e.end_altitude_m = *v * km;
     if (auto v = R.string(*t, "atmosphere", "[entry]")) {
@@ -576,11 +695,50 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
     if (e.enabled && !cs.body) R.fail(t->source(), "[entry] needs a [body]: it flies the trim of each what-if point");
   }
 
+  // [pitch]: the linear pitching motion along each point's entry (PitchStudy; capsule pitch's names).
+  if (const toml::table* t = R.table(root, "pitch", "")) {
+    R.check_keys(*t, "[pitch]", {"enabled", "amplitude0_deg", "control", "control_period_s", "output_interval_s", "fit_window_s"});
+    PitchStudy& p = c.pitch;
+    p.enabled = R.boolean(*t, "enabled", "[pitch]").value_or(true);
+    p.Iy_kg_m2 = cs.vehicle.Iy_kg_m2;  // [vehicle] Iy_kg_m2; unset: m c^2
+    const auto check = [&](const char* key, bool ok, const std::string& what) {
+      if (!ok) R.fail(t->get(key)->source(), fmt::format("[pitch] {}: {}", key, what));
+    };
+    if (auto v = R.number(*t, "amplitude0_deg", "[pitch]")) {
+      check("amplitude0_deg", std::abs(*v) <= 45, fmt::format("must lie in [-45, 45], got {:g}", *v));
+      p.amplitude0_deg = *v;
+    }
+    if (auto v = R.string(*t, "control", "[pitch]")) {
+      try {
+        (void)dynamics::parse_control(*v, "control");
+      } catch (const InputError& e) {
+        R.fail(t->get("control")->source(), "[pitch] control: " + e.message());
+      }
+      p.control = *v;
+    }
+    if (auto v = R.number(*t, "control_period_s", "[pitch]")) {
+      check("control_period_s", *v > 0, fmt::format("must be positive, got {:g}", *v));
+      p.control_period_s = *v;
+    }
+    if (auto v = R.number(*t, "output_interval_s", "[pitch]")) {
+      check("output_interval_s", *v > 0 && *v <= 0.5, fmt::format("must lie in (0, 0.5], got {:g}", *v));
+      p.output_interval_s = *v;
+    }
+    if (auto v = R.number(*t, "fit_window_s", "[pitch]")) {
+      check("fit_window_s", *v > 0, fmt::format("must be positive, got {:g}", *v));
+      p.fit_window_s = *v;
+    }
+    if (p.enabled && !(cs.body && c.entry.enabled))
+      R.fail(t->source(), "[pitch] needs a [body] and an [entry]: it flies along each what-if point's entry");
+  }
+
   // [sweep]: in the file's order.
   if (const toml::table* sweep = R.table(root, "sweep", "")) {
     if (!cs.body) R.fail(root.get("sweep")->source(), "[sweep] needs a [body] (shape = \"PRESET\" or mesh = \"FILE\")");
     std::vector<std::pair<std::string, const toml::node*>> entries;
-    for (const auto& [k, v] : *sweep) entries.push_back({std::string(k.str()), &v});
+    for (const auto& [k, v] : *sweep)
+      if (k.str() != "chunk_points") entries.push_back({std::string(k.str()), &v});  // the job's chunk size, not an axis
+    if (auto n = R.integer(*sweep, "chunk_points", "[sweep]", 1, 1'000'000)) cs.chunk_points = static_cast<std::size_t>(*n);
     std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
       return a.second->source().begin.line < b.second->source().begin.line;
     });
@@ -618,17 +776,16 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
   if (const toml::table* t = R.table(root, "deorbit", "")) {
     R.check_keys(*t, "[deorbit]", {"apogee_km", "perigee_km", "altitude_km", "dv_mps", "phi_deg", "interface_altitude_km",
                                    "inclination_deg"});
-    DeorbitStudy d;
-    const auto ha = R.number(*t, "apogee_km", "[deorbit]"), hp = R.number(*t, "perigee_km", "[deorbit]");
-    const auto h = R.number(*t, "altitude_km", "[deorbit]");
-    if (h && (ha || hp)) R.fail(t->source(), "[deorbit]: give either altitude_km or apogee_km and perigee_km, not both");
-    if (ha.has_value() != hp.has_value()) R.fail(t->source(), "[deorbit]: apogee_km and perigee_km go together");
-    try {
-      if (h) d.orbit = dynamics::circular_orbit(*h * km);
-      if (ha) d.orbit = dynamics::orbit_from_apsides(*ha * km, *hp * km);
-    } catch (const InputError& e) {
-      R.fail(t->source(), std::string("[deorbit]: ") + e.what());
+    // The mission's values, which [deorbit] varies; a value given in both is an error.
+    if (const toml::table* m = cs.given.mission ? root.get_as<toml::table>("mission") : nullptr) {
+      const auto has_orbit = [](const toml::table& x) { return x.contains("apogee_km") || x.contains("perigee_km") || x.contains("altitude_km"); };
+      if (has_orbit(*t) && has_orbit(*m)) R.fail(t->source(), "[deorbit]: the orbit is given in [mission] too (give it once)");
+      for (const char* k : {"dv_mps", "phi_deg", "interface_altitude_km", "inclination_deg"})
+        if (t->contains(k) && m->contains(k))
+          R.fail(t->get(k)->source(), fmt::format("[deorbit] {}: given in [mission] too (give it once)", k));
     }
+    DeorbitStudy d = deorbit_study(cs.mission);
+    if (auto o = read_orbit(R, *t, "[deorbit]")) d.orbit = *o;
     if (const toml::node* v = t->get("dv_mps")) {
       d.dv_m_s = R.range(*v, "[deorbit] dv_mps");
       for (double x : d.dv_m_s)
@@ -636,29 +793,14 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
     }
     if (const toml::node* v = t->get("phi_deg")) {
       d.phi_rad.clear();
-      auto item = [&](const toml::node& n) {
-        if (n.is_string()) {
-          const std::string s = n.as_string()->get();
-          if (s != "optimal")
-            R.fail(n.source(), "[deorbit] phi_deg: a string item must be \"optimal\" (phi* of each dV), got '" + s + "'");
-          d.phi_rad.push_back(std::nullopt);
-          cs.phi_text.push_back("optimal");
-        } else {
-          for (double x : R.range(n, "[deorbit] phi_deg")) {
-            if (!(std::abs(x) < 90)) R.fail(n.source(), fmt::format("[deorbit] phi_deg: {:g} is not within (-90, 90)", x));
-            d.phi_rad.push_back(x * kDeg);
-            cs.phi_text.push_back(fmt::format("{:g}", x));
-          }
-        }
-      };
       if (const auto* a = v->as_array()) {
         if (a->empty()) R.fail(v->source(), "[deorbit] phi_deg: empty range (no values)");
-        for (const auto& e : *a) item(e);
+        for (const auto& e : *a) read_phi_item(R, e, "[deorbit] phi_deg", d.phi_rad, cs.phi_text);
       } else {
-        item(*v);
+        read_phi_item(R, *v, "[deorbit] phi_deg", d.phi_rad, cs.phi_text);
       }
     } else {
-      cs.phi_text = {"optimal"};
+      cs.phi_text = {cs.mission.phi_rad ? fmt::format("{:g}", *cs.mission.phi_rad / kDeg) : "optimal"};
     }
     if (auto v = R.number(*t, "interface_altitude_km", "[deorbit]")) d.interface_altitude_m = *v * km;
     if (auto v = R.number(*t, "inclination_deg", "[deorbit]")) d.inclination_rad = *v * kDeg;
@@ -668,6 +810,9 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
       R.fail(t->source(), whatif_message(e));
     }
     cs.deorbit = d;
+    cs.mission.orbit = d.orbit;
+    cs.mission.interface_altitude_m = d.interface_altitude_m;
+    cs.mission.inclination_rad = d.inclination_rad;
   }
 }
 
@@ -675,6 +820,7 @@ void read_whatif_sections(const Reader& R, const toml::table& root, Case& cs) {
 void finish_whatif(const Reader& R, const toml::table& root, Case& cs) {
   WhatIfCase& c = cs.whatif;
   c.title = cs.name;
+  c.entry.mass_kg = cs.vehicle.mass_kg;
   if (cs.body) {
     const toml::table* flow = root.get_as<toml::table>("flow");
     if (!cs.given.mach) R.fail("[flow] mach: required (or a named case = \"gemini\")");
@@ -715,7 +861,7 @@ Case read_case_root(const Reader& R, const toml::table& root, const fs::path& fo
   R.check_keys(root, "the case file's top level",
                db ? std::vector<std::string>{"name", "description", "case", "body", "reference", "flow", "laws", "damping", "outputs"}
                   : std::vector<std::string>{"title", "case", "body", "reference", "flow", "laws", "trim", "damping", "curves",
-                                             "entry", "sweep", "deorbit"});
+                                             "entry", "pitch", "sweep", "deorbit", "vehicle", "mission"});
   Case c;
   c.file = R.file();
   if (auto s = R.string(root, db ? "name" : "title", "")) c.name = *s;
@@ -735,6 +881,8 @@ Case read_case_root(const Reader& R, const toml::table& root, const fs::path& fo
     if (!c.body) R.fail("[body] needs exactly one of mesh = \"FILE\" and shape = \"PRESET\"");
     if (!root.get_as<toml::table>("flow") || !root.get_as<toml::table>("flow")->get("mach")) R.fail("[flow] needs mach = [...]");
   } else {
+    if (const toml::table* v = R.table(root, "vehicle", "")) read_vehicle(R, *v, c);
+    if (const toml::table* m = R.table(root, "mission", "")) read_mission(R, *m, c);
     read_whatif_sections(R, root, c);
     finish_whatif(R, root, c);
   }
@@ -779,6 +927,15 @@ std::string numbers_text(const std::vector<double>& v) {
     s += fmt::format("{}", x);
   }
   return s;
+}
+
+/// The text of one value of a command section: a string as it is, a number, a boolean.
+std::string scalar_text(const Reader& R, const toml::node& n, const std::string& key) {
+  if (const auto* s = n.as_string()) return s->get();
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (n.is_floating_point()) return fmt::format("{}", R.number(n, key));
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  R.fail(n.source(), key + ": must be a string, a number, true or false, or an array of them");
 }
 
 /// The settings of the shared sections, from their typed values (read and checked before).
@@ -833,15 +990,18 @@ void shared_settings(const Reader& R, const toml::table& root, const Case& c, st
   for (const auto& [table, name] : {std::pair{laws, "laws"}, std::pair{damping, "damping"}})
     if (const toml::node* n = table ? table->get("afterbody") : nullptr) put(std::string(name) + ".afterbody", "afterbody", {c.afterbody.text}, *n);
   if (const toml::node* n = laws ? laws->get("damping") : nullptr) put("laws.damping", "damping", {*c.damping ? "true" : "false"}, *n);
-}
-
-/// The text of one value of a command section: a string as it is, a number, a boolean.
-std::string scalar_text(const Reader& R, const toml::node& n, const std::string& key) {
-  if (const auto* s = n.as_string()) return s->get();
-  if (const auto* i = n.as_integer()) return std::to_string(i->get());
-  if (n.is_floating_point()) return fmt::format("{}", R.number(n, key));
-  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-  R.fail(n.source(), key + ": must be a string, a number, true or false, or an array of them");
+  if (const toml::table* vehicle = root.get_as<toml::table>("vehicle")) {
+    if (const toml::node* n = vehicle->get("mass_kg")) put("vehicle.mass_kg", "mass_kg", {fmt::format("{}", c.vehicle.mass_kg)}, *n);
+    if (const toml::node* n = vehicle->get("Iy_kg_m2")) put("vehicle.Iy_kg_m2", "Iy", {fmt::format("{}", *c.vehicle.Iy_kg_m2)}, *n);
+  }
+  // The mission's keys are the orbit flags' names (--apogee-km, --dv-mps, --phi-deg, ...); phi
+  // "optimal" is what a command does without --phi-deg.
+  if (const toml::table* mission = root.get_as<toml::table>("mission"))
+    for (const auto& [k, v] : *mission) {
+      const std::string key(k.str());
+      if (key == "phi_deg" && v.is_string()) continue;
+      put("mission." + key, key, {scalar_text(R, v, "mission." + key)}, v);
+    }
 }
 
 void command_settings(const Reader& R, const toml::table& t, const std::vector<std::string>& path,
@@ -882,7 +1042,8 @@ void command_settings(const Reader& R, const toml::table& t, const std::vector<s
 CommandConfig read_command_config(const fs::path& path, const std::vector<std::vector<std::string>>& commands) {
   const Reader R(path.string());
   const toml::table root = R.parse(path, "config file");
-  std::vector<std::string> known = {"case", "body", "reference", "flow", "laws", "damping"};
+  const std::vector<std::string> shared = {"case", "body", "reference", "flow", "laws", "damping", "vehicle", "mission"};
+  std::vector<std::string> known = shared;
   for (const auto& c : commands)
     if (!c.empty() && std::find(known.begin(), known.end(), c.front()) == known.end()) known.push_back(c.front());
   R.check_keys(root, "the config file's top level (the case's sections and the commands)", known);
@@ -896,10 +1057,12 @@ CommandConfig read_command_config(const fs::path& path, const std::vector<std::v
   if (ref) read_reference(R, *ref, c);
   if (const toml::table* d = R.table(root, "damping", "")) R.check_keys(*d, "[damping]", {"afterbody"});
   read_flow_and_laws(R, root, CaseJob::command, c);
+  if (const toml::table* v = R.table(root, "vehicle", "")) read_vehicle(R, *v, c);
+  if (const toml::table* m = R.table(root, "mission", "")) read_mission(R, *m, c);
   shared_settings(R, root, c, out.settings);
   for (const auto& [k, v] : root) {
     const std::string name(k.str());
-    if (std::find(known.begin(), known.begin() + 6, name) != known.begin() + 6) continue;
+    if (std::find(shared.begin(), shared.end(), name) != shared.end()) continue;
     if (!v.is_table()) R.fail(v.source(), fmt::format("{}: a command's flags go in its section ([{}])", name, name));
     command_settings(R, *v.as_table(), {name}, commands, out.settings);
   }

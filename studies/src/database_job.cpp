@@ -1,16 +1,10 @@
 #include "capsule/studies/database_job.hpp"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -27,6 +21,7 @@
 #include "capsule/common/error.hpp"
 #include "capsule/common/fingerprint.hpp"
 #include "capsule/studies/case.hpp"
+#include "capsule/studies/job.hpp"
 #include "capsule/studies/json.hpp"
 #include "capsule/common/source_identity.hpp"
 #include "capsule/common/input_file.hpp"
@@ -39,10 +34,6 @@ std::string database_program_version() { return kVersion; }
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  return read_input_file(p, "database file", kMaxTableFileBytes);
-}
 
 std::string fnv(std::string_view s) { return fnv1a64_hex(s); }
 
@@ -95,24 +86,6 @@ void check_database_budget(const Case& c, const aero::DatabaseGrid& grid, bool f
   }
 }
 
-Shard parse_shard(std::string_view text, std::string_view what, std::string_view example) {
-  // Digits only on both sides: a sign or a space would read as a huge unsigned number.
-  auto count = [](std::string_view t) -> std::optional<unsigned long long> {
-    unsigned long long v = 0;
-    if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return std::nullopt;
-    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
-    return v;
-  };
-  const std::size_t slash = text.find('/');
-  const auto i_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(0, slash));
-  const auto n_ = slash == std::string_view::npos ? std::nullopt : count(text.substr(slash + 1));
-  const unsigned long long i = i_.value_or(0), n = n_.value_or(0);
-  if (!i_ || !n_ || n == 0 || i >= n)
-    throw InputError(what, "expected I/N with 0 <= I < N (e.g. " + std::string(example) + "), got '" + std::string(text) + "'");
-  return {static_cast<std::size_t>(i), static_cast<std::size_t>(n)};
-}
-
 namespace {
 
 // ---- the manifest: what a folder's chunks belong to ------------------------------------------
@@ -162,77 +135,62 @@ struct Manifest {
             {"outputs", outputs}, {"attitude_chunks", attitude_chunks}, {"damping_tasks", damping_tasks},
             {"sidecar", sidecar}};
   }
-  static Manifest read(const fs::path& dir) {
-    const fs::path p = dir / "manifest.json";
-    std::error_code ec;
-    if (!fs::exists(p, ec)) throw InputError("'" + dir.string() + "' holds no database run (no manifest.json)");
+  /// A manifest's JSON, checked (any std::exception otherwise).
+  static Manifest from_json(const nlohmann::json& j) {
     Manifest m;
-    try {
-      const auto j = nlohmann::json::parse(slurp(p));
-      if (j.at("format") != "capsule database manifest 1") throw InputError("unknown format");
-      m.spec = j.at("spec");
-      m.spec_hash = j.at("spec_hash");
-      m.attitude_chunks = j.at("attitude_chunks");
-      m.damping_tasks = j.at("damping_tasks");
-      m.sidecar = j.at("sidecar");
-      m.created = j.at("created");
-      m.outputs = j.at("outputs");
-      for (const char* k : {"csv", "daveml", "jsbsim", "tables"}) (void)m.outputs.at(k).get<bool>();
-      const auto g = grid_from_json(m.spec.at("grid")).first;
-      if (g.chunk_attitudes == 0 || g.refs.empty() || g.mach.empty() || g.alpha_rad.empty() || g.beta_rad.empty())
-        throw InputError("its grid is empty");
-      if (g.chunk_count() != m.attitude_chunks || (m.damping_tasks != 0 && m.damping_tasks != g.refs.size()))
-        throw InputError("its task counts do not match its grid");
-    } catch (const std::exception& e) {
-      throw InputError("'" + p.string() + "': not a database manifest (" + e.what() + ")");
-    }
+    m.spec = j.at("spec");
+    m.spec_hash = j.at("spec_hash");
+    m.attitude_chunks = j.at("attitude_chunks");
+    m.damping_tasks = j.at("damping_tasks");
+    m.sidecar = j.at("sidecar");
+    m.created = j.at("created");
+    m.outputs = j.at("outputs");
+    for (const char* k : {"csv", "daveml", "jsbsim", "tables"}) (void)m.outputs.at(k).get<bool>();
+    const auto g = grid_from_json(m.spec.at("grid")).first;
+    if (g.chunk_attitudes == 0 || g.refs.empty() || g.mach.empty() || g.alpha_rad.empty() || g.beta_rad.empty())
+      throw InputError("its grid is empty");
+    if (g.chunk_count() != m.attitude_chunks || (m.damping_tasks != 0 && m.damping_tasks != g.refs.size()))
+      throw InputError("its task counts do not match its grid");
     return m;
   }
+  static Manifest read(const fs::path& dir);
 };
 
-std::string task_file(const Manifest& m, std::size_t k) {
-  return k < m.attitude_chunks ? fmt::format("a_{:06}.csv", k) : fmt::format("d_{:03}.csv", k - m.attitude_chunks);
+std::string task_file(std::size_t attitude_chunks, std::size_t k) {
+  return k < attitude_chunks ? fmt::format("a_{:06}.csv", k) : fmt::format("d_{:03}.csv", k - attitude_chunks);
 }
 
-bool task_done(const fs::path& dir, const Manifest& m, std::size_t k) {
-  std::error_code ec;
-  return fs::exists(dir / "chunks" / task_file(m, k), ec);
+/// The database's folders for the job engine (capsule/studies/job.hpp).
+const JobKind& database_kind() {
+  static const JobKind kind{
+      "database", "capsule database manifest 1", "grid, laws, mesh, program version or source", "database.json",
+      [](const std::string& n) {
+        auto is = [&](const char* prefix, const char* suffix) { return n.starts_with(prefix) && n.ends_with(suffix); };
+        return n == "database.csv" || n == "per_mach.csv" || is("aero_table_cg", ".csv") || is("damping_table_cg", ".csv") ||
+               is("database_cg", ".dml") || is("jsbsim_aerodynamics_cg", ".xml");
+      },
+      [](const nlohmann::json& j) {
+        const Manifest m = Manifest::from_json(j);
+        std::vector<std::string> names;
+        for (std::size_t k = 0; k < m.tasks(); ++k) names.push_back(task_file(m.attitude_chunks, k));
+        return names;
+      }};
+  return kind;
 }
+
+Manifest Manifest::read(const fs::path& dir) { return from_json(read_job_manifest(dir, database_kind())); }
+
+std::string slurp(const fs::path& p) { return read_job_file(p, database_kind()); }
 
 // ---- assembling the outputs ------------------------------------------------------------------
 
-// Removes a finished database's outputs: database.json (the marker of a finished database) first.
-void clear_outputs(const fs::path& dir) {
-  std::error_code ec;
-  fs::remove(dir / "database.json", ec);
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (!e.is_regular_file()) continue;
-    const std::string n = e.path().filename().string();
-    auto is = [&](const char* prefix, const char* suffix) { return n.starts_with(prefix) && n.ends_with(suffix); };
-    if (n == "database.csv" || n == "per_mach.csv" || is("aero_table_cg", ".csv") || is("damping_table_cg", ".csv") ||
-        is("database_cg", ".dml") || is("jsbsim_aerodynamics_cg", ".xml") || (n.starts_with(".") && n.find(".tmp-") != std::string::npos))
-      fs::remove(e.path(), ec);
-  }
-}
-
-// One run at a time per folder: an exclusive advisory lock on DIR/.lock, held until exit.
-void lock_folder(const fs::path& dir) {
-  const fs::path p = dir / ".lock";
-  const int fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError("output", fmt::format("cannot open '{}'", p.string()));
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
-    throw InputError("output", fmt::format("the folder '{}' is in use by another database run", dir.string()));
-  // The descriptor stays open (and locked) for the life of the process.
-}
-
 constexpr std::string_view kNoDamping = "# no damping: ";
-constexpr const char* kStagingFolder = ".finalize";
 
 /// The attitude chunks of a folder, in order: (the file's path, its rows).
 std::vector<std::pair<std::string, std::string>> read_attitude_chunks(const fs::path& dir, const Manifest& m) {
   std::vector<std::pair<std::string, std::string>> parts;
   for (std::size_t k = 0; k < m.attitude_chunks; ++k) {
-    const fs::path f = dir / "chunks" / task_file(m, k);
+    const fs::path f = dir / "chunks" / task_file(m.attitude_chunks, k);
     parts.emplace_back(f.string(), slurp(f));
   }
   return parts;
@@ -249,7 +207,7 @@ DampingChunks read_damping_chunks(const fs::path& dir, const Manifest& m, std::s
   d.tables.resize(cgs);
   d.missing.resize(cgs);
   for (std::size_t i = 0; i < m.damping_tasks; ++i) {
-    const fs::path f = dir / "chunks" / task_file(m, m.attitude_chunks + i);
+    const fs::path f = dir / "chunks" / task_file(m.attitude_chunks, m.attitude_chunks + i);
     const std::string text = slurp(f);
     if (text.starts_with(kNoDamping)) {
       std::string why = text.substr(kNoDamping.size());
@@ -266,20 +224,12 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   const auto [grid, present] = grid_from_json(m.spec.at("grid"));
   // Every output is written into a staging folder first; the earlier run's outputs are replaced
   // only when all the new ones are complete (a failed finalize leaves them as they were).
-  const fs::path stage = dir / kStagingFolder;
-  std::error_code ec;
-  fs::remove_all(stage, ec);
-  fs::create_directories(stage, ec);
-  if (ec) throw InputError("output", fmt::format("cannot create '{}' ({})", stage.string(), ec.message()));
+  JobOutputs outs(dir);
   const std::vector<std::pair<std::string, std::string>> parts = read_attitude_chunks(dir, m);
   std::string rows;
   for (const auto& p : parts) rows += p.second;
   const nlohmann::json& out = m.outputs;
-  std::vector<std::string> files;
-  auto put = [&](const std::string& name, const std::string& bytes) {
-    capsule::write_file_atomically(stage / name, bytes);
-    files.push_back(name);
-  };
+  auto put = [&](const std::string& name, const std::string& bytes) { outs.put(name, bytes); };
   const std::vector<aero::AeroTable> tables = aero::database_tables(parts, grid, present);
   if (out.at("csv")) put("database.csv", aero::database_csv_header(present) + rows);
   DampingChunks dc = read_damping_chunks(dir, m, grid.refs.size());
@@ -302,11 +252,9 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
     const Eigen::Vector3d& cg = grid.refs[i].point_B;
     const std::string cgname = fmt::format("cg{}", i);
     if (out.at("tables")) {
-      tables[i].write(stage / ("aero_table_" + cgname + ".csv"));
-      files.push_back("aero_table_" + cgname + ".csv");
+      tables[i].write(outs.stage("aero_table_" + cgname + ".csv"));
       if (damping[i]) {
-        damping[i]->write(stage / ("damping_table_" + cgname + ".csv"));
-        files.push_back("damping_table_" + cgname + ".csv");
+        damping[i]->write(outs.stage("damping_table_" + cgname + ".csv"));
       }
     }
     if (out.at("daveml")) {
@@ -322,13 +270,11 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
       o.check_points_mach_alpha_rad_beta_rad = {{M.front(), A.front(), B.front()},
                                                 {M.back(), A.back(), B.back()},
                                                 {0.5 * (M.front() + M.back()), 0.5 * (A.front() + A.back()), 0.5 * (B.front() + B.back())}};
-      aero::write_daveml(tables[i], stage / ("database_" + cgname + ".dml"), o);
-      files.push_back("database_" + cgname + ".dml");
+      aero::write_daveml(tables[i], outs.stage("database_" + cgname + ".dml"), o);
     }
     if (out.at("jsbsim")) {
       aero::JSBSimOptions o;
-      aero::write_jsbsim_aerodynamics(tables[i], stage / ("jsbsim_aerodynamics_" + cgname + ".xml"), o);
-      files.push_back("jsbsim_aerodynamics_" + cgname + ".xml");
+      aero::write_jsbsim_aerodynamics(tables[i], outs.stage("jsbsim_aerodynamics_" + cgname + ".xml"), o);
     }
   }
   put("per_mach.csv", per_mach);
@@ -349,38 +295,14 @@ nlohmann::json finalize(const fs::path& dir, const Manifest& m, int threads) {
   side["damping_missing"] = missing;
   // All complete: the earlier outputs go (database.json, the marker of a finished database,
   // first), the new ones move in, and the new database.json comes last.
-  clear_outputs(dir);
-  for (const std::string& name : files) {
-    fs::rename(stage / name, dir / name, ec);
-    if (ec) throw InputError("output", fmt::format("cannot move '{}' into '{}' ({})", name, dir.string(), ec.message()));
-  }
-  fs::remove_all(stage, ec);
-  files.push_back("database.json");
-  side["files"] = files;
-  capsule::write_file_atomically(dir / "database.json", side.dump(2) + "\n");
+  outs.commit(database_kind(), [&side](const std::vector<std::string>& files) {
+    side["files"] = files;
+    return side.dump(2) + "\n";
+  });
   return side;
 }
 
 // ---- running ---------------------------------------------------------------------------------
-
-/// Creates DIR/chunks and proves DIR writable; removes the temporaries of a write that was killed
-/// (a chunk or an output is either whole or absent). InputError about the field "output".
-void prepare_folder(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir / "chunks", ec);
-  if (ec || !fs::is_directory(dir / "chunks"))
-    throw InputError("output", fmt::format("cannot create the folder '{}' ({})", dir.string(), ec.message()));
-  const fs::path probe = dir / ".write-test";
-  std::ofstream(probe) << "x";
-  if (!fs::exists(probe, ec)) throw InputError("output", fmt::format("the folder '{}' is not writable", dir.string()));
-  fs::remove(probe, ec);
-  fs::remove_all(dir / kStagingFolder, ec);  // a finalize that was killed
-  for (const fs::path& d : {dir / "chunks", dir})
-    for (const auto& e : fs::directory_iterator(d, ec)) {
-      const std::string n = e.path().filename().string();
-      if (e.is_regular_file() && n.starts_with(".") && n.find(".tmp-") != std::string::npos) fs::remove(e.path(), ec);
-    }
-}
 
 /// The spec the chunks depend on. Its "program_version" is database_program_version().
 nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, const std::array<bool, aero::kNumParts>& present,
@@ -388,15 +310,14 @@ nlohmann::json database_spec(const Case& c, const aero::DatabaseGrid& grid, cons
   // An afterbody table's contents matter, not only its name.
   std::string afterbody_hash;
   if (c.afterbody.text.starts_with("table:")) afterbody_hash = fnv(slurp(c.afterbody.text.substr(6)));
-  return {{"grid", grid_json(grid, present)},
+  nlohmann::json spec = {{"grid", grid_json(grid, present)},
           {"flow", {{"gamma", grid.flow.gamma}, {"cp_max", c.cp_max_text.value_or("modified")}}},
           {"laws",
            {{"shadow", c.shadow_text}, {"leeward", c.leeward_text}, {"afterbody", c.afterbody.text},
             {"afterbody_table_fnv1a64", afterbody_hash}, {"damping", c.damping.value_or(true)}}},
-          {"mesh", {{"fingerprint", aero::mesh_fingerprint(mesh)}, {"triangles", mesh.num_triangles()}}},
-          {"program_version", database_program_version()},
-          // The build: a resume after a rebuild from other sources refuses (docs/database.md).
-          {"source_identity", source_identity()}};
+          {"mesh", {{"fingerprint", aero::mesh_fingerprint(mesh)}, {"triangles", mesh.num_triangles()}}}};
+  add_build_identity(spec);  // program_version (database_program_version()) and source_identity
+  return spec;
 }
 
 }  // namespace
@@ -548,7 +469,7 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   m.attitude_chunks = grid.chunk_count();
   m.damping_tasks = damping ? grid.refs.size() : 0;
   m.spec = database_spec(c, grid, present, mesh);
-  m.spec_hash = fnv(m.spec.dump());
+  m.spec_hash = job_spec_hash(m.spec);
   m.outputs = {{"csv", c.outputs.csv}, {"daveml", c.outputs.daveml}, {"jsbsim", c.outputs.jsbsim}, {"tables", c.outputs.tables}};
   m.created = today_utc();
   m.sidecar = {{"name", c.name},
@@ -574,61 +495,38 @@ DatabaseRun run_database(const DatabaseRequest& a) {
                                   "C_L, C_D, C_C in wind axes; a capsule trimmed at alpha > 0 has C_L < 0 (lift toward +z_B)"},
                  {"rates", "C_mq + C_malphadot non-dimensional with c/V (TR-651), moments with S c"}}}};
 
-  prepare_folder(dir);
-  lock_folder(dir);
-  std::error_code ec;
-  const fs::path mpath = dir / "manifest.json";
-  if (a.resume && fs::exists(mpath, ec)) {
-    const Manifest old = Manifest::read(dir);
-    if (old.spec_hash != m.spec_hash)
-      throw InputError("resume", "'" + dir.string() + "' holds a run of a different case (grid, laws, mesh, program "
-                       "version or source differ)");
-    m.created = old.created;
-  } else {
-    // A fresh start: no chunk of an earlier run survives. Its outputs stay until finalize
-    // replaces them with complete new ones (a failed run never destroys earlier results).
-    fs::remove_all(dir / "chunks", ec);
-    fs::create_directories(dir / "chunks", ec);
-  }
-  nlohmann::json mj = m.json();
-  mj["shard"] = fmt::format("{}/{}", shard_i, shard_n);
-  capsule::write_file_atomically(mpath, mj.dump(2) + "\n");
-
-  // The tasks of this shard still to do.
-  std::vector<std::size_t> pending;
-  std::size_t done_before = 0;
-  const auto mine = aero::shard_chunks(m.tasks(), shard_i, shard_n);
-  for (std::size_t k : mine) {
-    if (task_done(dir, m, k)) ++done_before;
-    else pending.push_back(k);
-  }
-  std::size_t computed = 0;
+  JobRequest job;
+  job.dir = dir;
+  job.manifest = m.json();
+  job.resume = a.resume;
+  job.shard = {shard_i, shard_n};
+  job.max_tasks = a.max_chunks;
+  job.keep = [](nlohmann::json& fresh, const nlohmann::json& old) { fresh["created"] = old.at("created"); };
+  job.progress = a.progress;
   // One split body for every CG: it does not depend on the CG (each call takes the reference).
   std::optional<aero::SplitBody> split;
-  for (std::size_t k : pending) {
-    if (a.max_chunks && static_cast<long long>(computed) >= *a.max_chunks) break;
+  job.compute = [&](std::size_t k, const fs::path& file) {
     if (k < m.attitude_chunks) {
-      capsule::write_file_atomically(dir / "chunks" / task_file(m, k), aero::database_chunk_csv(solver, grid, k));
-    } else {
-      const std::size_t i = k - m.attitude_chunks;
-      if (!split) split.emplace(mesh, c.shadow);  // a mesh without its parts fails the run, as before
-      const DampingTask t = database_damping(*split, c, grid, i);
-      if (t.table) {
-        t.table->write(dir / "chunks" / task_file(m, k));
-      } else {
-        // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot
-        // take: the database is still whole; its damping column for this CG is empty.
-        if (a.warning) a.warning("laws.damping: no damping table for " + t.missing);
-        capsule::write_file_atomically(dir / "chunks" / task_file(m, k), std::string(kNoDamping) + t.missing + "\n");
-      }
+      capsule::write_file_atomically(file, aero::database_chunk_csv(solver, grid, k));
+      return;
     }
-    ++computed;
-    if (a.progress) a.progress(done_before + computed, mine.size());
-  }
-  std::size_t have = 0;
-  for (std::size_t k = 0; k < m.tasks(); ++k) have += task_done(dir, m, k);
+    const std::size_t i = k - m.attitude_chunks;
+    if (!split) split.emplace(mesh, c.shadow);  // a mesh without its parts fails the run, as before
+    const DampingTask t = database_damping(*split, c, grid, i);
+    if (t.table) {
+      t.table->write(file);
+    } else {
+      // No stable trim for this CG (on the axis, say) or a Mach the separated-flow model cannot
+      // take: the database is still whole; its damping column for this CG is empty.
+      if (a.warning) a.warning("laws.damping: no damping table for " + t.missing);
+      capsule::write_file_atomically(file, std::string(kNoDamping) + t.missing + "\n");
+    }
+  };
+  const JobState state = run_job(database_kind(), job);
+  m.created = state.manifest.at("created");
+  const std::size_t computed = state.computed, have = state.done;
   DatabaseRun r;
-  r.complete = have == m.tasks();
+  r.complete = state.complete;
   nlohmann::json side;
   if (r.complete) side = finalize(dir, m, a.threads);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -654,56 +552,19 @@ DatabaseRun run_database(const DatabaseRequest& a) {
   r.computed = computed;
   r.done = have;
   r.total = m.tasks();
-  r.pending = pending.size();
+  r.pending = state.pending;
   if (r.complete) r.files = side["files"].get<std::vector<std::string>>();
   r.output_dir = dir.string();
   return r;
 }
 
 MergeRun merge_databases(const MergeRequest& a) {
-  std::optional<Manifest> first;
-  for (const auto& d : a.dirs) {
-    const Manifest m = Manifest::read(d);
-    if (first && m.spec_hash != first->spec_hash)
-      throw InputError("merge: '" + d + "' holds a run of a different case than '" + a.dirs.front() + "'");
-    if (!first) first = m;
-  }
   const fs::path out(a.out_dir);
-  prepare_folder(out);
-  lock_folder(out);
-  std::error_code ec;
-  // Chunks already in the output folder count only if they belong to the same case.
-  bool same = false;
-  try {
-    same = fs::exists(out / "manifest.json", ec) && Manifest::read(out).spec_hash == first->spec_hash;
-  } catch (const InputError&) {
-    same = false;
-  }
-  if (!same) {
-    clear_outputs(out);
-    fs::remove_all(out / "chunks", ec);
-    fs::create_directories(out / "chunks", ec);
-  }
-  std::size_t copied = 0;
-  for (std::size_t k = 0; k < first->tasks(); ++k) {
-    const std::string name = task_file(*first, k);
-    if (fs::exists(out / "chunks" / name, ec)) continue;
-    for (const auto& d : a.dirs) {
-      const fs::path src = fs::path(d) / "chunks" / name;
-      if (fs::exists(src, ec)) {
-        capsule::write_file_atomically(out / "chunks" / name, slurp(src));
-        ++copied;
-        break;
-      }
-    }
-    if (!fs::exists(out / "chunks" / name, ec))
-      throw InputError(fmt::format("merge: no shard holds chunk {} ('{}'); run the missing shard (or --resume it)", k, name));
-  }
-  Manifest m = *first;
-  m.sidecar["command"] = "capsule database merge -o " + a.out_dir;
-  nlohmann::json mj = m.json();
-  mj["shard"] = "merged";
-  capsule::write_file_atomically(out / "manifest.json", mj.dump(2) + "\n");
+  const JobMerge merged = merge_job(database_kind(), a.dirs, out, [&a](nlohmann::json& mj) {
+    mj["sidecar"]["command"] = "capsule database merge -o " + a.out_dir;
+  });
+  const Manifest m = Manifest::from_json(merged.manifest);
+  const std::size_t copied = merged.copied;
   const nlohmann::json side = finalize(out, m, a.threads);
   MergeRun r;
   r.tasks = m.tasks();

@@ -189,6 +189,25 @@ void WhatIfCase::validate() const {
     (void)dynamics::make_atmosphere(entry.atmosphere, "entry.atmosphere");
   }
 
+  if (pitch.enabled) {
+    if (!entry.enabled) throw InputError("pitch", "flies along each point's entry: needs [entry] (or set [pitch] enabled = false)");
+    if (!damping.enabled)
+      throw InputError("pitch", "needs each point's C_mq + C_malphadot: needs [damping] enabled (or set [pitch] enabled = false)");
+    if (!(std::isfinite(pitch.amplitude0_deg) && std::abs(pitch.amplitude0_deg) <= 45.0))
+      throw InputError("pitch.amplitude0_deg", "must lie in [-45, 45], got " + rounded_text(pitch.amplitude0_deg));
+    if (pitch.Iy_kg_m2 && !(std::isfinite(*pitch.Iy_kg_m2) && *pitch.Iy_kg_m2 > 0.0))
+      throw InputError("pitch.Iy_kg_m2", "must be positive, got " + rounded_text(*pitch.Iy_kg_m2));
+    if (!(std::isfinite(pitch.control_period_s) && pitch.control_period_s > 0.0))
+      throw InputError("pitch.control_period_s", "must be positive, got " + rounded_text(pitch.control_period_s));
+    // The extrema are found between samples: 0.5 s still resolves the fastest Gemini-like
+    // oscillation (omega_n about 3 rad/s, a period of 2 s) with four samples per period.
+    if (!(std::isfinite(pitch.output_interval_s) && pitch.output_interval_s > 0.0 && pitch.output_interval_s <= 0.5))
+      throw InputError("pitch.output_interval_s", "must lie in (0, 0.5], got " + rounded_text(pitch.output_interval_s));
+    if (!(std::isfinite(pitch.fit_window_s) && pitch.fit_window_s > 0.0))
+      throw InputError("pitch.fit_window_s", "must be positive, got " + rounded_text(pitch.fit_window_s));
+    (void)dynamics::parse_control(pitch.control, "pitch.control");
+  }
+
   // Every shape point must make a body: cheap (profiles only), and it fails before any work.
   if (preset) {
     std::vector<const SweepAxis*> shape_axes;
@@ -257,8 +276,14 @@ struct ShapePoint {
   std::vector<std::size_t> index;        ///< per shape axis
 };
 
-EntryOutcome fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver, const aero::Reference& ref,
-                       double alpha_trim, const geometry::ShapeValues& shape, std::size_t& evaluated) {
+/// The entry's outcome and the aerodynamics it was flown with (the pitch study's path).
+struct FlownEntry {
+  EntryOutcome outcome;
+  std::optional<dynamics::TabulatedAerodynamics> aero;
+};
+
+FlownEntry fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver, const aero::Reference& ref,
+                     double alpha_trim, const geometry::ShapeValues& shape, std::size_t& evaluated) {
   const EntryStudy& e = c.entry;
   const aero::AttitudeGeometry g = solver.geometry(aero::Attitude{alpha_trim, 0.0});
   ++evaluated;
@@ -319,7 +344,14 @@ EntryOutcome fly_entry(const WhatIfCase& c, const aero::NewtonianSolver& solver,
   out.heat_load_J_m2 = r.final.heat_load_J_m2;
   out.duration_s = r.final.time_s - r.history.front().time_s;
   out.range_earth_m = r.final.range_earth_m;
-  return out;
+  return {out, aero};
+}
+
+double pitch_amplitude_max_after(const dynamics::PitchAnalysis& an, double t_max_q_s) {
+  double m = std::max(an.amplitude_at_max_q_rad, an.amplitude_at_end_rad);
+  for (const dynamics::AmplitudePoint& e : an.envelope)
+    if (e.time_s >= t_max_q_s) m = std::max(m, e.amplitude_rad);
+  return m;
 }
 
 void set_nan(WhatIfPoint& p) {
@@ -439,7 +471,12 @@ WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress) {
           p.Cmq_cV = d.Cmq_cV;
           p.Cmalphadot_cV = d.Cmalphadot_cV;
         }
-        if (c.entry.enabled && t.stable) p.entry = fly_entry(c, solver, refs[j], t.alpha_rad, shapes[s].values, own);
+        if (c.entry.enabled && t.stable) {
+          FlownEntry flown = fly_entry(c, solver, refs[j], t.alpha_rad, shapes[s].values, own);
+          p.entry = flown.outcome;
+          if (c.pitch.enabled && flown.outcome.reached_end && std::isfinite(p.Cmq_plus_Cmalphadot_cV()))
+            p.pitch = fly_point_pitch(c.pitch, c.entry, refs[j], *flown.aero, pitch_derivatives(p));
+        }
       }
       evaluated += own;
       const std::size_t k = ++done;
@@ -448,6 +485,63 @@ WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress) {
   });
   res.attitudes_evaluated = evaluated;
   return res;
+}
+
+// ---- the pitch motion along a point's entry ------------------------------------------------------
+
+dynamics::PitchDerivatives pitch_derivatives(const WhatIfPoint& p) {
+  dynamics::PitchDerivatives d;
+  d.alpha_trim_rad = p.alpha_trim_rad;
+  d.Cm_alpha = p.Cm_alpha;
+  d.CL_alpha = p.CL_alpha;
+  d.Cmq_cV = p.Cmq_plus_Cmalphadot_cV();
+  d.Cmalphadot_cV = 0.0;
+  d.Cm_thetaddot = 0.0;
+  return d;
+}
+
+PitchOutcome fly_point_pitch(const PitchStudy& s, const EntryStudy& e, const aero::Reference& ref,
+                             const dynamics::EntryAerodynamics& path_aero, const dynamics::PitchDerivatives& d,
+                             dynamics::PitchRun* run_out, dynamics::PitchAnalysis* analysis_out) {
+  // The flow of dynamics::fly_gemini_xii_pitch's linear model (capsule pitch), along this
+  // point's own path: the same entry options, state, path sampling and analysis.
+  dynamics::PitchVehicle vehicle;
+  vehicle.mass_kg = e.mass_kg;
+  vehicle.ref_area_m2 = ref.area_m2;
+  vehicle.ref_length_m = ref.length_m;
+  vehicle.Iy_kg_m2 = s.inertia_kg_m2(e.mass_kg, ref.length_m);
+  vehicle.validate();
+  dynamics::ControlLaw control = dynamics::parse_control(s.control, "pitch.control");
+  control.period_s = s.control_period_s;
+  const auto atm = dynamics::make_atmosphere(e.atmosphere, "entry.atmosphere");
+  dynamics::EntryOptions o;
+  o.atmosphere = atm.get();
+  o.inclination_rad = e.inclination_rad;
+  o.end_altitude_m = e.end_altitude_m;
+  dynamics::BankProgram lift_up;  // bank 0 throughout, as the point's entry flies
+  lift_up.roll_start_s = std::numeric_limits<double>::infinity();
+  const dynamics::EntryResult path =
+      dynamics::entry_trajectory(dynamics::gemini_xii_entry_state(e.entry_altitude_m), path_aero, lift_up, o);
+  dynamics::PitchOptions po;
+  po.output_interval_s = s.output_interval_s;
+  const double A0 = s.amplitude0_deg * kDeg;
+  dynamics::PitchRun run = dynamics::simulate_linear_pitch(dynamics::FlightPath::from_entry(path), vehicle,
+                                                           [d](double) { return d; }, A0, control, po);
+  dynamics::PitchAnalysis an = dynamics::analyse_pitch(run, A0, s.fit_window_s, {});
+  const dynamics::PitchSample& mq = run.history[an.max_q_index];
+  PitchOutcome out;
+  out.omega_n_at_max_q_rad_s = mq.omega_n_rad_s;
+  out.zeta_at_max_q = mq.zeta;
+  out.alpha_amplitude_at_max_q_rad = an.amplitude_at_max_q_rad;
+  out.alpha_amplitude_at_end_rad = an.amplitude_at_end_rad;
+  out.alpha_amplitude_max_after_max_q_rad = pitch_amplitude_max_after(an, mq.time_s);
+  out.equivalent_zeta_after_max_q = an.fit ? an.fit->zeta_eq : kNaN;
+  out.divergent = an.divergent;
+  out.thruster_on_time_s = control.kind == dynamics::ControlLaw::Kind::pd ? kNaN : run.thruster_on_time_s;
+  out.thruster_angular_impulse_Nms = run.thruster_angular_impulse_Nms;
+  if (run_out) *run_out = std::move(run);
+  if (analysis_out) *analysis_out = std::move(an);
+  return out;
 }
 
 double trim_slope(const WhatIfResult& r, std::size_t axis) {

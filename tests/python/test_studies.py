@@ -178,8 +178,9 @@ def test_whatif_writes_only_when_asked(whatif_cli, tmp_path, monkeypatch):
         studies.run_database(studies.read_case(DATABASE_TOML, "database"))
     assert os.listdir(tmp_path) == []
     w = studies.run_whatif(WHATIF_DICT, output="out", plots=False)
-    assert sorted(os.listdir(tmp_path / "out")) == ["case.toml", "whatif.csv", "whatif.json", "whatif_cm_alpha.csv",
-                                                    "whatif_deorbit.csv"]
+    # The outputs, and the job's state (docs/whatif.md, "Long runs": its lock, chunks and manifest).
+    assert sorted(os.listdir(tmp_path / "out")) == [".lock", "case.toml", "chunks", "manifest.json", "whatif.csv",
+                                                    "whatif.json", "whatif_cm_alpha.csv", "whatif_deorbit.csv"]
     assert w.outputs == ["whatif.csv", "whatif_cm_alpha.csv", "whatif_deorbit.csv", "whatif.json"]
     assert w.json["points"] == j["points"]  # the program's JSON of the same case, from the dict
     rows = read_csv(tmp_path / "out" / "whatif.csv")

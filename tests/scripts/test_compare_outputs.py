@@ -32,21 +32,21 @@ def make(root):
         f.write(b"\x89PNG")
 
 
-def run(ref, new):
-    p = subprocess.run([sys.executable, SCRIPT, ref, new], capture_output=True, text=True)
+def run(ref, new, flags=()):
+    p = subprocess.run([sys.executable, SCRIPT, *flags, ref, new], capture_output=True, text=True)
     return p.returncode, p.stdout
 
 
 failures = []
 
 
-def expect(name, change, code, says=None):
+def expect(name, change, code, says=None, flags=()):
     with tempfile.TemporaryDirectory(prefix="capsule_test_compare_") as d:
         ref, new = os.path.join(d, "ref"), os.path.join(d, "new")
         make(ref)
         make(new)
         change(new)
-        got, out = run(ref, new)
+        got, out = run(ref, new, flags)
         if got != code or (says and says not in out):
             failures.append(f"{name}: exit {got} (want {code}), output:\n{out}")
 
@@ -95,6 +95,24 @@ expect("ignored: the DAVE-ML creation date", edit_text("database/database_cg0.dm
 expect("a missing picture", lambda new: os.remove(os.path.join(new, "plot.png")), 1, "plot.png: missing")
 expect("an extra file", lambda new: shutil.copy(os.path.join(new, "trim.json"), os.path.join(new, "extra.json")), 1,
        "extra.json: missing")
+
+# --allow-additions: a new file, key or trailing column is listed, not a difference; a dropped or
+# changed one still is.
+ADD = ("--allow-additions",)
+expect("allowed: an extra file", lambda new: shutil.copy(os.path.join(new, "trim.json"), os.path.join(new, "extra.json")), 0,
+       "added: extra.json", ADD)
+expect("allowed: an extra key", edit_json(["trims", 0], lambda v: {**v, "CL": 0.5}), 0, "added: trim.json: trims[0].CL", ADD)
+expect("allowed: an appended CSV column", edit_text("aero_table.csv", "alpha_trim_deg\n20,0,1.749256471,16.3561558",
+                                                    "alpha_trim_deg,pitch\n20,0,1.749256471,16.3561558,3"), 0,
+       "added: aero_table.csv: columns: pitch", ADD)
+expect("still a difference with additions allowed: a cell", edit_text("aero_table.csv", "1.749256471", "1.749256481"), 1,
+       "aero_table.csv: row 1, CA", ADD)
+expect("still a difference with additions allowed: a missing picture", lambda new: os.remove(os.path.join(new, "plot.png")), 1,
+       "plot.png: missing", ADD)
+expect("still a difference with additions allowed: a dropped key", edit_json(["trims", 0], lambda v: {k: x for k, x in v.items() if k != "CD"}),
+       1, "trims[0].CD", ADD)
+expect("still a difference with additions allowed: a column inserted before others",
+       edit_text("aero_table.csv", "mach,alpha_deg", "mach,extra,alpha_deg"), 1, "header", ADD)
 
 if failures:
     print("\n".join(failures))

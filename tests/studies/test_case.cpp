@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "capsule/aero/cases.hpp"
@@ -13,6 +12,7 @@
 #include "capsule/aero/flow.hpp"
 #include "capsule/common/error.hpp"
 #include "capsule/studies/case.hpp"
+#include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
 using namespace capsule;
@@ -20,12 +20,9 @@ using Catch::Matchers::Contains;
 
 namespace {
 
+// The test process's scratch folder, removed when it exits (tests/support/run_program.hpp).
 fs::path case_file(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "capsule_test_case";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p;
+  return test::ScratchFiles{"case"}.write(name, text);
 }
 
 // The same case in the database's spelling ([reference] case, the laws under [laws]) and in the

@@ -290,7 +290,9 @@ phi_deg = ["optimal", 0, 20]
   for (const char* f : {"whatif.csv", "whatif.json", "whatif_cm_alpha.csv", "whatif_trim.png", "whatif_cm_alpha.png",
                         "whatif_deorbit.csv", "whatif_deorbit.png"})
     CHECK(fs::is_regular_file(dir / f));
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().front() != '.');  // no temporaries
+  // No temporaries: the one dot file is the job's lock (docs/whatif.md, "one run per folder").
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != ".lock") CHECK(e.path().filename().string().front() != '.');
   const std::string csv = slurp(dir / "whatif.csv");
   CHECK(count_lines(csv) == 7);
   CHECK_THAT(csv, Contains("shoulder_radius_m,cg_x_m,cg_y_m,cg_z_m") && Contains("alpha_trim_deg") && Contains("max_q_Pa"));

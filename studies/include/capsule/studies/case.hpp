@@ -30,7 +30,9 @@
 #include "capsule/aero/cases.hpp"
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
+#include "capsule/common/angles.hpp"
 #include "capsule/common/error.hpp"
+#include "capsule/dynamics/orbit.hpp"
 #include "capsule/geometry/mesh.hpp"
 #include "capsule/studies/whatif.hpp"
 
@@ -50,6 +52,38 @@ struct Afterbody {
   std::string text = "newtonian";
   aero::AfterbodyModel model;
 };
+
+/// The vehicle: its mass and its pitch moment of inertia about the CG; the Gemini module's by
+/// default (aero::GeminiCase, TR-651 secs. 5.2, 6.3). Read from [vehicle] (mass_kg, Iy_kg_m2);
+/// a what-if's [entry] mass_kg is the same value.
+struct Vehicle {
+  double mass_kg = aero::GeminiCase::mass_kg;
+  /// I_y about the CG, kg m^2; empty: m c^2 with the reference length c (the report's estimate,
+  /// sec. 6.3).
+  std::optional<double> Iy_kg_m2;
+  /// I_y, or m c^2 for the reference length `ref_length_m` when none is given.
+  double pitch_inertia_kg_m2(double ref_length_m) const;
+  /// InputError about the field "mass_kg" or "Iy_kg_m2" for a value that is not positive and finite.
+  void validate() const;
+};
+
+/// The mission: the orbit the module leaves and its retro burn (TR-651 ch. 3); Gemini XII's by
+/// default (aero::GeminiCase). Read from [mission] (apogee_km and perigee_km, or altitude_km;
+/// dv_mps, phi_deg, interface_altitude_km, inclination_deg); a what-if's [deorbit] varies its
+/// dV and phi.
+struct Mission {
+  dynamics::ReferenceOrbit orbit;                     ///< default: Gemini XII, 287.06 x 260.76 km
+  double dv_m_s = aero::GeminiCase::deorbit_dv_m_s;   ///< the retro increment
+  std::optional<double> phi_rad;                      ///< below retrograde; empty: phi* of dV (3.10)
+  double interface_altitude_m = 90.0e3;               ///< the entry interface
+  double inclination_rad = 30.0 * kDeg;               ///< the orbit's inclination (the report's 30 deg)
+  Mission();
+  /// InputError about the field "dv_m_s", "phi_rad", "interface_altitude_m" or "inclination_rad".
+  void validate() const;
+};
+
+/// The deorbit study of one mission: its orbit, interface and inclination, its one dV and phi.
+DeorbitStudy deorbit_study(const Mission& m);
 
 /// Which program reads the case: it decides the sections a file may have. `command` is a
 /// single command's --config file (read_command_config).
@@ -73,6 +107,7 @@ struct Case {
   aero::AeroCase aero;           ///< flow (at the first Mach), pressure model, reference (first CG)
   struct Given {
     bool area = false, length = false, cg = false, mach = false;
+    bool mass = false, inertia = false, mission = false;  ///< [vehicle] or [entry] mass_kg; Iy_kg_m2; [mission]
   } given;
   std::vector<Eigen::Vector3d> cgs_m;      ///< every CG the file gives, body axes, m
   std::vector<double> mach;                ///< as given: a database's list, or the what-if's one Mach
@@ -81,6 +116,8 @@ struct Case {
   std::string shadow_text = "centroid", leeward_text = "zero";
   aero::ShadowOptions shadow;
   Afterbody afterbody;
+  Vehicle vehicle;                         ///< [vehicle] (a what-if's [entry] mass_kg too)
+  Mission mission;                         ///< [mission] (a what-if's [deorbit] orbit too)
   std::optional<bool> damping;             ///< [laws] damping or [damping] enabled
   DatabaseOutputs outputs;                 ///< a database's [outputs]
 
@@ -88,6 +125,7 @@ struct Case {
   WhatIfCase whatif;                       ///< [trim], [damping], [curves], [entry], [sweep]
   std::optional<DeorbitStudy> deorbit;     ///< [deorbit]: the mission's orbit and burns
   std::vector<std::string> phi_text;       ///< [deorbit] phi_deg as given ("optimal" or the number)
+  std::optional<std::size_t> chunk_points; ///< [sweep] chunk_points: what-if points per chunk (whatif_job.hpp)
 };
 
 /// Reads `file`; a relative mesh path is taken relative to `folder`. Throws capsule::InputError

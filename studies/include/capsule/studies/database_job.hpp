@@ -7,7 +7,9 @@
 // stopped, shards split the tasks by k mod N, merge joins shard folders; the outputs
 // (database.csv, per_mach.csv, the tables, DAVE-ML and JSBSim files, database.json) are
 // assembled from the chunks in order, so they are byte-identical however the chunks were
-// computed. One run at a time per folder (an advisory flock on DIR/.lock).
+// computed. One run at a time per folder (an advisory flock on DIR/.lock). The folder's
+// machinery (manifest, hash, resume, shards, lock, merge, staged outputs) is the job engine's
+// (capsule/studies/job.hpp), shared with the what-if job.
 //
 // Errors: capsule::InputError naming the case file (its reader's), or a request's field:
 // "output" (the folder), "resume" (a folder of another case).
@@ -27,19 +29,11 @@
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/database.hpp"
 #include "capsule/studies/case.hpp"
+#include "capsule/studies/job.hpp"
 
 namespace capsule::studies {
 
 // ---- the pieces of the job (the program's run_database and the Python module's in-memory run) --
-
-/// A shard "I/N": compute the tasks k with k mod count == index.
-struct Shard {
-  std::size_t index = 0, count = 1;
-};
-/// Parses "I/N", digits only on both sides (a sign or a space would read as a huge unsigned
-/// number), 0 <= I < N. InputError(what, "expected I/N with 0 <= I < N (e.g. EXAMPLE), got
-/// 'TEXT'") otherwise: what() is "WHAT: expected ...".
-Shard parse_shard(std::string_view text, std::string_view what, std::string_view example = "3/8");
 
 /// The grid of a database case: every Mach, angle (deg as given, and rad) and CG the file gives
 /// (a named case gives the CG when the file does not), the flow, the laws, the chunk size.

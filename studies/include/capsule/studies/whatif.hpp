@@ -1,8 +1,8 @@
 #pragma once
 // What-if studies (issue 8, docs/whatif.md): sweeps over the shape parameters of a preset and
 // over the CG, each point evaluated for its trim, L/D and C_D there, the static and dynamic
-// derivatives and, optionally, the standard entry it would fly; and the deorbit's dV and phi
-// variations of TR-651 chapter 3.
+// derivatives and, optionally, the standard entry it would fly and the pitching motion along that
+// entry (PitchStudy); and the deorbit's dV and phi variations of TR-651 chapter 3.
 //
 // Cost model (DESIGN.md, "The path of the data"): a mesh, its solver and the geometry of the
 // trim scan and of the C_m(alpha) curves are built once per shape point; every CG point of
@@ -33,6 +33,8 @@
 #include "capsule/aero/solver.hpp"
 #include "capsule/aero/trim.hpp"
 #include "capsule/dynamics/orbit.hpp"
+#include "capsule/dynamics/pitch.hpp"
+#include "capsule/dynamics/pitch_scenario.hpp"
 #include "capsule/dynamics/point_mass.hpp"
 #include "capsule/geometry/mesh_io.hpp"
 #include "capsule/geometry/shapes.hpp"
@@ -96,6 +98,30 @@ struct EntryStudy {
   dynamics::HeatingLaw heating = dynamics::HeatingLaw::chapman;
 };
 
+/// The linear pitching motion flown along each point's entry (docs/whatif.md, "[pitch]"; the
+/// model of `capsule pitch`, docs/pitch.md): for a point with a stable trim whose entry reached
+/// its end altitude, (6.7)-(6.9) about that trim along that entry's own path (the point mass with
+/// the point's B and L/D against Mach, lift up throughout, dynamics::entry_trajectory), with the
+/// point's C_m_alpha, C_L_alpha and C_mq + C_malphadot held constant (the values at the case's
+/// Mach; the sum in C_mq, as `capsule pitch --cmq-plus-cmalphadot` gives it), mass
+/// EntryStudy::mass_kg, I_y as below, the reference's S and c; then dynamics::analyse_pitch.
+/// Needs the entry and the damping. The names are PitchScenario's (`capsule pitch`'s flags).
+struct PitchStudy {
+  bool enabled = false;
+  double amplitude0_deg = 10.0;   ///< the release offset from trim at the entry, deg, in [-45, 45]
+  /// Pitch moment of inertia about the CG, kg m^2 (the case's [vehicle] Iy_kg_m2); unset: m c^2
+  /// with the entry mass and the reference length (TR-651 sec. 6.3's estimate).
+  std::optional<double> Iy_kg_m2;
+  std::string control = "none";   ///< dynamics::parse_control: none | pd:K0:K1 | rate-deadband:DEG_S:TORQUE_NM
+  double control_period_s = 0.01; ///< the rate gyro's sampling (rate-deadband), s, > 0
+  double output_interval_s = 0.02;  ///< the history's sampling, from which the extrema are found, s, in (0, 0.5]
+  double fit_window_s = 80.0;     ///< the (6.24) omega_n fit after max q, s, > 0
+  /// I_y for a mass and reference length: Iy_kg_m2, else m c^2.
+  double inertia_kg_m2(double mass_kg, double ref_length_m) const {
+    return Iy_kg_m2 ? *Iy_kg_m2 : mass_kg * ref_length_m * ref_length_m;
+  }
+};
+
 struct DampingStudy {
   bool enabled = true;
   aero::AfterbodyModel afterbody;  ///< default newtonian
@@ -120,6 +146,7 @@ struct WhatIfCase {
   /// C_m(alpha) of every point (beta 0) at these angles; default 0..40 deg every degree.
   std::vector<double> curve_alpha_rad;
   EntryStudy entry;
+  PitchStudy pitch;                ///< off unless the case has a [pitch]
   std::vector<SweepAxis> sweep;    ///< may be empty: one point, the case itself
 
   WhatIfCase();
@@ -146,6 +173,22 @@ struct EntryOutcome {
   double range_earth_m = 0.0;                ///< over the rotating Earth
 };
 
+/// The pitching motion of one point along its entry (PitchStudy), by the names of `capsule pitch
+/// --json` (docs/pitch.md "Analysis of a run"); angles in rad here, the outputs give them in deg
+/// (alpha_amplitude_at_max_q_deg, ...). Plain values only (the chunk files serialise them).
+struct PitchOutcome {
+  double omega_n_at_max_q_rad_s = 0.0;   ///< (6.13) at the pitch path's sample of max q
+  double zeta_at_max_q = 0.0;            ///< (6.14 corrected) there
+  double alpha_amplitude_at_max_q_rad = 0.0;  ///< the amplitude envelope at max q
+  double alpha_amplitude_at_end_rad = 0.0;    ///< the envelope at the end altitude
+  /// The largest of the envelope from max q to the end (its value at max q and at the end included).
+  double alpha_amplitude_max_after_max_q_rad = 0.0;
+  double equivalent_zeta_after_max_q = 0.0;   ///< (6.24) of the omega_n fit after max q; NaN without a fit
+  bool divergent = false;                     ///< the amplitude at the end exceeds that at max q
+  double thruster_on_time_s = 0.0;            ///< NaN for the continuous pd law; 0 without control
+  double thruster_angular_impulse_Nms = 0.0;  ///< integral of |M_c| dt
+};
+
 struct WhatIfPoint {
   std::vector<std::size_t> index;   ///< per axis of WhatIfResult::axes
   geometry::ShapeValues shape;      ///< the overrides this point's mesh was built with (empty for a mesh file)
@@ -165,6 +208,9 @@ struct WhatIfPoint {
   double Cmq_plus_Cmalphadot_cV() const { return Cmq_cV + Cmalphadot_cV; }
   /// Flown only for a stable trim when the entry is enabled.
   std::optional<EntryOutcome> entry;
+  /// Flown only with the pitch study on, for a stable trim whose entry reached its end altitude
+  /// and whose damping is finite.
+  std::optional<PitchOutcome> pitch;
   std::vector<double> Cm_curve;     ///< C_m at WhatIfResult::curve_alpha_rad
 };
 
@@ -187,6 +233,21 @@ using WhatIfProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// parts when the damping is on (field "damping"), or an entry option out of range (field
 /// "entry").
 WhatIfResult run_whatif(const WhatIfCase& c, const WhatIfProgress& progress = {});
+
+/// The derivatives a point's pitch motion is flown with: its trim, C_m_alpha, C_L_alpha, and
+/// C_mq + C_malphadot all in C_mq (as PitchScenario::cmq_sum gives them), C_m_thetaddot 0.
+dynamics::PitchDerivatives pitch_derivatives(const WhatIfPoint& p);
+
+/// The pitch study's run along one entry: dynamics::entry_trajectory from
+/// dynamics::gemini_xii_entry_state(e.entry_altitude_m) with `path_aero`, lift up throughout, in
+/// e's atmosphere and inclination to e.end_altitude_m; dynamics::simulate_linear_pitch along it
+/// with `d` at every Mach, released s.amplitude0_deg off trim, under s.control; the vehicle of
+/// mass e.mass_kg, I_y s.inertia_kg_m2(m, c) and ref's S and c; dynamics::analyse_pitch over
+/// s.fit_window_s. `run` and `analysis`, if given, receive the run and its analysis. Throws
+/// capsule::InputError (field "pitch.control" for the law; "ld" when the path does not come down).
+PitchOutcome fly_point_pitch(const PitchStudy& s, const EntryStudy& e, const aero::Reference& ref,
+                             const dynamics::EntryAerodynamics& path_aero, const dynamics::PitchDerivatives& d,
+                             dynamics::PitchRun* run = nullptr, dynamics::PitchAnalysis* analysis = nullptr);
 
 /// aero::find_trims for several moment references at once (beta given): the scan attitudes'
 /// geometry is computed once and evaluated for every reference; each reference's sign changes
