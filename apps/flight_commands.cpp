@@ -91,13 +91,15 @@ struct CoastArgs {
   OrbitArgs orbit;
   std::string altitudes_km;
   bool two_burn = false;
-  double impulse_Ns = 252663.0, mass_kg = 2177.56, propellant_kg = 100.0;
+  // The report's two burns (sec. 4.1b): dynamics::TwoBurnInput's values.
+  double impulse_Ns = TwoBurnInput{}.total_impulse_Ns, mass_kg = TwoBurnInput{}.capsule_mass_kg,
+         propellant_kg = TwoBurnInput{}.propellant_kg;
   bool json = false;
 };
 
 void run_two_burn(const CoastArgs& a) {
   TwoBurnInput in;
-  in.height_m = a.orbit.altitude_km ? *a.orbit.altitude_km * km : 273.91 * km;
+  if (a.orbit.altitude_km) in.height_m = *a.orbit.altitude_km * km;
   if (a.orbit.apogee_km || a.orbit.perigee_km)
     throw UsageError("--two-burn starts from a circular orbit: give --altitude-km, not --apogee-km/--perigee-km");
   in.total_impulse_Ns = a.impulse_Ns;

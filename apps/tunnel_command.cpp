@@ -43,7 +43,8 @@ struct TunnelArgs {
   int cycles = 20;
   std::string afterbody = "newtonian";
   double vbar_ratio = 1.0;
-  double flight_q_Pa = 20000.0, flight_V_mps = 3300.0, flight_Iy = 2845.0;
+  double flight_q_Pa = studies::TunnelFlight{}.q_Pa, flight_V_mps = studies::TunnelFlight{}.V_mps,
+         flight_Iy = studies::TunnelFlight{}.Iy_kg_m2;
   std::optional<int> check_tables;
   std::string csv, plot;
   bool json = false;

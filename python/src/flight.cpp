@@ -246,7 +246,7 @@ py::object two_burn_of(const OrbitKw& a, double impulse_Ns, double mass_kg, doub
   TwoBurnInput in;
   if (a.apogee_altitude_m || a.perigee_altitude_m)
     throw InputError("apogee_altitude_m", "the two burns start from a circular orbit: give orbit_altitude_m");
-  in.height_m = a.orbit_altitude_m.value_or(273.91 * km);
+  in.height_m = a.orbit_altitude_m.value_or(in.height_m);  // default: the report's 273.91 km
   check_finite(impulse_Ns, "impulse_Ns");
   check_finite(mass_kg, "mass_kg");
   check_finite(propellant_kg, "propellant_kg");
@@ -395,8 +395,8 @@ altitudes and keeps its shape.)doc")
         return two_burn_of(orbit_kw(std::nullopt, std::nullopt, altitude, dv, phi, 30.0), impulse, mass, propellant);
       },
       py::kw_only(), py::arg("orbit_altitude_m") = py::none(), py::arg("dv_m_s") = aero::GeminiCase::deorbit_dv_m_s,
-      py::arg("phi_deg") = py::none(), py::arg("impulse_Ns") = 252663.0, py::arg("mass_kg") = 2177.56,
-      py::arg("propellant_kg") = 100.0,
+      py::arg("phi_deg") = py::none(), py::arg("impulse_Ns") = dynamics::TwoBurnInput{}.total_impulse_Ns,
+      py::arg("mass_kg") = dynamics::TwoBurnInput{}.capsule_mass_kg, py::arg("propellant_kg") = dynamics::TwoBurnInput{}.propellant_kg,
       "The retro impulse split in two burns (TR-651 sec. 4.1b), from a circular orbit (default 273.91 km): the keys "
       "of `capsule coast --two-burn --json`.");
 

@@ -240,7 +240,8 @@ struct TunnelKw {
   unsigned seed = 1;
   int runs = 1, cycles = 20;
   py::object afterbody;
-  double vbar_ratio = 1, flight_q_Pa = 20000, flight_V_mps = 3300, flight_Iy = 2845;
+  double vbar_ratio = 1, flight_q_Pa = studies::TunnelFlight{}.q_Pa, flight_V_mps = studies::TunnelFlight{}.V_mps,
+         flight_Iy = studies::TunnelFlight{}.Iy_kg_m2;
   std::optional<int> check_tables;
 };
 
@@ -859,8 +860,8 @@ stability at that flight condition ('stability').)doc")
           py::arg("model_mass_kg") = py::none(), py::arg("alpha_deg") = py::none(), py::arg("amplitude_deg") = 2.0,
           py::arg("frequency_hz") = py::none(), py::arg("sample_rate_hz") = py::none(), py::arg("noise_deg") = 0.0,
           py::arg("seed") = 1u, py::arg("runs") = 1, py::arg("cycles") = 20, py::arg("afterbody") = "newtonian",
-          py::arg("vbar_ratio") = 1.0, py::arg("flight_q_Pa") = 20000.0, py::arg("flight_V_mps") = 3300.0,
-          py::arg("flight_Iy_kg_m2") = 2845.0, py::arg("check_tables") = py::none(), CAPSULE_CASE_ARGS,
+          py::arg("vbar_ratio") = 1.0, py::arg("flight_q_Pa") = studies::TunnelFlight{}.q_Pa,
+          py::arg("flight_V_mps") = studies::TunnelFlight{}.V_mps, py::arg("flight_Iy_kg_m2") = studies::TunnelFlight{}.Iy_kg_m2, py::arg("check_tables") = py::none(), CAPSULE_CASE_ARGS,
           R"doc(A virtual wind-tunnel campaign, as `capsule tunnel free|forced --json` (docs/windtunnel.md).
 
 method "free" or "forced"; the test section from mach (or case=), q_Pa and T0_K (or T_K); the

@@ -14,6 +14,7 @@
 
 #include "capsule/aero/afterbody.hpp"
 #include "capsule/aero/calibration.hpp"
+#include "capsule/aero/cases.hpp"
 #include "capsule/aero/damping.hpp"
 #include "capsule/aero/dynamic_derivatives.hpp"
 #include "capsule/aero/coefficients.hpp"
@@ -87,7 +88,7 @@ double default_model_inertia_kg_m2(const geometry::Mesh& mesh, double scale, con
 struct TunnelFlight {
   double q_Pa = 20000.0;
   double V_mps = 3300.0;
-  double Iy_kg_m2 = 2845.0;
+  double Iy_kg_m2 = aero::GeminiCase::pitch_inertia_printed_kg_m2;
 };
 
 /// The campaign's rows, one per amplitude: amplitude_deg (as given); free: omega_on_rad_s,

@@ -30,6 +30,8 @@ struct GeminiCase {
   static constexpr double mach = 20.0;
   static constexpr double mass_kg = 2178.0;
   static constexpr double pitch_inertia_kg_m2 = mass_kg * length_m * length_m;
+  /// m c^2 as the report prints it (sec. 6.3), the tunnel's flight condition for similarity.
+  static constexpr double pitch_inertia_printed_kg_m2 = 2845.0;
   static constexpr double apogee_height_m = 287.06e3;
   static constexpr double perigee_height_m = 260.76e3;
   static constexpr double deorbit_dv_m_s = 97.6;
