@@ -51,7 +51,14 @@ studies::WhatIfCase shape_point(bool rounded = false) {
   return c;
 }
 
-void per_point(benchmark::State& state, std::size_t points) {
+// Runs the case once per iteration and reports its points and the seconds per point.
+void time_points(benchmark::State& state, const studies::WhatIfCase& c) {
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const studies::WhatIfResult r = studies::run_whatif(c);
+    points = r.points.size();
+    benchmark::DoNotOptimize(r.points.data());
+  }
   state.counters["points"] = static_cast<double>(points);
   state.counters["s_per_point"] = benchmark::Counter(static_cast<double>(points),
                                                      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -64,13 +71,7 @@ void BM_CampaignShapePoint(benchmark::State& state) {
   if (stages >= 1) c.pitch.enabled = false;
   if (stages >= 2) c.entry.enabled = false;
   if (stages >= 3) c.damping.enabled = false;
-  std::size_t n = 0;
-  for (auto _ : state) {
-    const studies::WhatIfResult r = studies::run_whatif(c);
-    n = r.points.size();
-    benchmark::DoNotOptimize(r.points.data());
-  }
-  per_point(state, n);
+  time_points(state, c);
   state.SetLabel(stages == 0 ? "mesh+statics+trim+damping+entry+pitch"
                  : stages == 1 ? "mesh+statics+trim+damping+entry"
                  : stages == 2 ? "mesh+statics+trim+damping"
@@ -111,14 +112,7 @@ void BM_CampaignPitchPoint(benchmark::State& state) {
 BENCHMARK(BM_CampaignPitchPoint)->Unit(benchmark::kMillisecond);
 
 void BM_CampaignSmall(benchmark::State& state) {
-  const studies::WhatIfCase c = campaign("gemini_campaign_small.toml");
-  std::size_t n = 0;
-  for (auto _ : state) {
-    const studies::WhatIfResult r = studies::run_whatif(c);
-    n = r.points.size();
-    benchmark::DoNotOptimize(r.points.data());
-  }
-  per_point(state, n);
+  time_points(state, campaign("gemini_campaign_small.toml"));
 }
 BENCHMARK(BM_CampaignSmall)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 

@@ -22,6 +22,7 @@
 #include "capsule/geometry/shapes.hpp"
 #include "capsule/studies/whatif.hpp"
 #include "../support/run_program.hpp"
+#include "sweep_axes.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -42,14 +43,6 @@ capsule::studies::WhatIfCase gemini_case(const std::string& shape = "gemini") {
   return c;
 }
 
-SweepAxis cg_axis(SweepAxis::Kind kind, std::vector<double> values) {
-  SweepAxis a;
-  a.kind = kind;
-  a.key = kind == SweepAxis::Kind::cg_x ? "cg_x_m" : "cg_z_m";
-  a.values = std::move(values);
-  return a;
-}
-
 SweepAxis shape_axis(const std::string& parameter, std::vector<double> values) {
   SweepAxis a;
   a.kind = SweepAxis::Kind::shape_parameter;
@@ -61,6 +54,7 @@ SweepAxis shape_axis(const std::string& parameter, std::vector<double> values) {
 
 // ---- the real program ------------------------------------------------------------------------
 
+using capsule::test::cg_axis;
 using capsule::test::count_lines;
 using capsule::test::Run;
 using capsule::test::slurp;

@@ -22,23 +22,17 @@
 #include "capsule/studies/pitch.hpp"
 #include "capsule/studies/whatif.hpp"
 #include "../support/run_program.hpp"
+#include "sweep_axes.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using capsule::kDeg;
 using capsule::studies::SweepAxis;
+using capsule::test::cg_axis;
 
 namespace {
 
 const fs::path kExamples = fs::path(CAPSULE_SOURCE_DIR) / "examples";
-
-SweepAxis cg_axis(SweepAxis::Kind kind, std::vector<double> values) {
-  SweepAxis a;
-  a.kind = kind;
-  a.key = kind == SweepAxis::Kind::cg_x ? "cg_x_m" : "cg_z_m";
-  a.values = std::move(values);
-  return a;
-}
 
 capsule::studies::Case read_text(const std::string& text) {
   return capsule::studies::read_case_text(text, "pitch.toml", fs::path("."), capsule::studies::CaseJob::whatif);
