@@ -22,6 +22,7 @@
 #include "capsule/aero/daveml.hpp"
 #include "capsule/aero/flow.hpp"
 #include "../reference/dynamic_references.hpp"
+#include "../support/manifest.hpp"
 #include "../support/run_program.hpp"
 #include <pugixml.hpp>
 
@@ -1045,20 +1046,6 @@ bool is_source_identity(const std::string& s) {
   return std::regex_match(s, form);
 }
 
-// The manifest's spec hash, here to write a manifest as another build would: FNV-1a 64 with the
-// program's offset basis, 1469598103934665603 (apps/database_command.cpp, aero/src/database.cpp),
-// which is the published 14695981039346656037 without its last digit. The REQUIRE below
-// checks that this reproduces the program's hash.
-std::string fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 }  // namespace
 
@@ -1088,13 +1075,10 @@ TEST_CASE("cli: a database run is not resumed by a program built from other sour
   auto manifest = nlohmann::json::parse(slurp(mpath));
   // The test's FNV-1a over the spec reproduces the program's hash: the manifest it writes below
   // is the one a build with another identity would have written.
-  REQUIRE(fnv1a64(manifest["spec"].dump()) == manifest["spec_hash"].get<std::string>());
+  REQUIRE(capsule::test::fnv1a64(manifest["spec"].dump()) == manifest["spec_hash"].get<std::string>());
   const std::string saved = slurp(mpath);
   // Another build: a different identity, its spec hashed as the program hashes it.
-  const std::string id = manifest["spec"]["source_identity"].get<std::string>();
-  manifest["spec"]["source_identity"] = id == "000000000000" ? "111111111111" : "000000000000";
-  manifest["spec_hash"] = fnv1a64(manifest["spec"].dump());
-  write_file("db_other_build/manifest.json", manifest.dump(2));
+  write_file("db_other_build/manifest.json", capsule::test::as_another_build(manifest).dump(2));
   expect_invalid_input({{"database " + c.string() + " -o " + part.string() + " --resume", "--resume"}});
   // The same folder with its own manifest back resumes to the end: the identity refused it.
   write_file("db_other_build/manifest.json", saved);

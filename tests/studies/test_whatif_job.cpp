@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/manifest.hpp"
 #include "../support/run_program.hpp"
 
 namespace fs = std::filesystem;
@@ -165,4 +166,31 @@ TEST_CASE("whatif job: a changed case, shards of two cases and a folder in use a
   // Released, the same run completes.
   CHECK(run("whatif " + c.string() + " -o " + part.string() + " --resume --no-plots").code == 0);
   CHECK(fs::is_regular_file(part / "whatif.csv"));
+}
+
+TEST_CASE("whatif job: the chunks of a program built from other sources are neither resumed nor merged", "[whatif][job][version]") {
+  const fs::path c = scratch.write("other_build.toml", small_case());
+  const fs::path part = scratch.dir() / "other_build";
+  REQUIRE(run("whatif " + c.string() + " -o " + part.string() + " --max-chunks 1").code == 0);
+  const fs::path mpath = part / "manifest.json";
+  const std::string saved = slurp(mpath);
+  const auto manifest = nlohmann::json::parse(saved);
+  // The test's hash reproduces the program's: the manifest written below is the one a build with
+  // another source identity would have written.
+  REQUIRE(capsule::test::fnv1a64(manifest["spec"].dump()) == manifest["spec_hash"].get<std::string>());
+  capsule::test::write_file(mpath, capsule::test::as_another_build(manifest).dump(2));
+  const Run r = run("whatif " + c.string() + " -o " + part.string() + " --resume");
+  CAPTURE(r.err);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.err, Contains("--resume") && Contains(part.string()));
+  // The merge refuses it too, beside a shard of this build.
+  const fs::path s1 = scratch.dir() / "other_build_s1", out = scratch.dir() / "other_build_merged";
+  REQUIRE(run("whatif " + c.string() + " -o " + s1.string() + " --shard 1/2").code == 0);
+  const Run mr = run("whatif merge -o " + out.string() + " " + part.string() + " " + s1.string());
+  CAPTURE(mr.err);
+  CHECK(mr.code == 3);
+  CHECK_FALSE(fs::exists(out / "whatif.csv"));
+  // Its own manifest back, the same folder resumes to the end: the identity was what refused it.
+  capsule::test::write_file(mpath, saved);
+  CHECK(run_json("whatif " + c.string() + " -o " + part.string() + " --resume --no-plots")["complete"].get<bool>());
 }
